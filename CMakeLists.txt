@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.16)
+project(kfloc VERSION 0.1.0 LANGUAGES C CXX)
+
+# One build for everything: libraries, processes, tests, benchmarks.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+option(KFLOC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(KFLOC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(KFLOC_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+# Installed executables find liblcm (shipped inside the lcm Python wheel) and our libraries.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+# LCM 1.5.x from its Python wheel; scripts/test passes lcm_DIR. See README.
+find_package(lcm 1.5 REQUIRED)
+include(${LCM_USE_FILE})
+find_package(Java 11 COMPONENTS Development)
+
+# Warnings on for our own targets only (not for generated or third-party code).
+add_library(kfloc_warnings INTERFACE)
+target_compile_options(kfloc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  $<$<BOOL:${KFLOC_WERROR}>:-Werror>)
+
+add_subdirectory(lcmtypes)
+add_subdirectory(common)
+add_subdirectory(estimator)
+add_subdirectory(drivers)
+add_subdirectory(simulator)
+
+if(KFLOC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(KFLOC_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()
+
+# Exported CMake package: find_package(kfloc) gives kfloc::filter and kfloc::lcmtypes.
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/kflocConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/kflocConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/kflocConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(EXPORT kflocTargets NAMESPACE kfloc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)
+install(FILES ${PROJECT_BINARY_DIR}/kflocConfig.cmake ${PROJECT_BINARY_DIR}/kflocConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)

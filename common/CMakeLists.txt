@@ -1,0 +1,15 @@
+# Runtime code shared by every process: config, logging, clocks, signals, LCM helpers.
+add_library(kfloc_common
+  src/config.cpp
+  src/logging.cpp
+  src/shutdown.cpp
+  src/clock.cpp
+  src/process.cpp
+  src/lcm_io.cpp)
+add_library(kfloc::common ALIAS kfloc_common)
+target_include_directories(kfloc_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(kfloc_common
+  PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11 lcm kfloc_lcmtypes
+  PRIVATE kfloc_warnings)

@@ -1,0 +1,18 @@
+#include "kfloc/common/lcm_io.hpp"
+
+#include <stdexcept>
+
+namespace kfloc {
+
+std::unique_ptr<lcm::LCM> open_lcm(const std::string& url) {
+  auto lcm = std::make_unique<lcm::LCM>(url);
+  if (!lcm->good()) {
+    throw std::runtime_error("cannot open LCM provider '" + (url.empty() ? "default" : url) +
+                             "' (for udpm, is multicast routed? see README)");
+  }
+  return lcm;
+}
+
+bool handle_for(lcm::LCM& lcm, int timeout_ms) { return lcm.handleTimeout(timeout_ms) >= 0; }
+
+}  // namespace kfloc

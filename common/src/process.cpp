@@ -1,0 +1,37 @@
+#include "kfloc/common/process.hpp"
+
+#include <exception>
+
+#include "kfloc/common/logging.hpp"
+#include "kfloc/common/shutdown.hpp"
+
+namespace kfloc {
+
+void add_process_options(CLI::App& app, ProcessOptions& options) {
+  app.add_option("--lcm-url", options.lcm_url,
+                 "LCM provider URL (default: $LCM_DEFAULT_URL or LCM's udpm default)");
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+}
+
+int run_process(const std::string& name, CLI::App& app, ProcessOptions& options, int argc,
+                char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    setup_logging(name, options.log_level);
+    install_shutdown_handlers();
+    const int code = body();
+    spdlog::default_logger()->flush();
+    return code;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    spdlog::default_logger()->flush();
+    return 1;
+  }
+}
+
+}  // namespace kfloc
