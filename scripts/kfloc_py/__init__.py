@@ -1,0 +1,1 @@
+"""Python tools of kfloc: launch, log evaluation, sensor verification, Monte Carlo."""
