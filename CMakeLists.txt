@@ -26,6 +26,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Boost 1.71 REQUIRED)  # header-only Boost.Math: chi-square quantiles for gating
 find_package(Threads REQUIRED)
 # LCM 1.5.x from its Python wheel; scripts/test passes lcm_DIR. See README.
 find_package(lcm 1.5 REQUIRED)

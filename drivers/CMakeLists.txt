@@ -1,1 +1,1 @@
-# drivers
+# Sensor simulation library and one process per simulated sensor.

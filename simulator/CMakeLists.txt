@@ -1,1 +1,1 @@
-# simulator
+# Truth simulator (underwater vehicle, indoor robot).

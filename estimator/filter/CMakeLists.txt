@@ -4,7 +4,7 @@ add_library(kfloc::filter ALIAS kfloc_filter)
 target_include_directories(kfloc_filter INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(kfloc_filter INTERFACE Eigen3::Eigen)
+target_link_libraries(kfloc_filter INTERFACE Eigen3::Eigen Boost::headers)
 set_target_properties(kfloc_filter PROPERTIES EXPORT_NAME filter)
 install(TARGETS kfloc_filter EXPORT kflocTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
