@@ -18,6 +18,6 @@ def root():
 
 @pytest.fixture(scope="session")
 def build_dir():
-    if not (BUILD / "bin").is_dir():
-        pytest.fail(f"{BUILD}/bin missing: build first (scripts/test does)")
+    if not (BUILD / "CMakeCache.txt").is_file():
+        pytest.fail(f"{BUILD} is not a build tree: build first (scripts/test does)")
     return BUILD

@@ -1,0 +1,8 @@
+kfloc_add_test(kfloc_common_tests
+  SOURCES config_test.cpp clock_test.cpp
+  LIBS kfloc_common)
+
+# Encodes one message of every kind in C++ for the cross-language round-trip test.
+add_executable(kfloc_encode_samples encode_samples.cpp)
+target_link_libraries(kfloc_encode_samples PRIVATE kfloc_lcmtypes kfloc_warnings)
+set_target_properties(kfloc_encode_samples PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
