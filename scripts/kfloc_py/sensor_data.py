@@ -1,0 +1,115 @@
+"""Per-sensor arrays from a log: the published measurements (SENSOR_<NAME>) joined by
+seq with what the driver injected (SIM_NOISE_<NAME>)."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+
+def measurement_values(msg, n: int) -> list:
+    """The published value of a measurement message as a flat list of n channels."""
+    if hasattr(msg, "range"):
+        return [msg.range]
+    if hasattr(msg, "depth"):
+        return [msg.depth]
+    if hasattr(msg, "velocity"):
+        return list(msg.velocity)
+    if hasattr(msg, "attitude"):
+        return list(msg.attitude) + (list(msg.angular_rate) if n == 6 else [])
+    raise ValueError(f"unsupported measurement type {type(msg).__name__}")
+
+
+@dataclasses.dataclass
+class SensorSeries:
+    name: str
+    utime: np.ndarray          # measurement time, us (published samples)
+    seq: np.ndarray
+    receive_us: np.ndarray     # log event timestamp of the measurement
+    value: np.ndarray          # (N, n) published values
+    # From SIM_NOISE_<NAME>, aligned with the rows above (NaN / False when missing):
+    has_noise: np.ndarray
+    clean: np.ndarray
+    measured: np.ndarray
+    error: np.ndarray
+    gaussian: np.ndarray
+    correlated: np.ndarray
+    bias: np.ndarray
+    outlier: np.ndarray
+    latency: np.ndarray        # s
+    noise_only: int = 0        # SIM_NOISE records without a published measurement
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.utime * 1e-6
+
+    @property
+    def dim(self) -> int:
+        return self.value.shape[1]
+
+
+def sensor_channel(name: str) -> str:
+    return "SENSOR_" + name.upper()
+
+
+def noise_channel(name: str) -> str:
+    return "SIM_NOISE_" + name.upper()
+
+
+def sensor_names(log) -> list:
+    """Sensors with a SENSOR_* or SIM_NOISE_* channel in the log (lower-case names)."""
+    names = set()
+    for ch in log.channels:
+        if ch.startswith("SENSOR_"):
+            names.add(ch[len("SENSOR_"):].lower())
+        elif ch.startswith("SIM_NOISE_"):
+            names.add(ch[len("SIM_NOISE_"):].lower())
+    return sorted(names)
+
+
+def load_sensor(log, name: str) -> SensorSeries | None:
+    meas = log.channel(sensor_channel(name))
+    noise = log.channel(noise_channel(name))
+    if meas is None and noise is None:
+        return None
+    by_seq = {}
+    if noise is not None:
+        for m in noise.messages:
+            by_seq[m.seq] = m
+    n = next(iter(by_seq.values())).n if by_seq else None
+    rows = []
+    if meas is not None:
+        for ts, m in zip(meas.timestamps, meas.messages):
+            rows.append((m.utime, m.seq, ts, m))
+    else:  # noise annotations only: use their utime and measured value
+        for ts, m in zip(noise.timestamps, noise.messages):
+            rows.append((m.utime, m.seq, ts, None))
+    rows.sort(key=lambda r: (r[1], r[0]))
+    if n is None:
+        n = len(measurement_values(rows[0][3], 3)) if rows else 1
+    N = len(rows)
+    nan = lambda: np.full((N, n), np.nan)
+    s = SensorSeries(
+        name=name, utime=np.array([r[0] for r in rows], dtype=np.int64),
+        seq=np.array([r[1] for r in rows], dtype=np.int64),
+        receive_us=np.array([r[2] for r in rows], dtype=np.int64),
+        value=nan(), has_noise=np.zeros(N, bool), clean=nan(), measured=nan(), error=nan(),
+        gaussian=nan(), correlated=nan(), bias=nan(), outlier=np.zeros(N, bool),
+        latency=np.full(N, np.nan))
+    used = set()
+    for i, (_, seq, _, m) in enumerate(rows):
+        nm = by_seq.get(seq)
+        if m is not None:
+            s.value[i] = measurement_values(m, n)
+        if nm is None or nm.n != n:
+            continue
+        used.add(seq)
+        s.has_noise[i] = True
+        s.clean[i], s.measured[i], s.error[i] = nm.clean, nm.measured, nm.error
+        s.gaussian[i], s.correlated[i], s.bias[i] = nm.gaussian, nm.correlated, nm.bias
+        s.outlier[i] = nm.outlier
+        s.latency[i] = nm.latency
+        if m is None:
+            s.value[i] = nm.measured
+    s.noise_only = len(set(by_seq) - used)
+    return s

@@ -1,0 +1,178 @@
+"""Synthetic lcm-logs with known parameters, for testing the log tools.
+
+An independent, deliberately simple re-implementation of the sensor-generation
+recipe (Tables 2.3, 2.6-2.9) in numpy: if `verify-sensors` passes on these logs and
+fails when one parameter is wrong, the checks measure what they claim. Estimates
+with a known error model test the evaluation the same way.
+
+The log is written like a batch log: event timestamp = simulated publication time.
+"""
+from __future__ import annotations
+
+import lcm
+import numpy as np
+import yaml
+
+import kfloc
+
+from .truth import rotation_body_to_world
+
+
+def lawnmower_truth(duration: float, dt: float = 0.01, speed: float = 1.0):
+    """A vehicle at `speed` m/s on a slow circle (radius 30 m) with a depth oscillation:
+    returns t, position, attitude, velocity_world, velocity_body, angular_rate."""
+    t = np.arange(0.0, duration + 1e-9, dt)
+    omega = speed / 30.0
+    yaw = omega * t
+    pos = np.column_stack([30 * np.sin(yaw), 30 * (1 - np.cos(yaw)), 10 + 2 * np.sin(0.05 * t)])
+    vw = np.column_stack([speed * np.cos(yaw), speed * np.sin(yaw), 0.1 * np.cos(0.05 * t)])
+    att = np.column_stack([np.zeros_like(t), np.zeros_like(t), np.angle(np.exp(1j * yaw))])
+    R = rotation_body_to_world(att)
+    vb = np.einsum("nji,nj->ni", R, vw)  # R^T v_world
+    rate = np.column_stack([np.zeros_like(t), np.zeros_like(t), np.full_like(t, omega)])
+    return t, pos, att, vw, vb, rate
+
+
+def default_sensors() -> dict:
+    """The thesis' simulated setting (Tables 2.4 and 3.6) plus the extra effects,
+    in the scenario file's `sensors:` schema."""
+    rng = lambda k: {"period": 0.1, "jitter_sigma": 0.002, "latency": {"constant": 0.0, "sound_speed": 1500.0},
+                     "noise": {"sigma": [0.1]}, "correlated": {"sigma": 0.05, "t_gap": 1.0},
+                     "outliers": {"probability": 0.02, "min": 2.0, "max": 10.0}, "dropout_probability": 0.01}
+    return {
+        "dvl": {"period": 0.2, "jitter_sigma": 0.002, "latency": 0.05,
+                "noise": {"covariance": [[0.01, 0.002, 0.0], [0.002, 0.01, 0.0], [0.0, 0.0, 0.01]]},
+                "outliers": {"probability": 0.01, "min": 0.5, "max": 2.0}, "dropout_probability": 0.02},
+        "depth": {"period": 0.02, "jitter_sigma": 0.0005, "latency": 0.01, "noise": {"sigma": [0.2]},
+                  "outliers": {"probability": 0.01, "min": 1.0, "max": 3.0}},
+        "range1": rng(1), "range2": rng(2), "range3": rng(3), "range4": rng(4),
+    }
+
+
+BEACONS = [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [100.0, 100.0, 20.0]]
+
+
+def _encode_truth(i, t, pos, att, vw, vb, rate):
+    m = kfloc.truth_t()
+    m.utime, m.seq, m.vehicle = int(round(t * 1e6)), i, "underwater"
+    m.position, m.attitude = list(pos), list(att)
+    m.velocity_world, m.velocity_body, m.angular_rate = list(vw), list(vb), list(rate)
+    return m
+
+
+class _Writer:
+    """Collects (timestamp, channel, message) and writes them in timestamp order."""
+
+    def __init__(self):
+        self.events = []
+
+    def add(self, ts_us, channel, msg):
+        self.events.append((int(ts_us), len(self.events), channel, msg.encode()))
+
+    def write(self, path):
+        log = lcm.EventLog(str(path), "w", overwrite=True)
+        for ts, _, ch, data in sorted(self.events):
+            log.write_event(ts, ch, data)
+        log.close()
+
+
+def _sensor_samples(name, spec, truth, rng, duration):
+    """Sample instants, clean values and the injected noise parts for one sensor."""
+    t_truth, pos, att, vw, vb, rate = truth
+    period, jit = spec["period"], spec.get("jitter_sigma", 0.0)
+    times, t = [], period
+    while t < duration - period:
+        times.append(t)
+        t += period + rng.normal(0.0, jit) if jit > 0 else period
+    times = np.round(np.array(times) * 1e6) / 1e6  # utime is integer us
+    interp = lambda y: np.column_stack([np.interp(times, t_truth, y[:, i]) for i in range(y.shape[1])])
+    if name.startswith("range"):
+        b = np.array(BEACONS[int(name[5:]) - 1])
+        clean = np.linalg.norm(interp(pos) - b, axis=1)[:, None]
+    elif name == "depth":
+        clean = interp(pos)[:, 2:3]
+    elif name == "dvl":
+        clean = interp(vb)
+    else:
+        raise ValueError(name)
+    n, N = clean.shape[1], len(times)
+    noise = spec.get("noise", {})
+    cov = np.asarray(noise["covariance"]) if "covariance" in noise else np.diag(np.asarray(noise["sigma"]) ** 2)
+    gauss = rng.standard_normal((N, n)) @ np.linalg.cholesky(cov).T
+    corr = np.zeros((N, n))
+    cs = spec.get("correlated", {})
+    if cs.get("sigma", 0) > 0:
+        t_update, value = 0.0, rng.normal(0, cs["sigma"], n)
+        for k, ts in enumerate(times):
+            while ts > t_update + cs["t_gap"]:  # Table 2.8
+                t_update += cs["t_gap"]
+                value = rng.normal(0, cs["sigma"], n)
+            corr[k] = value
+    bias = np.zeros((N, n))
+    o = spec.get("outliers", {})
+    outlier = rng.uniform(size=N) < o.get("probability", 0.0)
+    offs = rng.uniform(o.get("min", 0.0), o.get("max", 0.0), (N, n)) * rng.choice([-1, 1], (N, n))
+    error = gauss + corr + bias + np.where(outlier[:, None], offs, 0.0)
+    keep = rng.uniform(size=N) >= spec.get("dropout_probability", 0.0)
+    lat_spec = spec.get("latency", 0.0)
+    if isinstance(lat_spec, dict):
+        latency = lat_spec.get("constant", 0.0) + clean[:, 0] / lat_spec.get("sound_speed", np.inf)
+    else:
+        latency = np.full(N, float(lat_spec))
+    return dict(times=times, clean=clean, gauss=gauss, corr=corr, bias=bias, error=error,
+                outlier=outlier, keep=keep, latency=latency)
+
+
+def _measurement(name, utime, seq, value, k):
+    if name.startswith("range"):
+        m = kfloc.range_t()
+        m.beacon_id, m.range = k, float(value[0])
+    elif name == "depth":
+        m = kfloc.depth_t()
+        m.depth = float(value[0])
+    else:
+        m = kfloc.dvl_t()
+        m.velocity, m.bottom_lock = [float(v) for v in value], True
+    m.utime, m.seq = utime, seq
+    return m
+
+
+def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, extra=None):
+    """Writes truth, SIM_SCENARIO and every sensor with its SIM_NOISE annotation.
+    `sensors` is what the generator uses; `designed` what SIM_SCENARIO claims (default
+    the same) - a mismatch is how a test makes the verification fail. `extra(writer,
+    truth)` may add more channels. Returns the truth tuple."""
+    rng = np.random.default_rng(seed)
+    sensors = sensors or default_sensors()
+    designed = designed or sensors
+    truth = lawnmower_truth(duration)
+    w = _Writer()
+    sc = kfloc.scenario_t()
+    sc.utime, sc.name, sc.path, sc.seed = 0, "synthetic", "synthetic.yaml", seed
+    sc.resolved_yaml = yaml.safe_dump({"name": "synthetic", "seed": seed, "beacons": BEACONS,
+                                       "sensors": designed})
+    w.add(0, "SIM_SCENARIO", sc)
+    for i, row in enumerate(zip(*truth)):
+        m = _encode_truth(i, *row)
+        w.add(m.utime, "SIM_TRUTH", m)
+    for name, spec in sensors.items():
+        s = _sensor_samples(name, spec, truth, rng, duration)
+        k = int(name[5:]) if name.startswith("range") else 0
+        for seq in range(len(s["times"])):
+            if not s["keep"][seq]:
+                continue
+            utime = int(round(s["times"][seq] * 1e6))
+            measured = s["clean"][seq] + s["error"][seq]
+            pub = utime + int(round(s["latency"][seq] * 1e6))
+            nm = kfloc.sensor_noise_t()
+            nm.utime, nm.seq, nm.sensor, nm.latency, nm.n = utime, seq, name, (pub - utime) * 1e-6, len(measured)
+            nm.clean, nm.measured = list(s["clean"][seq]), list(measured)
+            nm.error = list(measured - s["clean"][seq])
+            nm.gaussian, nm.correlated, nm.bias = list(s["gauss"][seq]), list(s["corr"][seq]), list(s["bias"][seq])
+            nm.outlier = bool(s["outlier"][seq])
+            w.add(pub, "SENSOR_" + name.upper(), _measurement(name, utime, seq, measured, k))
+            w.add(pub, "SIM_NOISE_" + name.upper(), nm)
+    if extra is not None:
+        extra(w, truth)
+    w.write(path)
+    return truth
