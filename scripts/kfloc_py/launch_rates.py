@@ -1,0 +1,65 @@
+"""Message rates per channel, for the launcher's status line.
+
+The launcher subscribes to every channel itself (on the run's LCM URL) and counts;
+rates are differences of the counts over a short sliding window, so the status shows
+the rate of the last seconds rather than the average since start.
+"""
+import collections
+
+# Every new UDP LCM instance sends one of these to itself; it is not run traffic.
+SELF_TEST_CHANNEL = "LCM_SELF_TEST"
+
+
+class RateCounter:
+    def __init__(self, window=2.0):
+        self.window = window
+        self.counts = collections.Counter()  # messages per channel since start
+        self.bytes = collections.Counter()
+        self._snapshots = collections.deque()  # (time, copy of counts)
+
+    def count(self, channel, size):
+        self.counts[channel] += 1
+        self.bytes[channel] += size
+
+    def sample(self, now):
+        """Records the counts at `now`; call it at the status rate."""
+        self._snapshots.append((now, collections.Counter(self.counts)))
+        while len(self._snapshots) > 2 and now - self._snapshots[1][0] >= self.window:
+            self._snapshots.popleft()
+
+    def rates(self):
+        """{channel: messages per second} over the window (empty before two samples)."""
+        if len(self._snapshots) < 2:
+            return {}
+        (t0, c0), (t1, c1) = self._snapshots[0], self._snapshots[-1]
+        if t1 <= t0:
+            return {}
+        return {ch: (c1[ch] - c0[ch]) / (t1 - t0) for ch in c1}
+
+    def total(self):
+        return sum(self.counts.values())
+
+
+class LcmListener:
+    """Subscribes to all channels; `fileno()` goes into the launcher's select loop."""
+
+    def __init__(self, url, counter):
+        import lcm  # the wheel's module; imported here so that tests of the rest need none
+        self.lcm = lcm.LCM(url) if url else lcm.LCM()
+        self.counter = counter
+        self.subscription = self.lcm.subscribe(".*", self._on_message)
+
+    def _on_message(self, channel, data):
+        if channel != SELF_TEST_CHANNEL:
+            self.counter.count(channel, len(data))
+
+    def fileno(self):
+        return self.lcm.fileno()
+
+    def handle(self):
+        # Drain what is queued without blocking the loop.
+        while self.lcm.handle_timeout(0) > 0:
+            pass
+
+    def close(self):
+        self.lcm.unsubscribe(self.subscription)

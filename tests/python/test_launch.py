@@ -1,0 +1,394 @@
+"""scripts/launch: start, log, restart, stop, fail, and launch-file errors.
+
+Every run happens in a private network namespace (netns.wrap), so the fake
+processes' LCM traffic never leaves the machine and tests do not hear each other.
+Durations are short (1-2 s) and grace periods small, to keep the file fast.
+"""
+import json
+import os
+import pathlib
+import pty
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+from kfloc_py import launch_file, netns
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FIXTURES = ROOT / "tests" / "fixtures" / "launch"
+FAKE = '["${python}", "${root}/tests/fixtures/launch/fake_process.py"'
+
+
+@pytest.fixture(scope="module")
+def env(build_dir):
+    if not netns.available() or subprocess.run(netns.wrap(["true"]),
+                                               capture_output=True).returncode != 0:
+        pytest.skip("no private network namespace (unshare --net) on this machine")
+    e = dict(os.environ)
+    e.update(PYTHONPATH=f"{build_dir / 'lcmtypes'}:{ROOT / 'scripts'}",
+             KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(ROOT))
+    e.pop("LCM_DEFAULT_URL", None)
+    return e
+
+
+def launch_argv(*args):
+    return netns.wrap([sys.executable, "-m", "kfloc_py.launch", *map(str, args)])
+
+
+def run_launch(env, *args, timeout=30):
+    result = subprocess.run(launch_argv(*args), env=env, capture_output=True, text=True,
+                            timeout=timeout)
+    return result
+
+
+def write_launch(tmp_path, body):
+    path = tmp_path / "config" / "launch" / "test.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(textwrap.dedent(body))
+    return path
+
+
+def summary(out):
+    data = json.loads((out / "launch.json").read_text())
+    data["by_name"] = {p["name"]: p for p in data["processes"]}
+    return data
+
+
+def read_log(path):
+    import lcm
+    log = lcm.EventLog(str(path), "r")
+    events = [(e.channel, e.data) for e in log]
+    log.close()
+    return events
+
+
+def assert_all_gone(data):
+    for p in data["processes"]:
+        for pid in p["pids"]:
+            with pytest.raises(ProcessLookupError):
+                os.kill(pid, 0)
+
+
+# --- a whole run ------------------------------------------------------------------------
+
+def test_duration_run_restarts_the_crash_and_logs_both_channels(env, tmp_path):
+    out = tmp_path / "run"
+    start = time.monotonic()
+    result = run_launch(env, FIXTURES / "two-publishers.yaml", "--duration", 2,
+                        "--out", out, "--status-interval", 0.5)
+    wall = time.monotonic() - start
+    assert result.returncode == 0, result.stdout + result.stderr
+    # 2 s of run plus start-up and a clean stop; far less than the 2 s grace period.
+    assert 2.0 <= wall < 6.0
+
+    data = summary(out)
+    assert data["stop_reason"] == "duration of 2 s over"
+    assert data["exit_code"] == 0 and data["failed"] == []
+    assert set(data["by_name"]) == {"truth", "dvl", "lcm-logger"}
+    dvl = data["by_name"]["dvl"]
+    assert dvl["exit_codes"] == [1, 0] and dvl["restarts"] == 1 and not dvl["failed"]
+    assert all(p["stopped_by_launcher"] for p in data["processes"])
+    assert_all_gone(data)
+
+    # The log: both channels, kfloc types that decode, as many as the launcher counted
+    # give or take the messages in flight at the logger's start and stop.
+    import kfloc
+    events = read_log(out / "run.lcmlog")
+    channels = {ch for ch, _ in events}
+    assert channels == {"SIM_TRUTH", "SENSOR_DVL"}
+    truths = [kfloc.truth_t.decode(d) for ch, d in events if ch == "SIM_TRUTH"]
+    assert [t.seq for t in truths] == list(range(len(truths)))  # none lost on loopback
+    assert truths[0].vehicle == "underwater"
+    assert 60 < len(truths) <= 110  # 50 Hz for about 2 s
+    kfloc.dvl_t.decode(next(d for ch, d in events if ch == "SENSOR_DVL"))
+
+    # Output: prefixed live, kept per process; ${speed} reached the environment.
+    assert "[truth]" in result.stdout and "[dvl]" in result.stdout
+    assert "crashing on purpose" in (out / "dvl.log").read_text()
+    assert "speed 2" in (out / "truth.log").read_text()
+    # Status lines (not a terminal: plain lines) with processes up and the rates.
+    status = [line for line in result.stdout.splitlines() if "up 3/3" in line]
+    assert status and "SIM_TRUTH" in result.stdout and "msg/s" in status[-1]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_stops_everything(env, tmp_path, sig):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(launch_argv(FIXTURES / "two-publishers.yaml", "--out", out),
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    try:
+        lines = []
+        # Wait for the restarted dvl to publish: everything is up then.
+        for line in proc.stdout:
+            lines.append(line)
+            if "publishing dvl" in line:
+                break
+        time.sleep(0.3)
+        proc.send_signal(sig)
+        rest, _ = proc.communicate(timeout=10)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, "".join(lines) + rest
+    data = summary(out)
+    assert data["stop_reason"] == f"{sig.name} received"
+    assert {p["name"]: p["exit_codes"][-1] for p in data["processes"]} == \
+        {"truth": 0, "dvl": 0, "lcm-logger": 0}
+    assert not any(p["killed"] for p in data["processes"])
+    assert_all_gone(data)
+    assert {ch for ch, _ in read_log(out / "run.lcmlog")} == {"SIM_TRUTH", "SENSOR_DVL"}
+
+
+def test_required_failure_ends_the_run_non_zero(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        defaults: {{grace_period: 1}}
+        processes:
+          - name: steady
+            command: {FAKE}, --channel, A]
+          - name: broken
+            command: {FAKE}, --channel, B, --exit-after, 0.3, --exit-code, 3]
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 10)
+    assert result.returncode == 1, result.stdout
+    data = summary(out)
+    assert data["stop_reason"] == "required process broken failed"
+    assert data["failed"] == ["broken"]
+    assert data["by_name"]["broken"]["exit_codes"] == [3]
+    assert data["by_name"]["steady"]["exit_codes"] == [0]  # stopped cleanly
+    assert data["duration_s"] < 5  # ended by the failure, not by --duration
+    assert "FAILED: broken" in result.stdout
+
+
+def test_optional_failure_does_not_fail_the_run(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        processes:
+          - name: steady
+            command: {FAKE}, --channel, A]
+          - name: flaky
+            command: {FAKE}, --channel, B, --exit-after, 0.2, --exit-code, 3]
+            required: false
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 1.5)
+    assert result.returncode == 0, result.stdout
+    data = summary(out)
+    assert data["stop_reason"] == "duration of 1.5 s over"
+    assert data["by_name"]["flaky"]["failed"] and data["failed"] == []
+
+
+def test_gives_up_after_max_restarts_with_growing_back_off(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        processes:
+          - name: steady
+            command: {FAKE}, --channel, A]
+          - name: crasher
+            command: {FAKE}, --exit-after, 0.01, --exit-code, 1]
+            restart: on-failure
+            max_restarts: 3
+            restart_delay: 0.1
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 10, "--grace-period", 1)
+    assert result.returncode == 1, result.stdout
+    data = summary(out)
+    crasher = data["by_name"]["crasher"]
+    assert crasher["exit_codes"] == [1, 1, 1, 1] and crasher["restarts"] == 3
+    assert crasher["gave_up"] and data["failed"] == ["crasher"]
+    log = (out / "launch.log").read_text()
+    # Exponential back-off: 0.1, 0.2, 0.4 s.
+    for n, delay in ((1, "0.1"), (2, "0.2"), (3, "0.4")):
+        assert f"restart {n}/3 in {delay} s" in log
+    assert "gave up after 3 restarts" in log
+
+
+def test_restart_always_reruns_a_clean_exit(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        processes:
+          - name: steady
+            command: {FAKE}, --channel, A]
+          - name: oneshot
+            command: {FAKE}, --exit-after, 0.01]
+            restart: always
+            max_restarts: 2
+            restart_delay: 0.05
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 1.5)
+    assert result.returncode == 0, result.stdout
+    oneshot = summary(out)["by_name"]["oneshot"]
+    assert oneshot["exit_codes"] == [0, 0, 0] and not oneshot["gave_up"]
+
+
+def test_ends_run_process_finishing_ends_the_run(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        processes:
+          - name: simulator
+            command: {FAKE}, --channel, SIM_TRUTH, --type, truth, --exit-after, 0.5]
+            ends_run: true
+          - name: driver
+            command: {FAKE}, --channel, SENSOR_DVL, --type, dvl]
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 10)
+    assert result.returncode == 0, result.stdout
+    data = summary(out)
+    assert data["stop_reason"] == "simulator finished (ends_run)"
+    assert data["duration_s"] < 4
+
+
+def test_sigkill_after_grace_period(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        defaults: {{grace_period: 0.5}}
+        processes:
+          - name: stubborn
+            command: {FAKE}, --ignore-sigint]
+        """)
+    out = tmp_path / "run"
+    start = time.monotonic()
+    result = run_launch(env, path, "--out", out, "--duration", 0.8)
+    assert time.monotonic() - start < 5
+    # Needing SIGKILL is a failure of a required process: it should stop on SIGINT.
+    assert result.returncode == 1, result.stdout
+    stubborn = summary(out)["by_name"]["stubborn"]
+    assert stubborn["killed"] and stubborn["exit_codes"] == [-signal.SIGKILL]
+    assert "ignoring SIGINT" in (out / "stubborn.log").read_text()
+    assert_all_gone(summary(out))
+
+
+def test_launch_file_lcm_url_is_used_by_logger_and_rates(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        environment:
+          LCM_DEFAULT_URL: "udpm://239.255.76.99:7699?ttl=0"
+        processes:
+          - name: pub
+            command: {FAKE}, --channel, ON_OTHER_PORT, --rate, 50]
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 1.2)
+    assert result.returncode == 0, result.stdout
+    data = summary(out)
+    assert data["lcm_url"] == "udpm://239.255.76.99:7699?ttl=0"
+    assert data["messages"].get("ON_OTHER_PORT", 0) > 20  # the launcher heard them
+    assert {ch for ch, _ in read_log(out / "run.lcmlog")} == {"ON_OTHER_PORT"}
+
+
+def test_status_line_redraws_in_place_on_a_terminal(env, tmp_path):
+    master, slave = pty.openpty()
+    out = tmp_path / "run"
+    proc = subprocess.Popen(launch_argv(FIXTURES / "two-publishers.yaml", "--out", out,
+                                        "--duration", 1.5),
+                            env=env, stdin=subprocess.DEVNULL, stdout=slave, stderr=slave)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # EIO: the other side is closed
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    os.close(master)
+    assert proc.wait(timeout=10) == 0
+    text = b"".join(chunks).decode(errors="replace")
+    assert "\r\033[K" in text and "up 3/3" in text
+    assert "\033[36m[lcm-logger]" in text  # coloured prefixes on a terminal
+
+
+# --- launch-file validation -------------------------------------------------------------
+
+VARIABLES = {"speed": "1", "duration": "0", "out": "/tmp/out", "config_dir": "/c",
+             "root": "/r", "python": "/usr/bin/python3"}
+
+
+def load_text(tmp_path, body):
+    return launch_file.load(write_launch(tmp_path, body), VARIABLES)
+
+
+def test_substitutions_and_defaults(tmp_path):
+    spec = load_text(tmp_path, """\
+        defaults: {speed: 4, grace_period: 1.5}
+        environment: {OUT: "${out}/x", PRICE: "$$5"}
+        processes:
+          - name: sim
+            command: [kfloc-simulator, --config, "${config_dir}/u.yaml", --speed, "${speed}"]
+            args_extra: [--root, "${root}"]
+            restart: always
+          - name: off
+            command: [x]
+            enabled: false
+        """)
+    assert spec.defaults.speed == 4 and spec.defaults.grace_period == 1.5
+    assert spec.environment == {"OUT": "/tmp/out/x", "PRICE": "$5"}
+    (sim,) = spec.processes
+    assert sim.command == ["kfloc-simulator", "--config", "/c/u.yaml", "--speed", "1",
+                           "--root", "/r"]
+    assert sim.required and sim.restart == "always" and sim.max_restarts == 5
+    assert launch_file.config_dir_of(tmp_path / "config" / "launch" / "a.yaml") == \
+        (tmp_path / "config").resolve()
+
+
+@pytest.mark.parametrize("body, expected", [
+    ("processes:\n  - name: a\n    command: [x]\n    restrat: always\n",
+     ":4: processes[0] (a).restrat: unknown key"),
+    ("processes:\n  - name: a\n", ":2: processes[0] (a): missing key 'command'"),
+    ("processes:\n  - name: a\n    command: [x]\n    restart: sometimes\n",
+     ":4: processes[0] (a).restart: must be one of never, on-failure, always, got 'sometimes'"),
+    ("processes:\n  - name: a\n    command: [x]\n    max_restarts: many\n",
+     ":4: processes[0] (a).max_restarts: must be an integer, got str 'many'"),
+    ("processes:\n  - name: a\n    command: [x]\n    required: 1\n",
+     ":4: processes[0] (a).required: must be true or false"),
+    ("processes:\n  - name: a\n    command: x y\n",
+     ":3: processes[0] (a).command: must be a list"),
+    ("processes:\n  - name: a\n    command: [x, '${sped}']\n",
+     ":3: processes[0] (a).command[1]: unknown substitution ${sped}"),
+    ("processes:\n  - {name: a, command: [x]}\n  - {name: a, command: [y]}\n",
+     ":3: processes[1] (a).name: duplicate process name (first on line 2)"),
+    ("defaults: {speed: -1}\nprocesses: []\n", ":1: defaults.speed: must be a finite number > 0"),
+    ("defaults: {sped: 1}\nprocesses: []\n", ":1: defaults.sped: unknown key"),
+    ("processes: []\n", ":1: processes: lists no process"),
+    ("process:\n  - {name: a}\n", ":1: process: unknown key"),
+    ("processes:\n  - {name: lcm-logger, command: [x]}\n", "is used by the launcher itself"),
+    ("processes:\n  - name: a\n    command: [x\n", "not valid YAML"),
+    ("environment: {A: 1, A: 2}\nprocesses: []\n", ":1: environment.A: duplicate key"),
+])
+def test_launch_file_errors_name_file_line_and_key(tmp_path, body, expected):
+    path = write_launch(tmp_path, body)
+    with pytest.raises(launch_file.LaunchFileError) as error:
+        launch_file.load(path, VARIABLES)
+    assert str(error.value).startswith(str(path))
+    assert expected in str(error.value)
+
+
+def test_cli_reports_errors_before_starting_anything(env, tmp_path):
+    path = write_launch(tmp_path, """\
+        processes:
+          - name: ghost
+            command: [no-such-kfloc-program, --x]
+        """)
+    out = tmp_path / "run"
+    result = subprocess.run([sys.executable, "-m", "kfloc_py.launch", str(path), "--out",
+                             str(out)], env=env, capture_output=True, text=True, timeout=10)
+    assert result.returncode == 2
+    assert f"{path}:2: processes (ghost).command[0]: 'no-such-kfloc-program' not found" \
+        in result.stderr
+    assert not out.exists()
+
+
+def test_cli_args_override_appends_to_one_process(tmp_path):
+    path = write_launch(tmp_path, "processes:\n  - {name: a, command: [x, y]}\n")
+    spec = launch_file.load(path, VARIABLES, {"a": ["--seed", "3"]})
+    assert spec.processes[0].command == ["x", "y", "--seed", "3"]
+    with pytest.raises(launch_file.LaunchFileError, match="--args names no process"):
+        launch_file.load(path, VARIABLES, {"b": ["--seed"]})
+
+
+def test_wrapper_script_shows_help(env):
+    result = subprocess.run([str(ROOT / "scripts" / "launch"), "--help"], env=env,
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and "--duration" in result.stdout
