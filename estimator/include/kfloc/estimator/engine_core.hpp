@@ -1,0 +1,65 @@
+#pragma once
+// EstimatorCore over FusionEngine<Fuser>: the one place where a vehicle model's fuser
+// becomes the runtime's model-agnostic estimator. A new model adds a Fuser and one line in
+// the registry (make_estimator.cpp); the engine and the runtime stay untouched.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kfloc/estimator/estimator_core.hpp"
+#include "kfloc/estimator/fusion_engine.hpp"
+
+namespace kfloc::estimator {
+
+template <class Fuser>
+class EngineCore final : public EstimatorCore {
+ public:
+  EngineCore(Fuser fuser, EngineOptions options,
+             std::vector<SensorSpec> sensors, std::string model, std::string algorithm)
+      : engine_(std::move(fuser), options),
+        sensors_(std::move(sensors)),
+        model_(std::move(model)),
+        algorithm_(std::move(algorithm)),
+        names_(Fuser::state_names()) {}
+
+  FuseResult push(const Measurement& m) override { return engine_.push(m); }
+  void advance(RecordSink& sink) override { engine_.advance(Forward{engine_.fuser(), sink, est_}); }
+  void flush(RecordSink& sink) override { engine_.flush(Forward{engine_.fuser(), sink, est_}); }
+  bool estimate_at(Utime t, Estimate& out) const override {
+    return engine_.fuser().estimate_at(t, out);
+  }
+  bool initialized() const override { return engine_.fuser().initialized(); }
+  Utime newest() const override { return engine_.newest(); }
+  Utime fused_until() const override { return engine_.fused_until(); }
+  std::int64_t resets() const override { return engine_.fuser().resets(); }
+  const std::vector<std::string>& state_names() const override { return names_; }
+  const std::vector<SensorSpec>& sensors() const override { return sensors_; }
+  const std::string& model() const override { return model_; }
+  const std::string& algorithm() const override { return algorithm_; }
+
+  const FusionEngine<Fuser>& engine() const { return engine_; }
+
+ private:
+  // Hands each record to the sink, with the posterior when the measurement was fused.
+  struct Forward {
+    const Fuser& fuser;
+    RecordSink& sink;
+    Estimate& est;
+    void operator()(const UpdateRecord& r) const {
+      if (r.result == FuseResult::Fused && fuser.estimate_at(r.utime, est)) {
+        sink.on_record(r, &est);
+      } else {
+        sink.on_record(r, nullptr);
+      }
+    }
+  };
+
+  FusionEngine<Fuser> engine_;
+  std::vector<SensorSpec> sensors_;
+  std::string model_, algorithm_;
+  std::vector<std::string> names_;
+  Estimate est_;
+};
+
+}  // namespace kfloc::estimator

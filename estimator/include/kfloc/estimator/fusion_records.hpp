@@ -1,0 +1,53 @@
+#pragma once
+// What the fusion engine reports: one record per processed measurement, and estimates
+// with their full covariance. Fixed-size (at most kMaxState states, kMaxDim measurement
+// components) so that reporting allocates nothing.
+
+#include <Eigen/Core>
+
+#include "kfloc/estimator/measurement.hpp"
+
+namespace kfloc::estimator {
+
+constexpr int kMaxState = 9;
+
+enum class FuseResult : std::uint8_t {
+  Fused,
+  RejectedGate,     // chi-square test failed (an outlier)
+  RejectedInvalid,  // non-finite value, or a filter failure (state kept)
+  Input,            // an input (attitude, odometry) taken by the process model
+  Initialising,     // used to initialise the filter, or waiting for enough data
+  Late,             // older than the fusion horizon: dropped
+  Overflow,         // buffer full: dropped
+};
+
+struct UpdateRecord {
+  int sensor = -1;
+  SensorKind kind = SensorKind::Depth;
+  int id = 0;
+  Utime utime = 0;
+  FuseResult result = FuseResult::Input;
+  int nz = 0;
+  Eigen::Matrix<double, Measurement::kMaxDim, 1> innovation =
+      Eigen::Matrix<double, Measurement::kMaxDim, 1>::Zero();
+  Eigen::Matrix<double, Measurement::kMaxDim, Measurement::kMaxDim> innovation_covariance =
+      Eigen::Matrix<double, Measurement::kMaxDim, Measurement::kMaxDim>::Zero();
+  double nis = 0.0;
+  double gate = 0.0;
+
+  bool is_update() const {
+    return result == FuseResult::Fused || result == FuseResult::RejectedGate;
+  }
+};
+
+struct Estimate {
+  Utime utime = 0;
+  int n = 0;
+  Eigen::Matrix<double, kMaxState, 1> x = Eigen::Matrix<double, kMaxState, 1>::Zero();
+  Eigen::Matrix<double, kMaxState, kMaxState> P =
+      Eigen::Matrix<double, kMaxState, kMaxState>::Zero();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
+};
+
+}  // namespace kfloc::estimator

@@ -1,0 +1,45 @@
+#pragma once
+// A measurement as the fusion engine sees it: decoded from its message, stamped with its
+// measurement time, small and fixed-size so that queueing it allocates nothing.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "kfloc/common/clock.hpp"
+
+namespace kfloc::estimator {
+
+enum class SensorKind : std::uint8_t {
+  Attitude,   // AHRS attitude: an input to the underwater process model
+  Velocity,   // DVL body velocity
+  Depth,      // pressure depth
+  Range,      // acoustic range to beacon `id`
+  Odometry,   // wheel odometry: the indoor motion input
+  Landmark,   // LRF range and bearing to landmark `id` (-1: to be associated)
+};
+
+const char* to_string(SensorKind kind);
+
+struct Measurement {
+  static constexpr int kMaxDim = 6;
+
+  Utime utime = 0;          // measurement time, us
+  Utime arrival = 0;        // arrival order key (wall us live, log timestamp in replay)
+  std::int64_t order = 0;   // arrival sequence number: breaks ties of equal utime stably
+  int sensor = -1;          // index of the sensor in the estimator's configuration
+  SensorKind kind = SensorKind::Depth;
+  int id = 0;               // beacon or landmark id
+  int dim = 0;              // used entries of z
+  std::array<double, kMaxDim> z{};
+  double aux = 0.0;         // kind-specific extra (odometry: interval dt, s)
+
+  bool finite() const {
+    for (int i = 0; i < dim; ++i) {
+      if (!std::isfinite(z[static_cast<std::size_t>(i)])) return false;
+    }
+    return std::isfinite(aux) && dim >= 0 && dim <= kMaxDim;
+  }
+};
+
+}  // namespace kfloc::estimator

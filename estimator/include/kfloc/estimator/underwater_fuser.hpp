@@ -1,0 +1,266 @@
+#pragma once
+// The underwater vehicle as the fusion engine sees it (state and equations: docs/models.md).
+// AHRS attitude is the process model's input (held between AHRS samples); DVL, depth and
+// ranges are measurement updates, each with its noise policy and chi-square gate.
+// Initialisation: trilateration from the latest range of at least three beacons (within
+// `init_window`) and the latest depth, velocity from the latest DVL sample.
+// A filter that keeps rejecting every range (it lost track) or fails numerically is reset
+// and initialised again; resets() counts it.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kfloc/estimator/fusion_records.hpp"
+#include "kfloc/filter/gating.hpp"
+#include "kfloc/filter/innovation.hpp"
+#include "kfloc/filter/measurement_noise.hpp"
+#include "kfloc/models/trilateration.hpp"
+#include "kfloc/models/underwater_measurements.hpp"
+#include "kfloc/models/underwater_process.hpp"
+
+namespace kfloc::estimator {
+
+struct UnderwaterParams {
+  static constexpr int kMaxBeacons = 8;
+  models::UnderwaterProcess process;
+  filter::MeasurementNoise<3> dvl_noise = filter::MeasurementNoise<3>::fixed(
+      filter::Covariance<3>::Identity() * 0.01);
+  filter::MeasurementNoise<1> depth_noise =
+      filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.04);
+  double gate_probability = 0.999;
+  // Beacons by sensor index: model and noise of each range sensor.
+  struct Beacon {
+    int sensor = -1;
+    int id = 0;
+    models::RangeToBeacon model;
+    filter::MeasurementNoise<1> noise =
+        filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.01);
+  };
+  std::vector<Beacon> beacons;
+  double max_predict_step = 0.05;   // s: longer predictions are split into steps
+  Utime init_window = 1000000;      // us: ranges older than this are not used to initialise
+  double init_velocity_sigma = 0.5; // m/s, when no DVL sample is at hand
+  double init_position_sigma_floor = 0.2;  // m, added to the trilateration covariance
+  int max_consecutive_range_rejections = 40;  // then the filter is reset
+};
+
+template <class Filter>
+class UnderwaterFuser {
+ public:
+  using Process = models::UnderwaterProcess;
+  static constexpr int N = Process::N;
+
+  UnderwaterFuser(Filter prototype, UnderwaterParams params)
+      : prototype_(prototype),
+        filter_(prototype),
+        params_(std::move(params)),
+        dvl_gate_(params_.gate_probability),
+        scalar_gate_(params_.gate_probability) {
+    latest_range_.fill(Sample{});
+  }
+
+  static std::vector<std::string> state_names() { return {"n", "e", "d", "u", "v", "w"}; }
+
+  bool initialized() const { return initialized_; }
+  Utime time() const { return time_; }
+  std::int64_t resets() const { return resets_; }
+  const Filter& filter() const { return filter_; }
+
+  void apply(const Measurement& m, UpdateRecord& out) {
+    out.sensor = m.sensor;
+    out.kind = m.kind;
+    out.id = m.id;
+    out.utime = m.utime;
+    if (m.kind == SensorKind::Attitude) {
+      if (initialized_) predict_to(m.utime);
+      input_.roll = m.z[0];
+      input_.pitch = m.z[1];
+      input_.yaw = m.z[2];
+      have_attitude_ = true;
+      out.result = FuseResult::Input;
+      return;
+    }
+    if (!initialized_) {
+      remember(m);
+      out.result = FuseResult::Initialising;
+      try_initialize(m.utime);
+      return;
+    }
+    if (!predict_to(m.utime)) {
+      out.result = FuseResult::RejectedInvalid;
+      reset();
+      return;
+    }
+    switch (m.kind) {
+      case SensorKind::Velocity: {
+        const filter::Vector<3> z(m.z[0], m.z[1], m.z[2]);
+        fuse(dvl_, z, params_.dvl_noise.covariance_for(dvl_, filter_.state()), dvl_gate_, out);
+        break;
+      }
+      case SensorKind::Depth: {
+        const filter::Vector<1> z(m.z[0]);
+        fuse(depth_, z, params_.depth_noise.covariance_for(depth_, filter_.state()), scalar_gate_,
+             out);
+        break;
+      }
+      case SensorKind::Range: {
+        const auto* beacon = beacon_for(m.sensor);
+        if (beacon == nullptr) {
+          out.result = FuseResult::RejectedInvalid;
+          return;
+        }
+        const filter::Vector<1> z(m.z[0]);
+        fuse(beacon->model, z, beacon->noise.covariance_for(beacon->model, filter_.state()),
+             scalar_gate_, out);
+        if (out.result == FuseResult::RejectedGate) {
+          if (++consecutive_range_rejections_ > params_.max_consecutive_range_rejections) reset();
+        } else if (out.result == FuseResult::Fused) {
+          consecutive_range_rejections_ = 0;
+        }
+        break;
+      }
+      default:
+        out.result = FuseResult::RejectedInvalid;
+    }
+  }
+
+  bool estimate_at(Utime t, Estimate& out) const {
+    if (!initialized_) return false;
+    Filter copy = filter_;
+    Utime at = time_;
+    if (!predict(copy, at, t)) return false;
+    out.utime = t;
+    out.n = N;
+    out.x.setZero();
+    out.P.setZero();
+    out.x.template head<N>() = copy.state();
+    out.P.template topLeftCorner<N, N>() = copy.covariance();
+    out.position = copy.state().template head<3>();
+    out.position_covariance = copy.covariance().template topLeftCorner<3, 3>();
+    return true;
+  }
+
+  void reset() {
+    if (initialized_) ++resets_;
+    initialized_ = false;
+    filter_ = prototype_;
+    consecutive_range_rejections_ = 0;
+  }
+
+ private:
+  struct Sample {
+    Utime utime = 0;
+    bool valid = false;
+    std::array<double, 3> z{};
+  };
+
+  const UnderwaterParams::Beacon* beacon_for(int sensor) const {
+    for (const auto& b : params_.beacons) {
+      if (b.sensor == sensor) return &b;
+    }
+    return nullptr;
+  }
+
+  template <class Meas, int M>
+  void fuse(const Meas& meas, const filter::Vector<M>& z, const filter::Covariance<M>& R,
+            const filter::ChiSquareGate<M>& gate, UpdateRecord& out) {
+    const auto inn = filter_.innovate(meas, z, R, gate);
+    out.nz = M;
+    if (!inn.valid()) {
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    out.innovation.template head<M>() = inn.nu;
+    out.innovation_covariance.template topLeftCorner<M, M>() = inn.S;
+    out.nis = inn.nis;
+    out.gate = inn.gate;
+    if (!inn.passes_gate()) {
+      out.result = FuseResult::RejectedGate;
+      return;
+    }
+    out.result = filter_.correct(inn) == filter::UpdateStatus::Fused ? FuseResult::Fused
+                                                                     : FuseResult::RejectedInvalid;
+  }
+
+  // Predicts `f` from time `from` to `to` in steps of at most max_predict_step.
+  bool predict(Filter& f, Utime& from, Utime to) const {
+    const Utime max_step = to_utime(params_.max_predict_step);
+    while (from < to) {
+      const Utime step = std::min(max_step, to - from);
+      if (f.predict(params_.process, input_, to_seconds(step)) != filter::PredictStatus::Ok) {
+        return false;
+      }
+      from += step;
+    }
+    return true;
+  }
+
+  bool predict_to(Utime t) { return predict(filter_, time_, t); }
+
+  void remember(const Measurement& m) {
+    if (m.kind == SensorKind::Velocity) {
+      latest_dvl_ = Sample{m.utime, true, {m.z[0], m.z[1], m.z[2]}};
+    } else if (m.kind == SensorKind::Depth) {
+      latest_depth_ = Sample{m.utime, true, {m.z[0], 0.0, 0.0}};
+    } else if (m.kind == SensorKind::Range) {
+      for (std::size_t i = 0; i < params_.beacons.size() && i < latest_range_.size(); ++i) {
+        if (params_.beacons[i].sensor == m.sensor) latest_range_[i] = Sample{m.utime, true, {m.z[0]}};
+      }
+    }
+  }
+
+  void try_initialize(Utime now) {
+    if (!have_attitude_ || !latest_depth_.valid) return;
+    // Runs until the first fix only: the vector here is the one allocation outside set-up.
+    std::vector<models::BeaconRange> ranges;
+    for (std::size_t i = 0; i < params_.beacons.size() && i < latest_range_.size(); ++i) {
+      const Sample& s = latest_range_[i];
+      if (!s.valid || now - s.utime > params_.init_window) continue;
+      ranges.push_back({params_.beacons[i].model.beacon(), s.z[0],
+                        std::sqrt(params_.beacons[i].noise.covariance(s.z[0])(0, 0))});
+    }
+    if (ranges.size() < 3) return;
+    const auto fix = models::trilaterate(ranges, latest_depth_.z[0],
+                                         std::sqrt(params_.depth_noise.base()(0, 0)));
+    if (!fix.ok()) return;
+    filter::State<N> x0 = filter::State<N>::Zero();
+    filter::Covariance<N> P0 = filter::Covariance<N>::Zero();
+    x0.template head<3>() = fix.position;
+    P0.template topLeftCorner<3, 3>() =
+        fix.covariance + Eigen::Matrix3d::Identity() * (params_.init_position_sigma_floor *
+                                                        params_.init_position_sigma_floor);
+    if (latest_dvl_.valid && now - latest_dvl_.utime <= params_.init_window) {
+      x0.template tail<3>() = Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
+      P0.template bottomRightCorner<3, 3>() = params_.dvl_noise.base();
+    } else {
+      P0.template bottomRightCorner<3, 3>() =
+          Eigen::Matrix3d::Identity() * (params_.init_velocity_sigma * params_.init_velocity_sigma);
+    }
+    if (filter_.initialize(x0, P0)) {
+      initialized_ = true;
+      time_ = now;
+    }
+  }
+
+  Filter prototype_;
+  Filter filter_;
+  UnderwaterParams params_;
+  models::Dvl dvl_;
+  models::Depth depth_;
+  filter::ChiSquareGate<3> dvl_gate_;
+  filter::ChiSquareGate<1> scalar_gate_;
+  models::Attitude input_;
+  bool have_attitude_ = false;
+  bool initialized_ = false;
+  Utime time_ = 0;
+  std::int64_t resets_ = 0;
+  int consecutive_range_rejections_ = 0;
+  Sample latest_dvl_, latest_depth_;
+  std::array<Sample, UnderwaterParams::kMaxBeacons> latest_range_;
+};
+
+}  // namespace kfloc::estimator

@@ -1,0 +1,354 @@
+#include "kfloc/estimator/estimator_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "kfloc/ahrs_t.hpp"
+#include "kfloc/common/clock.hpp"
+#include "kfloc/depth_t.hpp"
+#include "kfloc/dvl_t.hpp"
+#include "kfloc/lrf_scan_t.hpp"
+#include "kfloc/range_t.hpp"
+#include "kfloc/wheel_odometry_t.hpp"
+
+namespace kfloc::estimator {
+namespace {
+
+std::string upper(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  return s;
+}
+
+template <typename T>
+bool decode_exact(const void* data, int size, T& msg) {
+  return msg.decode(data, 0, size) == size;
+}
+
+Utime period_us(double rate_hz) { return rate_hz > 0 ? to_utime(1.0 / rate_hz) : 0; }
+
+}  // namespace
+
+NodeOptions read_node_options(const Config& estimator_section, const std::string& name) {
+  NodeOptions o;
+  o.name = name;
+  if (const auto out = estimator_section.optional_child("output")) {
+    o.publish_rate = out->get_nonnegative("publish_rate", o.publish_rate);
+    o.publish_after_update = out->get<bool>("publish_after_update", o.publish_after_update);
+    o.status_rate = out->get_nonnegative("status_rate", o.status_rate);
+    o.publish_innovations = out->get<bool>("publish_innovations", o.publish_innovations);
+  }
+  return o;
+}
+
+EstimatorNode::EstimatorNode(std::unique_ptr<EstimatorCore> core, NodeOptions options,
+                             Publisher& publisher)
+    : core_(std::move(core)), options_(std::move(options)), publisher_(publisher) {
+  const std::string suffix = upper(options_.name);
+  est_channel_ = "EST_" + suffix;
+  status_channel_ = "STATUS_" + suffix;
+  innov_channel_ = "INNOV_" + suffix;
+  sensors_.resize(core_->sensors().size());
+  est_msg_.filter = options_.name;
+  est_msg_.algorithm = core_->algorithm();
+  est_msg_.model = core_->model();
+  est_msg_.state_names = core_->state_names();
+  est_msg_.n = static_cast<int32_t>(est_msg_.state_names.size());
+  est_msg_.state.assign(static_cast<std::size_t>(est_msg_.n), 0.0);
+  est_msg_.covariance.assign(static_cast<std::size_t>(est_msg_.n),
+                             std::vector<double>(static_cast<std::size_t>(est_msg_.n), 0.0));
+  innov_msg_.filter = options_.name;
+  innov_msg_.innovation.reserve(Measurement::kMaxDim);
+  buffer_.reserve(4096);
+}
+
+std::vector<std::string> EstimatorNode::channels() const {
+  std::vector<std::string> out;
+  for (const auto& s : core_->sensors()) {
+    if (std::find(out.begin(), out.end(), s.channel) == out.end()) out.push_back(s.channel);
+  }
+  return out;
+}
+
+void EstimatorNode::on_message(const std::string& channel, const void* data, int size,
+                               Utime arrival_wall) {
+  const Utime started = monotonic_utime();
+  ++counters_.received;
+  bool matched = false;
+  const auto& specs = core_->sensors();
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    if (specs[i].channel != channel) continue;
+    matched = true;
+    if (decode_into(static_cast<int>(i), data, size, arrival_wall)) break;
+  }
+  if (!matched) ++counters_.unknown_channel;
+  core_->advance(*this);
+  publish_periodic();
+  const double latency = to_seconds(monotonic_utime() - started);
+  latency_sum_ += latency;
+  latency_max_ = std::max(latency_max_, latency);
+  ++latency_count_;
+}
+
+// Decodes a message for sensor `index`; false if it is not that sensor's (a range channel
+// shared by beacons carries other ids), true once handled (pushed or counted as dropped).
+bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arrival) {
+  const SensorSpec& spec = core_->sensors()[static_cast<std::size_t>(index)];
+  SensorState& state = sensors_[static_cast<std::size_t>(index)];
+  Measurement m;
+  m.sensor = index;
+  m.kind = spec.kind;
+  m.arrival = arrival;
+  bool ok = false;
+  switch (spec.kind) {
+    case SensorKind::Attitude: {
+      ahrs_t msg;
+      if ((ok = decode_exact(data, size, msg))) {
+        m.utime = msg.utime;
+        m.dim = 6;
+        for (int k = 0; k < 3; ++k) {
+          m.z[static_cast<std::size_t>(k)] = msg.attitude[k];
+          m.z[static_cast<std::size_t>(k + 3)] = msg.angular_rate[k];
+        }
+      }
+      break;
+    }
+    case SensorKind::Velocity: {
+      dvl_t msg;
+      if ((ok = decode_exact(data, size, msg))) {
+        m.utime = msg.utime;
+        m.dim = 3;
+        for (int k = 0; k < 3; ++k) m.z[static_cast<std::size_t>(k)] = msg.velocity[k];
+        if (!msg.bottom_lock) {  // no valid velocity without bottom lock
+          ++state.received;
+          ++state.invalid;
+          ++counters_.invalid;
+          return true;
+        }
+      }
+      break;
+    }
+    case SensorKind::Depth: {
+      depth_t msg;
+      if ((ok = decode_exact(data, size, msg))) {
+        m.utime = msg.utime;
+        m.dim = 1;
+        m.z[0] = msg.depth;
+      }
+      break;
+    }
+    case SensorKind::Range: {
+      range_t msg;
+      if ((ok = decode_exact(data, size, msg))) {
+        if (msg.beacon_id != spec.id) return false;
+        m.utime = msg.utime;
+        m.id = msg.beacon_id;
+        m.dim = 1;
+        m.z[0] = msg.range;
+      }
+      break;
+    }
+    case SensorKind::Odometry: {
+      wheel_odometry_t msg;
+      if ((ok = decode_exact(data, size, msg))) {
+        m.utime = msg.utime;
+        m.dim = 4;
+        m.z = {msg.velocity, msg.yaw_rate, msg.delta_left, msg.delta_right, 0.0, 0.0};
+        m.aux = msg.dt;
+      }
+      break;
+    }
+    case SensorKind::Landmark: {
+      lrf_scan_t msg;
+      if ((ok = decode_exact(data, size, msg))) {
+        ++state.received;
+        state.seen = true;
+        state.last_utime = std::max(state.last_utime, msg.utime);
+        for (const auto& obs : msg.observations) {
+          Measurement o = m;
+          o.utime = msg.utime;
+          o.id = obs.landmark_id;
+          o.dim = 2;
+          o.z[0] = obs.range;
+          o.z[1] = obs.bearing;
+          push(o);
+        }
+        return true;
+      }
+      break;
+    }
+  }
+  if (!ok) {
+    ++counters_.malformed;
+    ++state.invalid;
+    spdlog::debug("malformed message for sensor {} dropped", spec.name);
+    return true;
+  }
+  ++state.received;
+  state.seen = true;
+  state.last_utime = std::max(state.last_utime, m.utime);
+  push(m);
+  return true;
+}
+
+void EstimatorNode::push(const Measurement& m) {
+  SensorState& state = sensors_[static_cast<std::size_t>(m.sensor)];
+  switch (core_->push(m)) {
+    case FuseResult::Input:
+      return;
+    case FuseResult::Late:
+      ++state.late;
+      ++counters_.late;
+      return;
+    case FuseResult::Overflow:
+      ++counters_.overflow;
+      return;
+    default:
+      ++state.invalid;
+      ++counters_.invalid;
+      return;
+  }
+}
+
+void EstimatorNode::on_record(const UpdateRecord& record, const Estimate* after_update) {
+  SensorState& state = sensors_[static_cast<std::size_t>(record.sensor)];
+  if (record.result == FuseResult::RejectedInvalid) {
+    ++state.invalid;
+    ++counters_.invalid;
+  }
+  if (!record.is_update()) return;
+  state.last = record;
+  if (record.result == FuseResult::Fused) {
+    ++state.fused;
+    ++counters_.fused;
+    state.last_fused = record.utime;
+  } else {
+    ++state.rejected_gate;
+    ++counters_.rejected;
+  }
+  if (options_.publish_innovations) {
+    innov_msg_.utime = record.utime;
+    innov_msg_.sensor = core_->sensors()[static_cast<std::size_t>(record.sensor)].name;
+    innov_msg_.nz = record.nz;
+    innov_msg_.innovation.resize(static_cast<std::size_t>(record.nz));
+    innov_msg_.innovation_covariance.resize(static_cast<std::size_t>(record.nz));
+    for (int i = 0; i < record.nz; ++i) {
+      innov_msg_.innovation[static_cast<std::size_t>(i)] = record.innovation[i];
+      auto& row = innov_msg_.innovation_covariance[static_cast<std::size_t>(i)];
+      row.resize(static_cast<std::size_t>(record.nz));
+      for (int j = 0; j < record.nz; ++j)
+        row[static_cast<std::size_t>(j)] = record.innovation_covariance(i, j);
+    }
+    innov_msg_.nis = record.nis;
+    innov_msg_.gate = record.gate;
+    innov_msg_.fused = record.result == FuseResult::Fused;
+    buffer_.resize(static_cast<std::size_t>(innov_msg_.getEncodedSize()));
+    innov_msg_.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+    publisher_.publish(innov_channel_, buffer_.data(), static_cast<int>(buffer_.size()));
+  }
+  if (after_update != nullptr && options_.publish_after_update) {
+    publish_estimate(*after_update, true);
+  }
+}
+
+void EstimatorNode::publish_estimate(const Estimate& e, bool after_update) {
+  est_msg_.utime = e.utime;
+  est_msg_.seq = est_seq_++;
+  est_msg_.after_update = after_update;
+  for (int i = 0; i < 3; ++i) {
+    est_msg_.position[i] = e.position[i];
+    for (int j = 0; j < 3; ++j) est_msg_.position_covariance[i][j] = e.position_covariance(i, j);
+  }
+  for (int i = 0; i < est_msg_.n; ++i) {
+    est_msg_.state[static_cast<std::size_t>(i)] = e.x[i];
+    for (int j = 0; j < est_msg_.n; ++j)
+      est_msg_.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = e.P(i, j);
+  }
+  buffer_.resize(static_cast<std::size_t>(est_msg_.getEncodedSize()));
+  est_msg_.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+  publisher_.publish(est_channel_, buffer_.data(), static_cast<int>(buffer_.size()));
+}
+
+// Estimates at fixed ticks of the data clock, predicted from the (lagged) filter to the
+// tick; status at its own ticks. Ticks follow measurement time, so replay matches live.
+void EstimatorNode::publish_periodic() {
+  const Utime now = core_->newest();
+  const Utime est_period = period_us(options_.publish_rate);
+  const Utime status_period = period_us(options_.status_rate);
+  if (est_period > 0) {
+    if (next_publish_ < 0) next_publish_ = (now / est_period + 1) * est_period;
+    while (now >= next_publish_) {
+      Estimate e;
+      if (core_->estimate_at(next_publish_, e)) publish_estimate(e, false);
+      next_publish_ += est_period;
+    }
+  }
+  if (status_period > 0) {
+    if (next_status_ < 0) next_status_ = (now / status_period + 1) * status_period;
+    if (now >= next_status_) {
+      estimator_status_t msg = status();
+      msg.seq = status_seq_++;
+      buffer_.resize(static_cast<std::size_t>(msg.getEncodedSize()));
+      msg.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+      publisher_.publish(status_channel_, buffer_.data(), static_cast<int>(buffer_.size()));
+      while (now >= next_status_) next_status_ += status_period;
+    }
+  }
+}
+
+estimator_status_t EstimatorNode::status() const {
+  estimator_status_t msg;
+  const Utime now = core_->newest();
+  msg.utime = core_->fused_until();
+  msg.seq = status_seq_;
+  msg.filter = options_.name;
+  msg.algorithm = core_->algorithm();
+  msg.filter_resets = core_->resets();
+  msg.processing_latency_mean = latency_count_ ? latency_sum_ / latency_count_ : 0.0;
+  msg.processing_latency_max = latency_max_;
+  msg.num_sensors = static_cast<int32_t>(sensors_.size());
+  std::string stale_names;
+  for (std::size_t i = 0; i < sensors_.size(); ++i) {
+    const SensorSpec& spec = core_->sensors()[i];
+    const SensorState& s = sensors_[i];
+    aiding_status_t a;
+    a.sensor = spec.name;
+    a.nz = s.last.nz;
+    for (int k = 0; k < s.last.nz; ++k) {
+      a.innovation.push_back(s.last.innovation[k]);
+      a.innovation_variance.push_back(s.last.innovation_covariance(k, k));
+    }
+    a.test_ratio = s.last.gate > 0 ? s.last.nis / s.last.gate : 0.0;
+    a.fused = s.last.result == FuseResult::Fused;
+    a.received = s.received;
+    a.fused_count = s.fused;
+    a.rejected_gate = s.rejected_gate;
+    a.rejected_invalid = s.invalid;
+    a.rejected_late = s.late;
+    a.last_fused_utime = s.last_fused;
+    a.stale = !s.seen || (now - s.last_utime) > to_utime(spec.stale_timeout);
+    if (a.stale) stale_names += (stale_names.empty() ? "" : ", ") + spec.name;
+    msg.sensors.push_back(a);
+  }
+  if (!core_->initialized()) {
+    msg.health = estimator_status_t::HEALTH_INITIALIZING;
+    msg.message = "waiting for data to initialise";
+  } else if (!stale_names.empty()) {
+    msg.health = estimator_status_t::HEALTH_DEGRADED;
+    msg.message = "stale: " + stale_names;
+  } else {
+    msg.health = estimator_status_t::HEALTH_OK;
+    msg.message = "ok";
+  }
+  return msg;
+}
+
+void EstimatorNode::flush() {
+  core_->flush(*this);
+  publish_periodic();
+}
+
+}  // namespace kfloc::estimator

@@ -1,0 +1,14 @@
+// The model registry: `estimator.model` in the scenario picks the vehicle model.
+#include "kfloc/estimator/model_registry.hpp"
+
+namespace kfloc::estimator {
+
+std::unique_ptr<EstimatorCore> make_estimator(const Config& scenario,
+                                              const std::string& algorithm) {
+  const Config section = scenario.child("estimator");
+  const std::string model = section.get_choice("model", {"underwater"});
+  if (model == "underwater") return make_underwater_estimator(scenario, section, algorithm);
+  section.fail("model", "has no estimator");
+}
+
+}  // namespace kfloc::estimator

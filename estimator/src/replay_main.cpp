@@ -1,0 +1,100 @@
+// kfloc-replay: runs estimators over an lcm-log as fast as possible, with the same node and
+// engine as the live process, and writes the input events plus the estimates to a new log.
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "kfloc/common/config.hpp"
+#include "kfloc/common/process.hpp"
+#include "kfloc/common/shutdown.hpp"
+#include "kfloc/estimator/estimator_node.hpp"
+
+namespace {
+
+// Writes published messages into the output log, stamped with the input event's time.
+class LogPublisher final : public kfloc::estimator::Publisher {
+ public:
+  explicit LogPublisher(lcm::LogFile& out) : out_(out) {}
+  void set_timestamp(int64_t t) { timestamp_ = t; }
+  void publish(const std::string& channel, const void* data, int size) override {
+    lcm::LogEvent event{};
+    event.timestamp = timestamp_;
+    event.channel = channel;
+    event.datalen = size;
+    event.data = const_cast<void*>(data);
+    if (out_.writeEvent(&event) != 0) throw std::runtime_error("cannot write the output log");
+  }
+
+ private:
+  lcm::LogFile& out_;
+  int64_t timestamp_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"kfloc-replay: estimators over an lcm-log, as fast as possible"};
+  kfloc::ProcessOptions common;
+  kfloc::add_process_options(app, common);
+  std::string config_path, in_path, out_path;
+  std::vector<std::string> filters{"ekf"}, names;
+  bool estimates_only = false;
+  app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
+      ->required()->check(CLI::ExistingFile);
+  app.add_option("--in", in_path, "input lcm-log")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out_path, "output lcm-log (inputs + estimates)")->required();
+  app.add_option("--filter", filters, "ekf and/or ukf (repeatable)")
+      ->check(CLI::IsMember({"ekf", "ukf"}));
+  app.add_option("--name", names, "instance names, one per --filter (default: the filter)");
+  app.add_flag("--estimates-only", estimates_only, "do not copy the input events");
+
+  return kfloc::run_process("kfloc-replay", app, common, argc, argv, [&]() -> int {
+    if (!names.empty() && names.size() != filters.size()) {
+      spdlog::error("--name must be given once per --filter");
+      return 1;
+    }
+    const auto scenario = kfloc::Config::load(config_path);
+    lcm::LogFile in(in_path, "r");
+    if (!in.good()) throw std::runtime_error("cannot read " + in_path);
+    lcm::LogFile out(out_path, "w");
+    if (!out.good()) throw std::runtime_error("cannot write " + out_path);
+    LogPublisher publisher(out);
+
+    std::vector<std::unique_ptr<kfloc::estimator::EstimatorNode>> nodes;
+    std::vector<std::set<std::string>> subscribed;
+    for (std::size_t i = 0; i < filters.size(); ++i) {
+      const std::string name = names.empty() ? filters[i] : names[i];
+      auto core = kfloc::estimator::make_estimator(scenario, filters[i]);
+      nodes.push_back(std::make_unique<kfloc::estimator::EstimatorNode>(
+          std::move(core), kfloc::estimator::read_node_options(scenario.child("estimator"), name),
+          publisher));
+      const auto channels = nodes.back()->channels();
+      subscribed.emplace_back(channels.begin(), channels.end());
+    }
+    scenario.child("estimator").finish();
+
+    std::int64_t events = 0;
+    while (const lcm::LogEvent* event = in.readNextEvent()) {
+      if (kfloc::shutdown_requested()) break;
+      publisher.set_timestamp(event->timestamp);
+      if (!estimates_only) publisher.publish(event->channel, event->data, event->datalen);
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        if (!subscribed[i].count(event->channel)) continue;
+        nodes[i]->on_message(event->channel, event->data, event->datalen, event->timestamp);
+      }
+      ++events;
+    }
+    for (auto& node : nodes) node->flush();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const auto& c = nodes[i]->counters();
+      spdlog::info("{}: fused {} rejected {} late {} invalid {} malformed {}",
+                   names.empty() ? filters[i] : names[i], c.fused, c.rejected, c.late, c.invalid,
+                   c.malformed);
+    }
+    spdlog::info("replayed {} events from {} into {}", events, in_path, out_path);
+    return 0;
+  });
+}
