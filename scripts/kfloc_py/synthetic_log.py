@@ -141,7 +141,7 @@ def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, 
     """Writes truth, SIM_SCENARIO and every sensor with its SIM_NOISE annotation.
     `sensors` is what the generator uses; `designed` what SIM_SCENARIO claims (default
     the same) - a mismatch is how a test makes the verification fail. `extra(writer,
-    truth)` may add more channels. Returns the truth tuple."""
+    truth, samples)` may add more channels. Returns the truth tuple."""
     rng = np.random.default_rng(seed)
     sensors = sensors or default_sensors()
     designed = designed or sensors
@@ -155,8 +155,9 @@ def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, 
     for i, row in enumerate(zip(*truth)):
         m = _encode_truth(i, *row)
         w.add(m.utime, "SIM_TRUTH", m)
+    samples = {}
     for name, spec in sensors.items():
-        s = _sensor_samples(name, spec, truth, rng, duration)
+        s = samples[name] = _sensor_samples(name, spec, truth, rng, duration)
         k = int(name[5:]) if name.startswith("range") else 0
         for seq in range(len(s["times"])):
             if not s["keep"][seq]:
@@ -173,6 +174,53 @@ def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, 
             w.add(pub, "SENSOR_" + name.upper(), _measurement(name, utime, seq, measured, k))
             w.add(pub, "SIM_NOISE_" + name.upper(), nm)
     if extra is not None:
-        extra(w, truth)
+        extra(w, truth, samples)
     w.write(path)
     return truth
+
+
+def estimator_channels(name="ekf", algorithm="ekf", sigma=(0.1, 0.2, 0.3), offset=(0.0, 0.0, 0.0),
+                       rate=10.0, seed=7, cov_scale=1.0, innovations_of=("range1",), gate=9.0,
+                       model="underwater"):
+    """An `extra` for write_sensor_log: EST_<name> at `rate` Hz whose position error is
+    offset + N(0, diag(sigma^2)) and whose reported covariance is cov_scale times the
+    true one (cov_scale 1: consistent, NEES ~ chi2); body velocity with the same
+    model (sd 0.05); and INNOV_<name> for the listed sensors at their sample times with
+    a unit-variance innovation (NIS ~ chi2(1)) that is fused when NIS < gate and the
+    sample is no injected outlier (outliers get a large innovation)."""
+    def extra(w, truth, samples):
+        rng = np.random.default_rng(seed)
+        t_truth, pos, att, vw, vb, rate_ = truth
+        step = int(round(1.0 / (rate * 0.01)))
+        sig = np.asarray(sigma, dtype=float)
+        sv = 0.05
+        P = np.diag(np.concatenate([sig ** 2, np.full(3, sv ** 2)])) * cov_scale
+        for k, i in enumerate(range(step, len(t_truth), step)):
+            m = kfloc.estimate_t()
+            m.utime, m.seq, m.filter, m.algorithm, m.model = int(round(t_truth[i] * 1e6)), k, name, algorithm, model
+            m.after_update = True
+            p = pos[i] + np.asarray(offset) + rng.normal(0, 1, 3) * sig
+            v = vb[i] + rng.normal(0, sv, 3)
+            m.position = list(p)
+            m.position_covariance = P[:3, :3].tolist()
+            m.n, m.state_names = 6, ["n", "e", "d", "u", "v", "w"]
+            m.state, m.covariance = list(np.concatenate([p, v])), P.tolist()
+            w.add(m.utime + 2000, "EST_" + name, m)
+        for sensor in innovations_of:
+            s = samples[sensor]
+            for seq in np.flatnonzero(s["keep"]):
+                m = kfloc.innovation_t()
+                m.utime, m.filter, m.sensor, m.nz = int(round(s["times"][seq] * 1e6)), name, sensor, 1
+                y = rng.normal(0, 1) if not s["outlier"][seq] else 20.0
+                m.innovation, m.innovation_covariance = [y * 0.1], [[0.01]]
+                m.nis, m.gate = y * y, gate
+                m.fused = bool(m.nis < gate)
+                w.add(m.utime + 1000, "INNOV_" + name, m)
+    return extra
+
+
+def combine_extras(*extras):
+    def extra(w, truth, samples):
+        for e in extras:
+            e(w, truth, samples)
+    return extra

@@ -1,0 +1,54 @@
+"""Filter consistency: NEES of the estimation error and NIS of the innovations
+(Bar-Shalom, Li, Kirubarajan, "Estimation with Applications to Tracking and
+Navigation", 2001, sections 5.4.2 and 5.4.3).
+
+A consistent filter has NEES_k = e_k' P_k^-1 e_k ~ chi2(n) and NIS_k ~ chi2(nz). The
+time average of N of them lies in chi2(N n)/N's 95% interval - if the epochs were
+independent. Epochs of one run are not (consecutive errors are strongly
+correlated), so the summary also gives the interval for the effective sample size
+N_eff of the series: the nominal interval is far too narrow for a single run and
+only means what it says for an average over independent Monte Carlo runs.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import stats as sps
+
+from . import stats
+
+
+def nees(err: np.ndarray, cov: np.ndarray):
+    """e' P^-1 e per epoch, NaN where P is not positive definite."""
+    out = np.full(len(err), np.nan)
+    for k in range(len(err)):
+        try:
+            L = np.linalg.cholesky(cov[k])
+        except np.linalg.LinAlgError:
+            continue
+        y = np.linalg.solve(L, err[k])
+        out[k] = y @ y
+    return out
+
+
+def summary(values: np.ndarray, dof, alpha: float = 0.05) -> dict:
+    """Average of chi2 values with its nominal and autocorrelation-aware intervals,
+    and the fraction of single values inside the per-sample interval."""
+    values = np.asarray(values, dtype=float)
+    dof = np.broadcast_to(np.asarray(dof, dtype=float), values.shape)
+    ok = np.isfinite(values)
+    v, k = values[ok], dof[ok]
+    n = len(v)
+    if n == 0:
+        return {"n": 0, "invalid": int((~ok).sum())}
+    mean_dof = float(np.mean(k))
+    n_eff = stats.effective_sample_size(v)
+    lo1, hi1 = sps.chi2.ppf(alpha / 2, k), sps.chi2.ppf(1 - alpha / 2, k)
+    return {
+        "n": int(n), "invalid": int((~ok).sum()), "dof": mean_dof,
+        "average": float(np.mean(v)),
+        "interval": stats.chi2_average_interval(n, mean_dof, alpha),
+        "n_eff": n_eff,
+        "interval_n_eff": stats.chi2_average_interval(max(int(n_eff), 1), mean_dof, alpha),
+        "fraction_inside": float(np.mean((v >= lo1) & (v <= hi1))),
+        "normalized": float(np.mean(v) / mean_dof),
+    }

@@ -1,0 +1,123 @@
+"""Posterior Cramer-Rao lower bound of the underwater localization problem along the
+true trajectory of a log (Tichavsky, Muravchik, Nehorai, "Posterior Cramer-Rao
+bounds for discrete-time nonlinear filtering", IEEE TSP 46(5), 1998).
+
+Model (the Gaussian, outlier-free reading of the scenario):
+  state x = [n, e, d, u, v, w]: NED position and body-frame velocity;
+  process  p_dot = R(att) v_b, v_b_dot = a, a white with spectral density q = sigma_a^2,
+           attitude known (taken from truth: the bound does not charge AHRS errors);
+  measurements at the log's own measurement instants, noise = the designed white
+           Gaussian covariance (correlated, bias and outlier terms only add noise, so
+           leaving them out keeps the bound a lower bound):
+    range_k = |p - B_k|       H = [(p - B_k)' / |p - B_k|, 0]
+    depth   = d               H = [0 0 1 0 0 0]
+    dvl     = v_b             H = [0 I]
+
+For additive Gaussian noise and a process linear in the state (it is, once the
+attitude is known) Tichavsky's recursion J_{k+1} = D22 - D21 (J_k + D11)^-1 D12
+reduces to J_{k+1} = (Q_k + F_k J_k^-1 F_k')^-1 + E[H' R^-1 H], with the
+expectation over the state's prior evaluated, as usual for the bound along one
+trajectory, at the true state. In covariance form that is a Kalman filter's
+covariance recursion linearized at the truth, which is what is computed here
+(Joseph form for the update, for symmetry and positivity).
+
+Discretization over dt with rotation R held over the step:
+  F = [[I, R dt], [0, I]],  Q = q [[dt^3/3 I, dt^2/2 R], [dt^2/2 R', dt I]].
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .truth import Truth, rotation_body_to_world
+
+
+def process_model(R: np.ndarray, dt: float, q: float):
+    F = np.eye(6)
+    F[:3, 3:] = R * dt
+    Q = np.zeros((6, 6))
+    Q[:3, :3] = np.eye(3) * (q * dt ** 3 / 3)
+    Q[:3, 3:] = R * (q * dt ** 2 / 2)
+    Q[3:, :3] = Q[:3, 3:].T
+    Q[3:, 3:] = np.eye(3) * (q * dt)
+    return F, Q
+
+
+def measurement_jacobian(kind: str, position: np.ndarray, beacon=None) -> np.ndarray:
+    if kind == "range":
+        b = np.asarray(beacon, dtype=float)
+        d = position[: len(b)] - b
+        H = np.zeros((1, 6))
+        H[0, : len(b)] = d / np.linalg.norm(d)
+        return H
+    if kind == "depth":
+        H = np.zeros((1, 6))
+        H[0, 2] = 1.0
+        return H
+    if kind == "dvl":
+        return np.hstack([np.zeros((3, 3)), np.eye(3)])
+    raise ValueError(kind)
+
+
+def joseph_update(P, H, R):
+    S = H @ P @ H.T + R
+    K = np.linalg.solve(S, H @ P).T
+    A = np.eye(len(P)) - K @ H
+    return A @ P @ A.T + K @ R @ K.T
+
+
+def sensor_kind(name: str):
+    if name.startswith("range"):
+        return "range"
+    if name in ("depth", "dvl"):
+        return name
+    return None
+
+
+def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_sigma: float,
+          P0: np.ndarray, t0: float | None = None) -> np.ndarray:
+    """Bound covariance at every evaluation time. `measurements`: (t, kind, R, beacon)
+    tuples. Measurements at an evaluation time count before it (estimates at a
+    measurement's utime are published after its update)."""
+    q = accel_sigma ** 2
+    events = [(t, 0, kind, R, b) for (t, kind, R, b) in measurements]
+    events += [(t, 1, None, None, None) for t in eval_t]
+    events.sort(key=lambda e: (e[0], e[1]))
+    times = np.array([e[0] for e in events])
+    tr = truth.at(times)
+    Rot = rotation_body_to_world(tr.attitude)
+    P = P0.copy()
+    t_prev = events[0][0] if t0 is None else t0
+    out = []
+    for k, (t, is_eval, kind, Rm, beacon) in enumerate(events):
+        dt = t - t_prev
+        if dt > 0:
+            F, Q = process_model(Rot[k - 1] if k else Rot[0], dt, q)
+            P = F @ P @ F.T + Q
+            t_prev = t
+        if is_eval:
+            out.append(P.copy())
+        else:
+            P = joseph_update(P, measurement_jacobian(kind, tr.position[k], beacon), Rm)
+    return np.array(out)
+
+
+def measurement_list(sensor_times: dict, designs: dict, include_correlated: bool = False) -> list:
+    """(t, kind, R, beacon) for every published sample of the sensors the model has."""
+    out = []
+    for name, t in sensor_times.items():
+        kind = sensor_kind(name)
+        d = designs.get(name)
+        if kind is None or d is None or d.noise_cov is None:
+            continue
+        if kind == "range" and d.beacon_position is None:
+            continue
+        R = np.array(d.noise_cov, dtype=float)
+        if include_correlated:
+            R = R + np.diag(np.asarray(d.correlated_sigma, dtype=float)[: len(R)] ** 2)
+        out += [(float(ti), kind, R, d.beacon_position) for ti in t]
+    return out
+
+
+def position_rmse(P: np.ndarray) -> float:
+    """The bound on the RMSE of the 3D position: sqrt(mean_k trace P_pos,k)."""
+    return float(np.sqrt(np.mean(np.trace(P[:, :3, :3], axis1=1, axis2=2))))

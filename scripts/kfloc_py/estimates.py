@@ -1,0 +1,98 @@
+"""Estimates of one filter (EST_<name>) as arrays, matched to truth at their utime."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from . import logread
+from .truth import Truth, wrap_angle
+
+# What a state component means, by the names estimators give them: (truth field,
+# index, is an angle). A state whose names are not all here has no full-state NEES.
+STATE_MEANING = {
+    "n": ("position", 0, False), "x": ("position", 0, False), "north": ("position", 0, False),
+    "e": ("position", 1, False), "y": ("position", 1, False), "east": ("position", 1, False),
+    "d": ("position", 2, False), "z": ("position", 2, False), "down": ("position", 2, False),
+    "depth": ("position", 2, False),
+    "u": ("velocity_body", 0, False), "v": ("velocity_body", 1, False), "w": ("velocity_body", 2, False),
+    "vn": ("velocity_world", 0, False), "ve": ("velocity_world", 1, False), "vd": ("velocity_world", 2, False),
+    "roll": ("attitude", 0, True), "pitch": ("attitude", 1, True),
+    "yaw": ("attitude", 2, True), "theta": ("attitude", 2, True), "psi": ("attitude", 2, True),
+    "heading": ("attitude", 2, True),
+}
+
+
+@dataclasses.dataclass
+class EstimateSeries:
+    channel: str
+    filter: str
+    algorithm: str
+    model: str
+    utime: np.ndarray         # (N,) us
+    receive_us: np.ndarray
+    position: np.ndarray      # (N, 3)
+    position_cov: np.ndarray  # (N, 3, 3)
+    state_names: list
+    state: np.ndarray | None  # (N, n) or None when n changes within the log
+    cov: np.ndarray | None
+    dropped_invalid: int = 0
+    dropped_duplicate: int = 0
+
+    @property
+    def t(self):
+        return self.utime * 1e-6
+
+
+def load_estimates(ch: logread.Channel) -> EstimateSeries:
+    """All estimates of a channel. Several estimates with one utime (for example one
+    after each of several updates at the same instant) keep only the last: it is the
+    filter's final answer for that instant, and one estimate per timestamp keeps the
+    TUM export's association with truth exact."""
+    last = {}
+    invalid = 0
+    for ts, m in zip(ch.timestamps, ch.messages):
+        if not logread.finite(m.position, m.position_covariance, m.state):
+            invalid += 1
+            continue
+        last[m.utime] = (ts, m)
+    keys = sorted(last)
+    ms = [last[k][1] for k in keys]
+    if not ms:
+        raise ValueError(f"{ch.name}: no finite estimates")
+    names = list(ms[-1].state_names)
+    same = all(list(m.state_names) == names for m in ms)
+    return EstimateSeries(
+        channel=ch.name, filter=ms[-1].filter, algorithm=ms[-1].algorithm, model=ms[-1].model,
+        utime=np.array(keys, dtype=np.int64),
+        receive_us=np.array([last[k][0] for k in keys], dtype=np.int64),
+        position=np.array([m.position for m in ms], dtype=float),
+        position_cov=np.array([m.position_covariance for m in ms], dtype=float),
+        state_names=names,
+        state=np.array([m.state for m in ms], dtype=float) if same and names else None,
+        cov=np.array([m.covariance for m in ms], dtype=float) if same and names else None,
+        dropped_invalid=invalid, dropped_duplicate=len(ch.messages) - invalid - len(ms))
+
+
+def state_meaning(names):
+    """[(field, index, angle)] for every state name, or None if any is unknown."""
+    out = []
+    for n in names:
+        m = STATE_MEANING.get(n.strip().lower())
+        if m is None:
+            return None
+        out.append(m)
+    return out
+
+
+def state_error(est: EstimateSeries, idx: np.ndarray, truth_at: Truth):
+    """Full-state error (estimate - truth) at the rows `idx`, or None when the state's
+    meaning is not known from its names."""
+    meaning = state_meaning(est.state_names)
+    if meaning is None or est.state is None:
+        return None
+    err = np.empty((len(idx), len(meaning)))
+    for j, (field, k, angle) in enumerate(meaning):
+        e = est.state[idx, j] - getattr(truth_at, field)[:, k]
+        err[:, j] = wrap_angle(e) if angle else e
+    return err

@@ -1,0 +1,376 @@
+"""scripts/evaluate: the thesis' error statistics, consistency (NEES, NIS), gating
+quality, latency and the Cramer-Rao bound of every estimator in lcm-logs; optional
+JSON (schema in docs/evaluation.md), Markdown report with plots, TUM export."""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import pathlib
+import sys
+
+import numpy as np
+
+from . import consistency, crlb, estimates, innovations, latency, logread, sensor_data, sensor_design
+from . import stats, thesis, tum
+from .truth import Truth
+
+SCHEMA = "kfloc.evaluation/1"
+
+
+@dataclasses.dataclass
+class Options:
+    skip: float = 0.0                 # s after an estimator's first estimate left out
+    crlb: bool = True
+    crlb_accel_sigma: float | None = None   # m/s^2/sqrt(Hz); scenario's, else 0.05
+    crlb_p0_position: float = 1.0     # m, sd of the bound's prior on position
+    crlb_p0_velocity: float = 0.1     # m/s
+    crlb_include_correlated: bool = False
+
+
+@dataclasses.dataclass
+class EstimatorSeries:
+    """Per-epoch arrays that the report plots (not part of the JSON)."""
+    name: str
+    est: estimates.EstimateSeries
+    idx: np.ndarray
+    truth_at: Truth
+    err: np.ndarray
+    nees_pos: np.ndarray
+    nees_full: np.ndarray | None
+    innov: dict
+    crlb_pos_sd: np.ndarray | None = None
+
+
+def _scenario(log):
+    ch = log.channel("SIM_SCENARIO")
+    if ch is None or not ch.messages:
+        return None, {}
+    m = ch.messages[0]
+    return m, sensor_design.parse_scenario(m.resolved_yaml)
+
+
+def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
+    est = estimates.load_estimates(ch)
+    name = ch.name[len("EST_"):]
+    t = est.t
+    inside = truth.covers(t)
+    after_skip = t >= t[0] + opts.skip
+    idx = np.flatnonzero(inside & after_skip)
+    if len(idx) == 0:
+        raise ValueError(f"{ch.name}: no estimate inside the truth's time span")
+    tr = truth.at(t[idx])
+    err = est.position[idx] - tr.position
+    res = {"channel": ch.name, "filter": est.filter, "algorithm": est.algorithm, "model": est.model,
+           "n_estimates": int(len(est.utime)), "n_evaluated": int(len(idx)),
+           "dropped_outside_truth": int((~inside).sum()), "dropped_invalid": est.dropped_invalid,
+           "dropped_duplicate_utime": est.dropped_duplicate, "skip_s": opts.skip,
+           "t_start": float(t[idx[0]]), "t_end": float(t[idx[-1]])}
+    res.update(stats.error_statistics(err))
+
+    nees_pos = consistency.nees(err, est.position_cov[idx])
+    s = consistency.summary(nees_pos, 3)
+    res["anees"], res["anees_dof"] = s.get("average"), 3
+    res["anees_interval"], res["anees_n_eff"] = s.get("interval"), s.get("n_eff")
+    res["anees_interval_n_eff"], res["nees_fraction_inside"] = s.get("interval_n_eff"), s.get("fraction_inside")
+    res["nees_invalid"] = s.get("invalid")
+
+    full_err = estimates.state_error(est, idx, tr)
+    nees_full = None
+    if full_err is not None:
+        nees_full = consistency.nees(full_err, est.cov[idx])
+        f = consistency.summary(nees_full, len(est.state_names))
+        res["anees_full"] = {"state_names": est.state_names, "dof": len(est.state_names),
+                             "average": f.get("average"), "interval": f.get("interval"),
+                             "n_eff": f.get("n_eff"), "interval_n_eff": f.get("interval_n_eff"),
+                             "fraction_inside": f.get("fraction_inside")}
+    else:
+        res["anees_full"] = {"state_names": est.state_names, "average": None,
+                             "reason": "state names without a known truth counterpart"}
+
+    innov = {}
+    ich = log.channel("INNOV_" + name)
+    if ich is not None:
+        innov, invalid = innovations.load_innovations(ich)
+        res["nis"], res["gating"] = innovations.nis_and_gating(log, innov)
+        res["innovations_invalid"] = invalid
+    else:
+        res["nis"], res["gating"] = {}, {}
+
+    res["latency"] = {"processing": latency.processing(log.channel("STATUS_" + name)),
+                      "end_to_end": latency.end_to_end(log, est.utime[idx], est.receive_us[idx])}
+    ref = thesis.reference_for(est.model, est.algorithm)
+    res["thesis"] = ref
+    return res, EstimatorSeries(name, est, idx, tr, err, nees_pos, nees_full, innov)
+
+
+def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | None:
+    designs = sensor_design.sensor_designs(scenario)
+    meas_t = {}
+    for n in sensor_data.sensor_names(log):
+        ch = log.channel(sensor_data.sensor_channel(n))
+        if ch is not None:
+            meas_t[n] = np.array([m.utime for m in ch.messages], dtype=float) * 1e-6
+    meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
+    if not meas:
+        return None
+    sigma_a = opts.crlb_accel_sigma
+    source = "command line"
+    if sigma_a is None:
+        sigma_a = sensor_design.estimator_process_noise(scenario)
+        source = "scenario estimator section"
+    if sigma_a is None:
+        sigma_a, source = 0.05, "default"
+    all_t = np.unique(np.concatenate([s.est.t[s.idx] for s in series]))
+    all_t = all_t[truth.covers(all_t)]
+    t0 = max(truth.t[0], min(s.est.t[0] for s in series))
+    meas = [m for m in meas if truth.t[0] <= m[0] <= truth.t[-1] and m[0] >= t0]
+    P0 = np.diag([opts.crlb_p0_position ** 2] * 3 + [opts.crlb_p0_velocity ** 2] * 3)
+    P = crlb.bound(truth, meas, all_t, sigma_a, P0, t0=t0)
+    pos_var = np.trace(P[:, :3, :3], axis1=1, axis2=2)
+    info = {"accel_sigma": sigma_a, "accel_sigma_source": source,
+            "p0_position": opts.crlb_p0_position, "p0_velocity": opts.crlb_p0_velocity,
+            "include_correlated": opts.crlb_include_correlated,
+            "sensors": sorted({n for n in meas_t if crlb.sensor_kind(n) and n in designs}),
+            "rmse": float(np.sqrt(np.mean(pos_var)))}
+    for s in series:
+        k = np.searchsorted(all_t, s.est.t[s.idx])
+        ok = (k < len(all_t))
+        k = np.clip(k, 0, len(all_t) - 1)
+        s.crlb_pos_sd = np.where(ok, np.sqrt(pos_var[k]), np.nan)
+        b = float(np.sqrt(np.nanmean(s.crlb_pos_sd ** 2)))
+        r = results[s.name]
+        r["crlb"] = {"rmse": b, "ratio": r["rmse"] / b if b > 0 else None}
+    return info
+
+
+def evaluate_log(path, opts: Options):
+    log = logread.read_log(path)
+    tch = log.channel("SIM_TRUTH")
+    if tch is None or not tch.messages:
+        raise ValueError(f"{path}: no SIM_TRUTH: nothing to evaluate against")
+    truth = Truth.from_messages(tch.messages)
+    sc_msg, scenario = _scenario(log)
+    results, series = {}, []
+    for name, ch in sorted(log.of_type("estimate_t").items()):
+        if not name.startswith("EST_"):
+            continue
+        r, s = evaluate_estimator(log, ch, truth, opts)
+        results[s.name] = r
+        series.append(s)
+    crlb_info = None
+    if opts.crlb and series and scenario:
+        crlb_info = add_crlb(log, truth, scenario, series, results, opts)
+    doc = {"path": str(path), "clock": log.clock,
+           "scenario": None if sc_msg is None else {"name": sc_msg.name, "path": sc_msg.path, "seed": sc_msg.seed},
+           "duration_s": float(truth.t[-1] - truth.t[0]), "undecodable": log.undecodable,
+           "estimators": results, "crlb": crlb_info}
+    return doc, series, truth
+
+
+def combine(docs: list) -> dict:
+    """Statistics over several logs: epochs pooled per estimator name; the ANEES over
+    runs (each run's ANEES is one independent sample) with its chi-square interval."""
+    names = sorted({n for d in docs for n in d["estimators"]})
+    out = {}
+    for n in names:
+        rs = [d["estimators"][n] for d in docs if n in d["estimators"]]
+        N = sum(r["n"] for r in rs)
+        ms = np.array([r["rmse"] for r in rs])
+        out[n] = {"runs": len(rs), "n": N,
+                  "rmse_pooled": float(np.sqrt(sum(r["rmse"] ** 2 * r["n"] for r in rs) / N)),
+                  "rmse_mean": float(np.mean(ms)), "rmse_std": float(np.std(ms)),
+                  "mean": float(sum(r["mean"] * r["n"] for r in rs) / N),
+                  "max": float(max(r["max"] for r in rs))}
+        an = [r["anees"] for r in rs if r.get("anees") is not None]
+        if an:
+            out[n]["anees_over_runs"] = float(np.mean(an))
+            out[n]["anees_over_runs_interval"] = stats.chi2_average_interval(len(an), 3)
+    return out
+
+
+# --- printing ----------------------------------------------------------------------
+
+def table_3_11(doc) -> str:
+    """Rows: statistics; columns: our estimators, then the thesis' where it has one."""
+    est = doc["estimators"]
+    cols = [(n, r) for n, r in est.items()]
+    thesis_cols = [(f"thesis {r['algorithm'].upper()}", r["thesis"]) for n, r in cols if r.get("thesis")]
+    header = ["statistic"] + [n for n, _ in cols] + [n for n, _ in thesis_cols]
+    rows = [header]
+    for label, key in (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("RMSE", "rmse"),
+                       ("median", "median"), ("min", "min")):
+        rows.append([label] + [f"{r[key]:.4f}" for _, r in cols] +
+                    [f"{t[key]:.4f}" if key in t else "-" for _, t in thesis_cols])
+    for i, ax in enumerate("NED"):
+        rows.append([f"RMSE {ax}"] + [f"{r['rmse_axis'][i]:.4f}" for _, r in cols] + ["-"] * len(thesis_cols))
+    rows.append(["ANEES (3)"] + [_f(r.get("anees")) for _, r in cols] + ["-"] * len(thesis_cols))
+    rows.append(["ANEES 95%"] + [_iv(r.get("anees_interval")) for _, r in cols] + ["-"] * len(thesis_cols))
+    rows.append(["  N_eff 95%"] + [_iv(r.get("anees_interval_n_eff")) for _, r in cols] + ["-"] * len(thesis_cols))
+    rows.append(["ANEES full"] + [_f(r["anees_full"].get("average")) for _, r in cols] + ["-"] * len(thesis_cols))
+    if any("crlb" in r for _, r in cols):
+        rows.append(["CRLB RMSE"] + [_f(r.get("crlb", {}).get("rmse")) for _, r in cols] + ["-"] * len(thesis_cols))
+        rows.append(["RMSE/CRLB"] + [_f(r.get("crlb", {}).get("ratio"), 2) for _, r in cols] + ["-"] * len(thesis_cols))
+    rows.append(["epochs"] + [str(r["n"]) for _, r in cols] + ["-"] * len(thesis_cols))
+    return _render(rows)
+
+
+def _f(v, digits=4):
+    return "-" if v is None else f"{v:.{digits}f}"
+
+
+def _iv(v):
+    return "-" if not v or v[0] is None else f"[{v[0]:.3f}, {v[1]:.3f}]"
+
+
+def _render(rows) -> str:
+    w = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = ["| " + " | ".join(c.ljust(w[i]) for i, c in enumerate(r)) + " |" for r in rows]
+    lines.insert(1, "|" + "|".join("-" * (x + 2) for x in w) + "|")
+    return "\n".join(lines)
+
+
+def nis_table(doc) -> str:
+    rows = [["estimator", "sensor", "updates", "ANIS", "dof", "95% (N)", "95% (N_eff)", "inside",
+             "outl. rej/seen", "good rej (exp.)"]]
+    for n, r in doc["estimators"].items():
+        for sensor, s in r["nis"].items():
+            g = r["gating"].get(sensor, {})
+            rows.append([n, sensor, str(s.get("updates", 0)), _f(s.get("average"), 3), _f(s.get("dof"), 0),
+                         _iv(s.get("interval")), _iv(s.get("interval_n_eff")), _f(s.get("fraction_inside"), 3),
+                         f"{g['outliers_rejected']}/{g['outliers_seen']}" if g else "-",
+                         f"{g['good_rejected']} ({g['good_rejected_expected_rate'] * g['good_seen']:.0f})"
+                         if g and g.get("good_rejected_expected_rate") is not None else "-"])
+    return _render(rows) if len(rows) > 1 else "(no INNOV_* channels)"
+
+
+def latency_table(doc) -> str:
+    rows = [["estimator", "processing mean p50/p99 (ms)", "end-to-end p50/p90/p99/max (ms)", "method"]]
+    for n, r in doc["estimators"].items():
+        p = r["latency"]["processing"].get("mean_of_status", {})
+        e = r["latency"]["end_to_end"]
+        rows.append([n, f"{p['p50'] * 1e3:.2f} / {p['p99'] * 1e3:.2f}" if p.get("n") else "-",
+                     " / ".join(f"{e[k] * 1e3:.1f}" for k in ("p50", "p90", "p99", "max")) if e.get("n") else "-",
+                     e.get("method", "")])
+    return _render(rows)
+
+
+def print_doc(doc, out=sys.stdout):
+    sc = doc["scenario"]
+    print(f"\n{doc['path']}  ({doc['clock']} log, {doc['duration_s']:.1f} s of truth"
+          + (f", scenario {sc['name']} seed {sc['seed']})" if sc else ")"), file=out)
+    if not doc["estimators"]:
+        print("no EST_* channels", file=out)
+        return
+    print("\nPosition error (m), like the thesis' Table 3.11:", file=out)
+    print(table_3_11(doc), file=out)
+    print("\nNIS per sensor and gating against the injected outliers:", file=out)
+    print(nis_table(doc), file=out)
+    print("\nLatency:", file=out)
+    print(latency_table(doc), file=out)
+    if doc["crlb"]:
+        c = doc["crlb"]
+        print(f"\nPCRLB: sensors {', '.join(c['sensors'])}, process accel sigma {c['accel_sigma']:g} "
+              f"({c['accel_sigma_source']}), prior sd {c['p0_position']:g} m / {c['p0_velocity']:g} m/s", file=out)
+    print("\nANEES intervals: (N) assumes independent epochs, valid for averages over independent runs; "
+          "(N_eff) accounts for the autocorrelation within this run.", file=out)
+
+
+def export_tum(directory, log_index, doc, series, truth):
+    d = pathlib.Path(directory)
+    d.mkdir(parents=True, exist_ok=True)
+    prefix = f"run{log_index}_" if log_index is not None else ""
+    files = {}
+    for s in series:
+        t = s.est.t[s.idx]
+        att = s.truth_at.attitude.copy()
+        meaning = estimates.state_meaning(s.est.state_names) or []
+        for j, (field, k, _) in enumerate(meaning):
+            if field == "attitude":
+                att[:, k] = s.est.state[s.idx, j]
+        tpath, epath = d / f"{prefix}truth_{s.name}.tum", d / f"{prefix}{s.name}.tum"
+        tum.write(tpath, t, s.truth_at.position, s.truth_at.attitude)
+        tum.write(epath, t, s.est.position[s.idx], att)
+        files[s.name] = {"truth": str(tpath), "estimate": str(epath)}
+    return files
+
+
+def to_json(docs, combined):
+    return {"schema": SCHEMA, "logs": docs, "combined": combined}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="evaluate", description=__doc__)
+    p.add_argument("logs", nargs="+", metavar="LOG")
+    p.add_argument("--json", metavar="FILE", help="write every number as JSON (docs/evaluation.md)")
+    p.add_argument("--report", metavar="DIR", help="write a Markdown report with PNG plots")
+    p.add_argument("--tum", metavar="DIR", help="write truth and each estimate as TUM files")
+    p.add_argument("--skip", type=float, default=0.0, metavar="S",
+                   help="leave out each estimator's first S seconds (warm-up); default 0: nothing")
+    p.add_argument("--no-crlb", action="store_true", help="skip the Cramer-Rao bound")
+    p.add_argument("--crlb-accel-sigma", type=float, metavar="Q",
+                   help="bound's white-acceleration sd, m/s^2/sqrt(Hz) (default: scenario, else 0.05)")
+    p.add_argument("--crlb-p0", type=float, nargs=2, default=[1.0, 0.1], metavar=("POS", "VEL"),
+                   help="bound's prior sd of position (m) and velocity (m/s); default 1 0.1")
+    p.add_argument("--crlb-include-correlated", action="store_true",
+                   help="add the correlated term's variance to the bound's white noise")
+    args = p.parse_args(argv)
+    opts = Options(skip=args.skip, crlb=not args.no_crlb, crlb_accel_sigma=args.crlb_accel_sigma,
+                   crlb_p0_position=args.crlb_p0[0], crlb_p0_velocity=args.crlb_p0[1],
+                   crlb_include_correlated=args.crlb_include_correlated)
+    docs, all_series = [], []
+    for i, path in enumerate(args.logs):
+        try:
+            doc, series, truth = evaluate_log(path, opts)
+        except (OSError, ValueError) as e:
+            print(f"evaluate: {e}", file=sys.stderr)
+            return 2
+        print_doc(doc)
+        if args.tum:
+            doc["tum"] = export_tum(args.tum, i if len(args.logs) > 1 else None, doc, series, truth)
+        docs.append(doc)
+        all_series.append((doc, series, truth))
+    combined = combine(docs) if len(docs) > 1 else None
+    if combined:
+        print("\nOver all logs:", file=sys.stdout)
+        for n, c in combined.items():
+            print(f"  {n}: {c['runs']} runs, pooled RMSE {c['rmse_pooled']:.4f} m, "
+                  f"run RMSE {c['rmse_mean']:.4f} +- {c['rmse_std']:.4f}", file=sys.stdout)
+    if args.report:
+        from . import report  # matplotlib only when asked for
+        path = report.write(args.report, all_series, combined)
+        print(f"\nreport: {path}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(_finite_or_null(to_json(docs, combined)), f, indent=1, default=_json_default,
+                      allow_nan=False)
+    return 0
+
+
+def _finite_or_null(o):
+    """JSON has no NaN: a number that could not be computed is written as null."""
+    if isinstance(o, dict):
+        return {str(k): _finite_or_null(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_finite_or_null(v) for v in o]
+    if isinstance(o, np.ndarray):
+        return _finite_or_null(o.tolist())
+    if isinstance(o, (float, np.floating)):
+        return float(o) if np.isfinite(o) else None
+    if isinstance(o, np.integer):
+        return int(o)
+    if isinstance(o, np.bool_):
+        return bool(o)
+    return o
+
+
+def _json_default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(type(o))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,86 @@
+"""Innovations of one filter (INNOV_<name>): NIS per sensor, and gating quality judged
+against what the generator injected (SIM_NOISE_<SENSOR>, joined on sensor and utime)."""
+from __future__ import annotations
+
+import collections
+
+import numpy as np
+from scipy import stats as sps
+
+from . import consistency, logread, stats
+
+
+class SensorInnovations:
+    def __init__(self, sensor):
+        self.sensor = sensor
+        self.utime, self.nis, self.nz, self.gate, self.fused = [], [], [], [], []
+        self.normalized = []  # innovation / sqrt(diag S), per component, for histograms
+
+    def arrays(self):
+        return (np.array(self.utime, dtype=np.int64), np.array(self.nis, dtype=float),
+                np.array(self.nz, dtype=float), np.array(self.gate, dtype=float),
+                np.array(self.fused, dtype=bool))
+
+
+def load_innovations(ch) -> tuple[dict, int]:
+    """sensor -> SensorInnovations; and the count of malformed messages dropped."""
+    out = collections.OrderedDict()
+    invalid = 0
+    for m in ch.messages:
+        S = np.asarray(m.innovation_covariance, dtype=float).reshape(m.nz, m.nz) if m.nz else None
+        if m.nz <= 0 or not logread.finite(m.innovation, m.nis) or not np.all(np.isfinite(S)):
+            invalid += 1
+            continue
+        s = out.setdefault(m.sensor, SensorInnovations(m.sensor))
+        s.utime.append(m.utime)
+        s.nis.append(m.nis)
+        s.nz.append(m.nz)
+        s.gate.append(m.gate)
+        s.fused.append(m.fused)
+        d = np.diag(S)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s.normalized.append(np.asarray(m.innovation) / np.sqrt(d))
+    return out, invalid
+
+
+def outlier_flags(log, sensor: str) -> dict:
+    """utime -> injected-outlier flag of the sensor's SIM_NOISE channel."""
+    ch = log.channel("SIM_NOISE_" + sensor.upper())
+    return {} if ch is None else {m.utime: bool(m.outlier) for m in ch.messages}
+
+
+def nis_and_gating(log, innov: dict) -> tuple[dict, dict]:
+    nis_out, gate_out = {}, {}
+    for sensor, s in innov.items():
+        utime, nis, nz, gate, fused = s.arrays()
+        flags = outlier_flags(log, sensor)
+        known = np.array([u in flags for u in utime], dtype=bool)
+        outl = np.array([flags.get(u, False) for u in utime], dtype=bool)
+        # NIS of the measurements the model describes: without injected outliers
+        # (all of them when the log has no SIM_NOISE to tell).
+        model = ~outl
+        nis_out[sensor] = consistency.summary(nis[model], nz[model])
+        nis_out[sensor]["updates"] = int(len(nis))
+        nis_out[sensor]["fused"] = int(fused.sum())
+        nis_out[sensor]["gate"] = float(np.median(gate)) if len(gate) else None
+        if flags:
+            n_injected = sum(flags.values())
+            good = known & ~outl
+            rejected = ~fused
+            gate_out[sensor] = {
+                "outliers_injected": int(n_injected),
+                "outliers_seen": int((known & outl).sum()),
+                "outliers_rejected": int((outl & rejected).sum()),
+                "outliers_fused": int((outl & fused).sum()),
+                "good_seen": int(good.sum()),
+                "good_rejected": int((good & rejected).sum()),
+                "good_rejected_rate": float((good & rejected).sum() / max(good.sum(), 1)),
+                "good_rejected_rate_ci": stats.proportion_ci(int((good & rejected).sum()), int(good.sum())),
+                # a consistent filter rejects good samples at the gate's tail probability
+                "good_rejected_expected_rate": float(np.mean(sps.chi2.sf(gate[good], nz[good])))
+                if good.any() else None,
+                "outlier_rejection_rate": (float((outl & rejected).sum() / (known & outl).sum())
+                                           if (known & outl).any() else None),
+                "unmatched_updates": int((~known).sum()),
+            }
+    return nis_out, gate_out

@@ -1,0 +1,179 @@
+"""Known-answer tests of the evaluation's mathematics: error statistics, truth
+interpolation, NEES and its chi-square interval, TUM files, the Cramer-Rao bound."""
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from kfloc_py import consistency, crlb, stats, tum
+from kfloc_py.truth import Truth, quaternion_from_euler, rotation_body_to_world, wrap_angle
+
+
+def test_error_statistics_of_constant_offset():
+    err = np.tile([0.3, 0.4, 0.0], (50, 1))
+    s = stats.error_statistics(err)
+    assert s["mean"] == pytest.approx(0.5)
+    assert s["std"] == pytest.approx(0.0, abs=1e-15)
+    assert s["max"] == s["min"] == s["median"] == pytest.approx(0.5)
+    assert s["rmse"] == pytest.approx(0.5)
+    assert s["rmse_axis"] == pytest.approx([0.3, 0.4, 0.0])
+
+
+def test_error_statistics_population_sigma_and_rmse_identity():
+    err = np.array([[1.0, 0, 0], [0, 2.0, 0], [0, 0, 3.0]])  # norms 1, 2, 3
+    s = stats.error_statistics(err)
+    assert s["mean"] == pytest.approx(2.0)
+    assert s["std"] == pytest.approx(np.sqrt(2.0 / 3.0))  # population, not sample
+    assert s["rmse"] == pytest.approx(np.sqrt(14.0 / 3.0))
+    assert s["rmse"] ** 2 == pytest.approx(s["mean"] ** 2 + s["std"] ** 2)
+    # The thesis' Table 3.11 obeys the same identity (SEED_NOTES.md).
+    assert 0.1629 ** 2 + 0.0909 ** 2 == pytest.approx(0.1866 ** 2, rel=2e-3)
+
+
+def _truth(t, pos, yaw):
+    z = np.zeros((len(t), 3))
+    att = np.column_stack([np.zeros_like(t), np.zeros_like(t), yaw])
+    return Truth(np.asarray(t, float), np.asarray(pos, float), att, z.copy(), z.copy(), z.copy())
+
+
+def test_interpolation_is_linear_in_position_and_takes_the_short_arc_in_yaw():
+    tr = _truth([0.0, 0.01, 0.02], [[0, 0, 0], [1, 2, 3], [2, 2, 2]], [3.10, -3.10, -3.00])
+    q = tr.at([0.005, 0.015])
+    assert q.position[0] == pytest.approx([0.5, 1.0, 1.5])
+    assert q.position[1] == pytest.approx([1.5, 2.0, 2.5])
+    # 3.10 -> -3.10 crosses +-pi: the midpoint is pi, not 0.
+    assert abs(wrap_angle(q.attitude[0, 2] - np.pi)) < 1e-12
+    assert q.attitude[1, 2] == pytest.approx(-3.05)
+    assert tr.covers([-0.001, 0.0, 0.02, 0.021]).tolist() == [False, True, True, False]
+
+
+def test_wrap_angle_range():
+    a = wrap_angle(np.array([np.pi, -np.pi, 3 * np.pi, 0.1]))
+    assert a.tolist() == pytest.approx([np.pi, np.pi, np.pi, 0.1])
+
+
+def test_quaternion_and_rotation_agree():
+    att = np.array([0.1, -0.2, 2.5])
+    qx, qy, qz, qw = quaternion_from_euler(att)
+    R_q = np.array([[1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+                    [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+                    [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]])
+    assert np.allclose(R_q, rotation_body_to_world(att), atol=1e-12)
+
+
+def _random_spd(rng, n):
+    A = rng.normal(size=(n, n))
+    return A @ A.T + n * np.eye(n)
+
+
+def test_nees_of_a_known_gaussian_lies_in_its_chi2_interval():
+    rng = np.random.default_rng(42)
+    N, n = 4000, 3
+    P = np.array([_random_spd(rng, n) for _ in range(N)])
+    e = np.array([np.linalg.cholesky(p) @ rng.normal(size=n) for p in P])
+    s = consistency.summary(consistency.nees(e, P), n)
+    # Independent draws: the 95% interval of chi2(N n)/N holds (seeded, so this is
+    # deterministic; the interval's half width is 1.96 sqrt(2 n / N) = 0.076).
+    assert s["interval"][0] <= s["average"] <= s["interval"][1]
+    assert s["n_eff"] == pytest.approx(N, rel=0.1)
+    assert s["fraction_inside"] == pytest.approx(0.95, abs=3 * np.sqrt(0.05 * 0.95 / N))
+    # A filter that claims twice the true covariance has ANEES n / 2: far outside.
+    over = consistency.summary(consistency.nees(e, 2 * P), n)
+    assert over["average"] == pytest.approx(n / 2, rel=0.05)
+    assert over["average"] < over["interval"][0]
+
+
+def test_nees_marks_a_non_positive_definite_covariance_invalid():
+    e = np.ones((2, 2))
+    P = np.array([np.eye(2), -np.eye(2)])
+    v = consistency.nees(e, P)
+    assert v[0] == pytest.approx(2.0) and np.isnan(v[1])
+    assert consistency.summary(v, 2)["invalid"] == 1
+
+
+def test_chi2_average_interval():
+    lo, hi = stats.chi2_average_interval(100, 3)
+    assert lo == pytest.approx(sps.chi2.ppf(0.025, 300) / 100)
+    assert hi == pytest.approx(sps.chi2.ppf(0.975, 300) / 100)
+    assert stats.chi2_average_interval(1, 2) == pytest.approx(list(sps.chi2.ppf([0.025, 0.975], 2)))
+
+
+def test_effective_sample_size_of_ar1():
+    rng = np.random.default_rng(3)
+    phi, N = 0.9, 20000
+    x = np.zeros(N)
+    for k in range(1, N):
+        x[k] = phi * x[k - 1] + rng.normal()
+    # N (1 - phi) / (1 + phi) for an AR(1); the truncated sum estimates it to ~20%.
+    assert stats.effective_sample_size(x) == pytest.approx(N * (1 - phi) / (1 + phi), rel=0.25)
+
+
+def test_rate_acceptance_matches_the_binomial_test():
+    lo, hi = stats.rate_acceptance(0.02, 1000, 0.01)
+    for k in range(0, 60):
+        accepted = lo <= k / 1000 <= hi
+        assert accepted == (sps.binomtest(k, 1000, 0.02).pvalue > 0.01 * (1 - 1e-6)), k
+
+
+def test_tum_format_and_rmse(tmp_path):
+    rng = np.random.default_rng(5)
+    t = np.arange(1, 101) * 0.1 + 0.000001  # us-resolution timestamps
+    p_true = rng.normal(size=(100, 3)) * 10
+    err = rng.normal(size=(100, 3)) * 0.2
+    att = np.column_stack([np.zeros(100), np.zeros(100), rng.uniform(-3, 3, 100)])
+    tum.write(tmp_path / "truth.tum", t, p_true, att)
+    tum.write(tmp_path / "est.tum", t, p_true + err, att)
+    for line in (tmp_path / "est.tum").read_text().splitlines():
+        fields = line.split()
+        assert len(fields) == 8
+        assert len(fields[0].split(".")[1]) == 6
+    ts, p, q = tum.read(tmp_path / "est.tum")
+    assert np.allclose(ts, t) and np.allclose(p, p_true + err, atol=1e-9)
+    assert np.allclose(np.linalg.norm(q, axis=1), 1.0)
+    rmse = stats.error_statistics(err)["rmse"]
+    assert tum.ape_translation_rmse(tmp_path / "truth.tum", tmp_path / "est.tum") == pytest.approx(rmse, abs=1e-8)
+    if shutil.which("evo_ape"):
+        out = subprocess.run(["evo_ape", "tum", str(tmp_path / "truth.tum"), str(tmp_path / "est.tum")],
+                             capture_output=True, text=True, check=True).stdout
+        evo_rmse = float(next(l for l in out.splitlines() if l.strip().startswith("rmse")).split()[1])
+        assert evo_rmse == pytest.approx(rmse, abs=1e-6)
+
+
+def test_crlb_static_vehicle_with_ranges_has_the_closed_form():
+    """No process noise, a vehicle at rest and a velocity prior of (numerically) zero:
+    the position information is the prior's plus N sum_k u_k u_k' / sigma_r^2 with u_k
+    the unit vector from beacon k - the bound is its inverse."""
+    t = np.arange(0, 10.001, 0.01)
+    p = np.array([10.0, 20.0, 30.0])
+    tr = _truth(t, np.tile(p, (len(t), 1)), np.full(len(t), 0.7))
+    beacons = [np.array([0.0, 0.0, 0.0]), np.array([50.0, 0.0, 10.0]), np.array([0.0, 60.0, 5.0])]
+    sigma_r, s0, N = 0.1, 2.0, 50
+    meas = []
+    for k, b in enumerate(beacons):
+        meas += [(0.1 * (i + 1) + 0.01 * k, "range", np.array([[sigma_r ** 2]]), b) for i in range(N)]
+    P0 = np.diag([s0 ** 2] * 3 + [1e-14] * 3)
+    P = crlb.bound(tr, meas, np.array([9.0]), accel_sigma=0.0, P0=P0, t0=0.0)
+    J = np.eye(3) / s0 ** 2
+    for b in beacons:
+        u = (p - b) / np.linalg.norm(p - b)
+        J += N * np.outer(u, u) / sigma_r ** 2
+    assert np.allclose(P[0, :3, :3], np.linalg.inv(J), rtol=1e-6, atol=1e-12)
+
+
+def test_crlb_depth_only_variance_and_process_noise_growth():
+    t = np.arange(0, 20.001, 0.01)
+    tr = _truth(t, np.zeros((len(t), 3)), np.zeros(len(t)))
+    sd, s0, N = 0.2, 1.0, 100
+    meas = [(0.02 * (i + 1), "depth", np.array([[sd ** 2]]), None) for i in range(N)]
+    P0 = np.diag([s0 ** 2] * 3 + [1e-14] * 3)
+    P = crlb.bound(tr, meas, np.array([0.02 * N, 10.0]), accel_sigma=0.0, P0=P0, t0=0.0)
+    assert P[0, 2, 2] == pytest.approx(1.0 / (1.0 / s0 ** 2 + N / sd ** 2), rel=1e-9)
+    assert P[0, 0, 0] == pytest.approx(s0 ** 2)  # depth says nothing about north
+    # With white acceleration q, the position variance of an unobserved axis grows
+    # by q dt^3 / 3 over dt when the velocity starts known.
+    q = 0.05
+    P = crlb.bound(tr, [], np.array([0.0, 10.0]), accel_sigma=q, P0=np.diag([0.0] * 3 + [0.0] * 3), t0=0.0)
+    assert P[1, 0, 0] == pytest.approx(q ** 2 * 10.0 ** 3 / 3, rel=1e-9)
+    assert P[1, 3, 3] == pytest.approx(q ** 2 * 10.0, rel=1e-9)

@@ -1,0 +1,96 @@
+"""scripts/verify-sensors on synthetic logs written with known parameters: it passes
+on a correct generator and fails (non-zero exit, naming the parameter) when the
+scenario claims something the data does not have."""
+import copy
+import json
+import os
+import subprocess
+
+import lcm
+import pytest
+
+from kfloc_py import synthetic_log, verify_sensors
+
+DURATION = 120.0  # ~1200 range samples, ~6000 depth samples: seconds to write and check
+
+
+def _write(path, sensors=None, designed=None, seed=21):
+    synthetic_log.write_sensor_log(path, duration=DURATION, seed=seed, sensors=sensors, designed=designed)
+    return path
+
+
+@pytest.fixture(scope="module")
+def good_log(tmp_path_factory):
+    return _write(tmp_path_factory.mktemp("vs") / "good.lcmlog")
+
+
+def _failed(json_path):
+    doc = json.loads(json_path.read_text())
+    return doc, {(c["sensor"], c["parameter"]) for c in doc["checks"] if c["passed"] is False}
+
+
+def test_correct_generator_passes(good_log, tmp_path):
+    # Seeded; the family-wise false-failure probability is alpha = 0.01 (Bonferroni).
+    assert verify_sensors.main([str(good_log), "--json", str(tmp_path / "v.json")]) == 0
+    doc, failed = _failed(tmp_path / "v.json")
+    assert doc["schema"] == "kfloc.verify-sensors/1" and doc["passed"] and not failed
+    params = {(c["sensor"], c["parameter"]) for c in doc["checks"]}
+    for p in [("range1", "period mean"), ("range1", "jitter sigma"), ("range1", "gaussian sigma range1"),
+              ("range1", "outlier rate"), ("range1", "t_gap range1"), ("range1", "correlated sigma range1"),
+              ("range1", "latency"), ("range1", "dropout rate"), ("dvl", "gaussian cov u,v"),
+              ("joint", "eq22 cov range1,depth"), ("depth", "clean vs truth RMS")]:
+        assert p in params, p
+    jc = doc["joint_covariance"]
+    assert jc["sensors"] == ["range1", "range2", "range3", "range4", "depth"]
+    assert jc["designed_white"][4][4] == pytest.approx(0.04) and jc["pairs"] > 900
+    assert doc["alpha_per_check"] == pytest.approx(0.01 / doc["n_statistical"])
+
+
+def test_wrong_sigma_fails(tmp_path):
+    real = synthetic_log.default_sensors()
+    real["range2"]["noise"]["sigma"] = [0.12]  # generator 20 % noisier than designed
+    path = _write(tmp_path / "sigma.lcmlog", sensors=real, designed=synthetic_log.default_sensors())
+    assert verify_sensors.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    doc, failed = _failed(tmp_path / "v.json")
+    assert not doc["passed"]
+    assert ("range2", "gaussian sigma range2") in failed
+    assert ("joint", "eq22 cov range2,range2") in failed
+    assert all(s in ("range2", "joint") for s, _ in failed), failed
+
+
+def test_wrong_timing_outliers_and_t_gap_fail(tmp_path):
+    real = synthetic_log.default_sensors()
+    real["depth"]["jitter_sigma"] = 0.001        # twice the designed jitter
+    real["range3"]["outliers"]["probability"] = 0.06
+    real["range4"]["correlated"]["t_gap"] = 2.0
+    real["dvl"]["period"] = 0.25
+    path = _write(tmp_path / "timing.lcmlog", sensors=real, designed=synthetic_log.default_sensors())
+    assert verify_sensors.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    _, failed = _failed(tmp_path / "v.json")
+    for p in [("depth", "jitter sigma"), ("range3", "outlier rate"), ("range4", "t_gap range4"),
+              ("dvl", "period mean")]:
+        assert p in failed, (p, failed)
+
+
+def test_log_without_scenario_is_an_input_error(tmp_path):
+    log = lcm.EventLog(str(tmp_path / "bare.lcmlog"), "w", overwrite=True)
+    log.close()
+    assert verify_sensors.main([str(tmp_path / "bare.lcmlog")]) == 2
+    assert verify_sensors.main([str(tmp_path / "missing.lcmlog")]) == 2
+
+
+def test_designed_sensor_missing_from_the_log_fails(tmp_path):
+    sensors = synthetic_log.default_sensors()
+    designed = copy.deepcopy(sensors)
+    del sensors["range4"]
+    path = _write(tmp_path / "missing.lcmlog", sensors=sensors, designed=designed)
+    assert verify_sensors.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    assert json.loads((tmp_path / "v.json").read_text())["designed_but_absent"] == ["range4"]
+
+
+def test_wrapper_script_exit_codes(good_log, root, tmp_path):
+    env = dict(os.environ, KFLOC_BUILD=os.environ.get("KFLOC_BUILD", str(root / "build")))
+    p = subprocess.run([str(root / "scripts" / "verify-sensors"), str(good_log)],
+                       capture_output=True, text=True, env=env, timeout=120)
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "PASS" in p.stdout.splitlines()[-1]
