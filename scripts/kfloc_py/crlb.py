@@ -4,7 +4,8 @@ bounds for discrete-time nonlinear filtering", IEEE TSP 46(5), 1998).
 
 Model (the Gaussian, outlier-free reading of the scenario):
   state x = [n, e, d, u, v, w]: NED position and body-frame velocity;
-  process  p_dot = R(att) v_b, v_b_dot = a, a white with spectral density q = sigma_a^2,
+  process  p_dot = R(att) v_b, v_b_dot = a, a white with spectral density Sa (3x3, body
+           axes, the estimator's `process.acceleration_noise`),
            attitude known (taken from truth: the bound does not charge AHRS errors);
   measurements at the log's own measurement instants, noise = the designed white
            Gaussian covariance (correlated, bias and outlier terms only add noise, so
@@ -22,7 +23,8 @@ covariance recursion linearized at the truth, which is what is computed here
 (Joseph form for the update, for symmetry and positivity).
 
 Discretization over dt with rotation R held over the step:
-  F = [[I, R dt], [0, I]],  Q = q [[dt^3/3 I, dt^2/2 R], [dt^2/2 R', dt I]].
+  F = [[I, R dt], [0, I]],
+  Q = [[R Sa R' dt^3/3, R Sa dt^2/2], [Sa R' dt^2/2, Sa dt]]   (as the estimator's model).
 """
 from __future__ import annotations
 
@@ -31,14 +33,14 @@ import numpy as np
 from .truth import Truth, rotation_body_to_world
 
 
-def process_model(R: np.ndarray, dt: float, q: float):
+def process_model(R: np.ndarray, dt: float, Sa: np.ndarray):
     F = np.eye(6)
     F[:3, 3:] = R * dt
     Q = np.zeros((6, 6))
-    Q[:3, :3] = np.eye(3) * (q * dt ** 3 / 3)
-    Q[:3, 3:] = R * (q * dt ** 2 / 2)
+    Q[:3, :3] = R @ Sa @ R.T * (dt ** 3 / 3)
+    Q[:3, 3:] = R @ Sa * (dt ** 2 / 2)
     Q[3:, :3] = Q[:3, 3:].T
-    Q[3:, 3:] = np.eye(3) * (q * dt)
+    Q[3:, 3:] = Sa * dt
     return F, Q
 
 
@@ -73,12 +75,15 @@ def sensor_kind(name: str):
     return None
 
 
-def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_sigma: float,
+def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
           P0: np.ndarray, t0: float | None = None) -> np.ndarray:
     """Bound covariance at every evaluation time. `measurements`: (t, kind, R, beacon)
-    tuples. Measurements at an evaluation time count before it (estimates at a
-    measurement's utime are published after its update)."""
-    q = accel_sigma ** 2
+    tuples; `accel_psd`: Sa as a 3x3 matrix or a scalar sigma_a (Sa = sigma_a^2 I).
+    Measurements at an evaluation time count before it (estimates at a measurement's
+    utime are published after its update)."""
+    q = np.asarray(accel_psd, dtype=float)
+    if q.ndim == 0:
+        q = np.eye(3) * float(q) ** 2
     events = [(t, 0, kind, R, b) for (t, kind, R, b) in measurements]
     events += [(t, 1, None, None, None) for t in eval_t]
     events.sort(key=lambda e: (e[0], e[1]))

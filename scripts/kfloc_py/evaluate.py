@@ -114,21 +114,20 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
     if not meas:
         return None
-    sigma_a = opts.crlb_accel_sigma
-    source = "command line"
-    if sigma_a is None:
-        sigma_a = sensor_design.estimator_process_noise(scenario)
-        source = "scenario estimator section"
-    if sigma_a is None:
-        sigma_a, source = 0.05, "default"
+    if opts.crlb_accel_sigma is not None:
+        Sa, source = np.eye(3) * opts.crlb_accel_sigma ** 2, "command line"
+    else:
+        Sa, source = sensor_design.estimator_process_noise(scenario), "estimator.process.acceleration_noise"
+    if Sa is None:
+        Sa, source = np.eye(3) * 0.05 ** 2, "default (0.05 m/s^2/sqrt(Hz))"
     all_t = np.unique(np.concatenate([s.est.t[s.idx] for s in series]))
     all_t = all_t[truth.covers(all_t)]
     t0 = max(truth.t[0], min(s.est.t[0] for s in series))
     meas = [m for m in meas if truth.t[0] <= m[0] <= truth.t[-1] and m[0] >= t0]
     P0 = np.diag([opts.crlb_p0_position ** 2] * 3 + [opts.crlb_p0_velocity ** 2] * 3)
-    P = crlb.bound(truth, meas, all_t, sigma_a, P0, t0=t0)
+    P = crlb.bound(truth, meas, all_t, Sa, P0, t0=t0)
     pos_var = np.trace(P[:, :3, :3], axis1=1, axis2=2)
-    info = {"accel_sigma": sigma_a, "accel_sigma_source": source,
+    info = {"accel_psd": Sa.tolist(), "accel_psd_source": source,
             "p0_position": opts.crlb_p0_position, "p0_velocity": opts.crlb_p0_velocity,
             "include_correlated": opts.crlb_include_correlated,
             "sensors": sorted({n for n in meas_t if crlb.sensor_kind(n) and n in designs}),
@@ -270,8 +269,10 @@ def print_doc(doc, out=sys.stdout):
     print(latency_table(doc), file=out)
     if doc["crlb"]:
         c = doc["crlb"]
-        print(f"\nPCRLB: sensors {', '.join(c['sensors'])}, process accel sigma {c['accel_sigma']:g} "
-              f"({c['accel_sigma_source']}), prior sd {c['p0_position']:g} m / {c['p0_velocity']:g} m/s", file=out)
+        sa = np.sqrt(np.diag(c["accel_psd"]))
+        print(f"\nPCRLB: sensors {', '.join(c['sensors'])}; acceleration sd {np.array2string(sa, precision=3)} "
+              f"m/s^2/sqrt(Hz) from {c['accel_psd_source']}; prior sd {c['p0_position']:g} m / "
+              f"{c['p0_velocity']:g} m/s; bound position RMSE {c['rmse']:.4f} m", file=out)
     print("\nANEES intervals: (N) assumes independent epochs, valid for averages over independent runs; "
           "(N_eff) accounts for the autocorrelation within this run.", file=out)
 

@@ -195,39 +195,52 @@ def _labels(name, n):
 
 
 def gaussian_checks(s, d) -> list:
+    """The white part: mean zero and the designed covariance. With relative noise
+    (sigma_i^2 = R_ii + (k |clean|)^2, varying per sample) the variances are tested on
+    the standardized values g_i / sigma_i, which are N(0, 1)."""
     good = s.has_noise & ~s.outlier
     g = s.gaussian[good]
     n = len(g)
     if n < 10 or d.noise_cov is None:
         return []
     cov = d.noise_cov
+    m = min(s.dim, cov.shape[0])
+    rel_var = (d.relative_sigma * np.linalg.norm(s.clean[good], axis=1)) ** 2
+    sd = np.sqrt(np.diag(cov)[None, :m] + rel_var[:, None])  # per sample, per channel
     out = []
     labels = _labels(s.name, s.dim)
-    for i in range(min(s.dim, cov.shape[0])):
-        sig = float(np.sqrt(cov[i, i]))
+    for i in range(m):
         lab = labels[i]
-        if sig == 0:
+        if not (sd[:, i] > 0).all():
             out.append(Check(s.name, f"gaussian sigma {lab}", float(np.std(g[:, i])), 0.0, n, "bound",
                              (0.0, 0.0)))
             continue
-        out.append(Check(s.name, f"gaussian mean {lab}", float(np.mean(g[:, i])), 0.0, n, "normal",
-                         lambda a, sig=sig, n=n: stats.mean_interval(0.0, sig, n, a)))
-        out.append(Check(s.name, f"gaussian sigma {lab}", float(np.std(g[:, i], ddof=1)), sig, n, "chi2",
-                         lambda a, sig=sig, n=n: stats.sigma_interval(sig, n, a)))
-    for i in range(min(s.dim, cov.shape[0])):
-        for j in range(i + 1, min(s.dim, cov.shape[0])):
+        z = g[:, i] / sd[:, i]
+        out.append(Check(s.name, f"gaussian mean {lab} / sigma", float(np.mean(z)), 0.0, n, "normal",
+                         lambda a, n=n: stats.mean_interval(0.0, 1.0, n, a), "",
+                         f"mean {np.mean(g[:, i]):.3g}"))
+        if d.relative_sigma == 0:
+            sig = float(sd[0, i])
+            out.append(Check(s.name, f"gaussian sigma {lab}", float(np.std(g[:, i], ddof=1)), sig, n, "chi2",
+                             lambda a, sig=sig, n=n: stats.sigma_interval(sig, n, a)))
+        else:
+            out.append(Check(s.name, f"gaussian sigma {lab} / designed", float(np.std(z, ddof=1)), 1.0, n, "chi2",
+                             lambda a, n=n: stats.sigma_interval(1.0, n, a), "",
+                             f"includes relative_sigma {d.relative_sigma:g} x |clean|"))
+    for i in range(m):
+        for j in range(i + 1, m):
             sij = float(np.cov(g[:, i], g[:, j])[0, 1])
+            vi, vj = float(np.mean(sd[:, i] ** 2)), float(np.mean(sd[:, j] ** 2))
             out.append(Check(s.name, f"gaussian cov {labels[i]},{labels[j]}", sij, cov[i, j], n, "normal",
-                             lambda a, c=cov, i=i, j=j, n=n:
-                             stats.covariance_interval(c[i, i], c[j, j], c[i, j], n, a)))
+                             lambda a, vi=vi, vj=vj, c=cov[i, j], n=n: stats.covariance_interval(vi, vj, c, n, a)))
     # The whole published error without outliers: its mean holds the bias, its sigma
     # every term together; shown for the reader, not tested (terms are time-correlated).
     e = s.error[good]
-    for i in range(s.dim):
+    for i in range(m):
+        total = np.sqrt(np.mean(sd[:, i] ** 2) + d.correlated_sigma[i] ** 2 + d.bias_gm_sigma[i] ** 2)
         out.append(_info(s.name, f"error mean/sigma {labels[i]}", float(np.mean(e[:, i])),
-                         float(d.bias_constant[i]) if i < len(d.bias_constant) else None, n, "",
-                         f"sigma {np.std(e[:, i]):.4g} vs white+corr "
-                         f"{np.sqrt(cov[i, i] + d.correlated_sigma[i] ** 2) if i < cov.shape[0] else float('nan'):.4g}"))
+                         float(d.bias_constant[i]), n, "",
+                         f"sigma {np.std(e[:, i]):.4g} vs white+corr+GM {total:.4g}"))
     return out
 
 
@@ -288,12 +301,17 @@ def correlated_checks(s, d) -> list:
 
 
 def quantization_checks(s, d) -> list:
-    if d.resolution <= 0 or not s.has_noise.any():
+    res = np.asarray(d.resolution if d.resolution is not None else [], dtype=float)
+    if not (res > 0).any() or not s.has_noise.any():
         return []
-    v = s.value[s.has_noise & ~s.outlier] / d.resolution
-    dev = float(np.max(np.abs(v - np.round(v)))) if len(v) else 0.0
-    return [Check(s.name, "on resolution grid", dev, 0.0, len(v), "bound", (0.0, 1e-6), "steps",
-                  f"published value / {d.resolution:g} is an integer")]
+    out = []
+    v = s.value[s.has_noise]
+    for i in np.flatnonzero(res > 0):
+        q = v[:, i] / res[i]
+        dev = float(np.max(np.abs(q - np.round(q))))
+        out.append(Check(s.name, f"on resolution grid {_labels(s.name, s.dim)[i]}", dev, 0.0, len(q), "bound",
+                         (0.0, 1e-6), "steps", f"published value / {res[i]:g} is an integer"))
+    return out
 
 
 def bias_checks(s, d) -> list:
@@ -318,23 +336,24 @@ def bias_checks(s, d) -> list:
 
 def scale_factor_checks(s, d) -> list:
     """What remains of the error after the white, correlated and bias parts is the
-    scale-factor term (plus quantization): regress it on the clean value."""
+    scale-factor term s * clean (measured = (1 + s) clean + ...) plus quantization:
+    one slope through the origin over all channels (a channel at constant speed alone
+    cannot separate a slope from an offset)."""
     good = s.has_noise & ~s.outlier
     if d.scale_factor == 0 or good.sum() < 10:
         return []
-    out = []
-    rest = s.error[good] - s.gaussian[good] - s.correlated[good] - s.bias[good]
-    for i in range(s.dim):
-        x = s.clean[good, i]
-        if np.ptp(x) == 0:
-            continue
-        fit = sps.linregress(x, rest[:, i])
-        tol = 3 * fit.stderr + 1e-9
-        out.append(Check(s.name, f"scale factor {_labels(s.name, s.dim)[i]}", float(fit.slope),
-                         d.scale_factor, int(good.sum()), "bound",
-                         (d.scale_factor - tol, d.scale_factor + tol), "",
-                         "slope of the residual error on the clean value (3 standard errors)"))
-    return out
+    rest = (s.error[good] - s.gaussian[good] - s.correlated[good] - s.bias[good]).ravel()
+    x = s.clean[good].ravel()
+    xx = float(x @ x)
+    if xx == 0:
+        return []
+    slope = float(x @ rest) / xx
+    resid = rest - slope * x
+    stderr = np.sqrt(resid @ resid / max(len(x) - 1, 1) / xx)
+    tol = max(4 * stderr, 1e-9)
+    return [Check(s.name, "scale factor", slope, d.scale_factor, int(good.sum()), "bound",
+                  (d.scale_factor - tol, d.scale_factor + tol), "",
+                  "slope of the residual error on the clean value (4 standard errors)")]
 
 
 # --- eq. (22): joint covariance of range and depth errors --------------------------
@@ -374,7 +393,8 @@ def joint_covariance(series: dict, designs: dict, names: list) -> dict:
     names = [n for n in names if n in series and n in designs and designs[n].noise_cov is not None]
     if len(names) < 2:
         return {}
-    white = np.diag([designs[n].noise_cov[0, 0] for n in names])
+    white = np.diag([designs[n].noise_cov[0, 0]
+                     + (designs[n].relative_sigma ** 2) * np.nanmean(series[n].clean[:, 0] ** 2) for n in names])
     corr = np.diag([designs[n].correlated_sigma[0] ** 2 for n in names])
     for a, na in enumerate(names):  # a shared t_gap term correlates the channels that share it
         for b, nb in enumerate(names):

@@ -20,15 +20,16 @@ class SensorDesign:
     latency: float = 0.0              # constant publication delay, s
     sound_speed: float = 0.0          # > 0: acoustic, latency += range / sound_speed
     noise_cov: np.ndarray | None = None   # white Gaussian covariance (n x n)
+    relative_sigma: float = 0.0       # + N(0, (k |clean|)^2) per channel, |clean| the vector norm
     correlated_sigma: np.ndarray | None = None  # sd of the t_gap term per channel
     t_gap: float = 0.0
-    shared: str | None = None         # name of a correlated term shared by several sensors
+    shared: str | None = None         # group whose sensors share one correlated draw
     outlier_probability: float = 0.0
     bias_constant: np.ndarray | None = None
     bias_gm_sigma: np.ndarray | None = None   # stationary sd of the Gauss-Markov bias
     bias_gm_tau: float = 0.0
     scale_factor: float = 0.0         # relative, e.g. 0.003 for 0.3 % of the value
-    resolution: float = 0.0           # quantization step of the published value
+    resolution: np.ndarray | None = None  # quantization step per channel, 0 = none
     dropout_probability: float = 0.0
     beacon_position: np.ndarray | None = None  # range sensors: the beacon (NED, m)
     raw: dict = dataclasses.field(default_factory=dict)
@@ -77,56 +78,50 @@ def _noise_covariance(spec: dict) -> np.ndarray | None:
 
 
 def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
+    """One sensor section as the drivers write it into the resolved scenario
+    (drivers/src/sensor_params.cpp `to_yaml`, docs/sensors.md)."""
+    noise = _get(spec, "noise", default={}) or {}
     cov = _noise_covariance(spec)
-    n = cov.shape[0] if cov is not None else 1
+    n = cov.shape[0] if cov is not None else len(_get(spec, "channels", default=[0]))
     corr = _get(spec, "correlated", default={}) or {}
-    outl = _get(spec, "outliers", "outlier", default={}) or {}
+    outl = _get(spec, "outliers", default={}) or {}
     bias = _get(spec, "bias", default={}) or {}
-    gm = _get(bias, "gauss_markov", "markov", default={}) if isinstance(bias, dict) else {}
-    lat = _get(spec, "latency", default=0.0)
-    sound = 0.0
-    if isinstance(lat, dict):
-        sound = float(_get(lat, "sound_speed", default=0.0))
-        lat = float(_get(lat, "constant", "fixed", "seconds", default=0.0))
+    time_of_flight = bool(_get(spec, "time_of_flight", default=False))
+    shared = None
+    if _get(corr, "shared", default=False):
+        shared = str(_get(corr, "group", default=name.rstrip("0123456789")))
     d = SensorDesign(
         name=name,
         period=float(_get(spec, "period", default=float("nan"))),
-        jitter_sigma=float(_get(spec, "jitter_sigma", "sigma_t", default=0.0)),
-        latency=float(lat),
-        sound_speed=float(_get(spec, "sound_speed", default=sound)),
+        jitter_sigma=float(_get(spec, "jitter_sigma", default=0.0)),
+        latency=float(_get(spec, "latency", default=0.0)),
+        sound_speed=float(_get(scenario, "sound_speed", default=1500.0)) if time_of_flight else 0.0,
         noise_cov=cov,
+        relative_sigma=float(_get(noise, "relative_sigma", default=0.0)) if isinstance(noise, dict) else 0.0,
         correlated_sigma=_vector(_get(corr, "sigma"), n),
-        t_gap=float(_get(corr, "t_gap", default=0.0)),
-        shared=_get(corr, "shared"),
+        t_gap=float(_get(corr, "t_gap", default=1.0)),
+        shared=shared,
         outlier_probability=float(_get(outl, "probability", default=0.0)),
-        bias_constant=_vector(_get(bias, "constant") if isinstance(bias, dict) else bias, n),
-        bias_gm_sigma=_vector(_get(gm, "sigma") if gm else None, n),
-        bias_gm_tau=float(_get(gm, "tau", default=0.0) if gm else 0.0),
+        bias_constant=_vector(_get(bias, "constant"), n),
+        bias_gm_sigma=_vector(_get(bias, "gauss_markov_sigma"), n),
+        bias_gm_tau=float(_get(bias, "gauss_markov_tau", default=0.0)),
         scale_factor=float(_get(spec, "scale_factor", default=0.0)),
-        resolution=float(_get(spec, "resolution", default=0.0)),
-        dropout_probability=float(_get(spec, "dropout_probability", "dropout", default=0.0)),
+        resolution=_vector(_get(spec, "resolution"), n),
+        dropout_probability=float(_get(spec, "dropout_probability", default=0.0)),
         raw=spec)
-    beacon = _beacon_position(name, spec, scenario)
-    if beacon is not None:
-        d.beacon_position = beacon
+    d.beacon_position = _beacon_position(name, scenario)
     return d
 
 
-def _beacon_position(name: str, spec: dict, scenario: dict):
-    pos = _get(spec, "beacon", "beacon_position", "position")
-    if pos is not None:
-        return np.asarray(pos, dtype=float)
-    beacons = _get(scenario, "beacons", default=None)
-    if beacons is None or not name.startswith("range"):
+def _beacon_position(name: str, scenario: dict):
+    """Beacon of a range sensor `range<k>`: the entry of `beacons:` with id k."""
+    if not name.startswith("range") or not name[5:].isdigit():
         return None
-    idx = int(name[len("range"):]) - 1
-    if isinstance(beacons, dict):
-        b = beacons.get(name) or beacons.get(idx + 1)
-    else:
-        b = beacons[idx] if 0 <= idx < len(beacons) else None
-    if isinstance(b, dict):
-        b = _get(b, "position", "ned")
-    return None if b is None else np.asarray(b, dtype=float)
+    k = int(name[5:])
+    for b in scenario.get("beacons") or []:
+        if isinstance(b, dict) and int(b.get("id", -1)) == k:
+            return np.asarray(b["position"], dtype=float)
+    return None
 
 
 def parse_scenario(resolved_yaml: str) -> dict:
@@ -137,25 +132,20 @@ def sensor_designs(scenario: dict) -> dict:
     """name -> SensorDesign for every sensor of the scenario's `sensors:` mapping."""
     sensors = scenario.get("sensors") or {}
     out = {}
-    for name, spec in sensors.items():
-        if isinstance(spec, dict) and spec.get("enabled", True):
+    for name, spec in sensors.items():  # also holds preset, resolved_from, outliers: skip
+        if isinstance(spec, dict) and "period" in spec:
             out[str(name)] = parse_sensor(str(name), spec, scenario)
     return out
 
 
 def estimator_process_noise(scenario: dict):
-    """White-acceleration spectral density sigma (m/s^2/sqrt(Hz)) of the underwater
-    estimator's velocity random walk, if the scenario names one."""
-    for key in ("estimator", "estimators", "filters"):
-        sec = scenario.get(key)
-        cands = sec.values() if isinstance(sec, dict) and "process_noise" not in sec else [sec]
-        for c in cands if sec else []:
-            if isinstance(c, dict):
-                pn = c.get("process_noise")
-                if isinstance(pn, dict):
-                    v = _get(pn, "acceleration_sigma", "accel_sigma", "velocity_random_walk", "sigma_a")
-                    if v is not None:
-                        return float(v)
-                elif pn is not None:
-                    return float(pn)
-    return None
+    """The underwater estimator's white-acceleration spectral density Sa (3x3, body
+    axes, m^2/s^3) from `estimator.process.acceleration_noise` (a list of sigmas or a
+    matrix, like every covariance in the configuration), or None."""
+    est = scenario.get("estimator")
+    if not isinstance(est, dict):
+        return None
+    proc = est.get("process")
+    if not isinstance(proc, dict) or proc.get("acceleration_noise") is None:
+        return None
+    return _matrix(proc["acceleration_noise"], 3)

@@ -34,21 +34,28 @@ def lawnmower_truth(duration: float, dt: float = 0.01, speed: float = 1.0):
 
 
 def default_sensors() -> dict:
-    """The thesis' simulated setting (Tables 2.4 and 3.6) plus the extra effects,
-    in the scenario file's `sensors:` schema."""
-    rng = lambda k: {"period": 0.1, "jitter_sigma": 0.002, "latency": {"constant": 0.0, "sound_speed": 1500.0},
-                     "noise": {"sigma": [0.1]}, "correlated": {"sigma": 0.05, "t_gap": 1.0},
-                     "outliers": {"probability": 0.02, "min": 2.0, "max": 10.0}, "dropout_probability": 0.01}
+    """The thesis' simulated setting (Tables 2.4 and 3.6) plus the extra effects, in the
+    resolved scenario's `sensors:` schema (drivers' to_yaml, docs/sensors.md)."""
+    rng = lambda: {"channels": ["range"], "period": 0.1, "jitter_sigma": 0.002, "latency": 0.0,
+                   "time_of_flight": True, "noise": {"covariance": [[0.01]], "relative_sigma": 0.0},
+                   "correlated": {"sigma": [0.05], "t_gap": 1.0, "shared": False, "group": "range"},
+                   "outliers": {"probability": 0.02, "distribution": "uniform", "low": 2.0, "high": 10.0},
+                   "bias": {"constant": [0.0], "gauss_markov_sigma": [0.0], "gauss_markov_tau": 300.0},
+                   "scale_factor": 0.0, "resolution": [0.0], "dropout_probability": 0.01}
     return {
-        "dvl": {"period": 0.2, "jitter_sigma": 0.002, "latency": 0.05,
+        "dvl": {"channels": ["u", "v", "w"], "period": 0.2, "jitter_sigma": 0.002, "latency": 0.05,
                 "noise": {"covariance": [[0.01, 0.002, 0.0], [0.002, 0.01, 0.0], [0.0, 0.0, 0.01]]},
-                "outliers": {"probability": 0.01, "min": 0.5, "max": 2.0}, "dropout_probability": 0.02},
-        "depth": {"period": 0.02, "jitter_sigma": 0.0005, "latency": 0.01, "noise": {"sigma": [0.2]},
-                  "outliers": {"probability": 0.01, "min": 1.0, "max": 3.0}},
-        "range1": rng(1), "range2": rng(2), "range3": rng(3), "range4": rng(4),
+                "outliers": {"probability": 0.01, "distribution": "uniform", "low": 0.5, "high": 2.0},
+                "scale_factor": 0.003, "resolution": [0.001, 0.001, 0.001], "dropout_probability": 0.02},
+        "depth": {"channels": ["depth"], "period": 0.02, "jitter_sigma": 0.0005, "latency": 0.01,
+                  "noise": {"covariance": [[0.04]]},
+                  "outliers": {"probability": 0.01, "distribution": "uniform", "low": 1.0, "high": 3.0},
+                  "bias": {"constant": [0.05]}},
+        "range1": rng(), "range2": rng(), "range3": rng(), "range4": rng(),
     }
 
 
+SOUND_SPEED = 1500.0
 BEACONS = [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [100.0, 100.0, 20.0]]
 
 
@@ -96,30 +103,31 @@ def _sensor_samples(name, spec, truth, rng, duration):
     else:
         raise ValueError(name)
     n, N = clean.shape[1], len(times)
-    noise = spec.get("noise", {})
-    cov = np.asarray(noise["covariance"]) if "covariance" in noise else np.diag(np.asarray(noise["sigma"]) ** 2)
+    cov = np.asarray(spec["noise"]["covariance"], dtype=float)
     gauss = rng.standard_normal((N, n)) @ np.linalg.cholesky(cov).T
     corr = np.zeros((N, n))
     cs = spec.get("correlated", {})
-    if cs.get("sigma", 0) > 0:
-        t_update, value = 0.0, rng.normal(0, cs["sigma"], n)
+    sig_c = np.asarray(cs.get("sigma", [0.0] * n), dtype=float)
+    if (sig_c > 0).any():
+        epoch, unit = 0, rng.standard_normal(n)
         for k, ts in enumerate(times):
-            while ts > t_update + cs["t_gap"]:  # Table 2.8
-                t_update += cs["t_gap"]
-                value = rng.normal(0, cs["sigma"], n)
-            corr[k] = value
-    bias = np.zeros((N, n))
+            while ts > (epoch + 1) * cs["t_gap"]:  # Table 2.8, epochs at multiples of t_gap
+                epoch += 1
+                unit = rng.standard_normal(n)
+            corr[k] = sig_c * unit
+    bias = np.tile(np.asarray(spec.get("bias", {}).get("constant", [0.0] * n), dtype=float), (N, 1))
     o = spec.get("outliers", {})
     outlier = rng.uniform(size=N) < o.get("probability", 0.0)
-    offs = rng.uniform(o.get("min", 0.0), o.get("max", 0.0), (N, n)) * rng.choice([-1, 1], (N, n))
-    error = gauss + corr + bias + np.where(outlier[:, None], offs, 0.0)
+    offs = rng.uniform(o.get("low", 0.0), o.get("high", 0.0), (N, n)) * rng.choice([-1, 1], (N, n))
+    measured = (1 + spec.get("scale_factor", 0.0)) * clean + bias + gauss + corr + np.where(outlier[:, None], offs, 0)
+    res = np.asarray(spec.get("resolution", [0.0] * n), dtype=float)
+    measured = np.where(res > 0, np.round(measured / np.where(res > 0, res, 1)) * res, measured)
+    error = measured - clean
     keep = rng.uniform(size=N) >= spec.get("dropout_probability", 0.0)
-    lat_spec = spec.get("latency", 0.0)
-    if isinstance(lat_spec, dict):
-        latency = lat_spec.get("constant", 0.0) + clean[:, 0] / lat_spec.get("sound_speed", np.inf)
-    else:
-        latency = np.full(N, float(lat_spec))
-    return dict(times=times, clean=clean, gauss=gauss, corr=corr, bias=bias, error=error,
+    latency = np.full(N, float(spec.get("latency", 0.0)))
+    if spec.get("time_of_flight"):
+        latency += clean[:, 0] / SOUND_SPEED
+    return dict(times=times, clean=clean, measured=measured, gauss=gauss, corr=corr, bias=bias, error=error,
                 outlier=outlier, keep=keep, latency=latency)
 
 
@@ -149,8 +157,13 @@ def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, 
     w = _Writer()
     sc = kfloc.scenario_t()
     sc.utime, sc.name, sc.path, sc.seed = 0, "synthetic", "synthetic.yaml", seed
-    sc.resolved_yaml = yaml.safe_dump({"name": "synthetic", "seed": seed, "beacons": BEACONS,
-                                       "sensors": designed})
+    sc.resolved_yaml = yaml.safe_dump({
+        "scenario": {"name": "synthetic", "seed": seed, "duration": duration, "truth_step": 0.01},
+        "sound_speed": SOUND_SPEED,
+        "beacons": [{"id": i + 1, "position": b} for i, b in enumerate(BEACONS)],
+        "sensors": dict({"preset": "none", "resolved_from": "synthetic", "outliers": True, "correlated": True},
+                        **designed),
+        "estimator": {"model": "underwater", "process": {"acceleration_noise": [0.05, 0.05, 0.05]}}})
     w.add(0, "SIM_SCENARIO", sc)
     for i, row in enumerate(zip(*truth)):
         m = _encode_truth(i, *row)
@@ -163,7 +176,7 @@ def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, 
             if not s["keep"][seq]:
                 continue
             utime = int(round(s["times"][seq] * 1e6))
-            measured = s["clean"][seq] + s["error"][seq]
+            measured = s["measured"][seq]
             pub = utime + int(round(s["latency"][seq] * 1e6))
             nm = kfloc.sensor_noise_t()
             nm.utime, nm.seq, nm.sensor, nm.latency, nm.n = utime, seq, name, (pub - utime) * 1e-6, len(measured)

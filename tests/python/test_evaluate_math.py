@@ -154,7 +154,7 @@ def test_crlb_static_vehicle_with_ranges_has_the_closed_form():
     for k, b in enumerate(beacons):
         meas += [(0.1 * (i + 1) + 0.01 * k, "range", np.array([[sigma_r ** 2]]), b) for i in range(N)]
     P0 = np.diag([s0 ** 2] * 3 + [1e-14] * 3)
-    P = crlb.bound(tr, meas, np.array([9.0]), accel_sigma=0.0, P0=P0, t0=0.0)
+    P = crlb.bound(tr, meas, np.array([9.0]), accel_psd=0.0, P0=P0, t0=0.0)
     J = np.eye(3) / s0 ** 2
     for b in beacons:
         u = (p - b) / np.linalg.norm(p - b)
@@ -168,12 +168,12 @@ def test_crlb_depth_only_variance_and_process_noise_growth():
     sd, s0, N = 0.2, 1.0, 100
     meas = [(0.02 * (i + 1), "depth", np.array([[sd ** 2]]), None) for i in range(N)]
     P0 = np.diag([s0 ** 2] * 3 + [1e-14] * 3)
-    P = crlb.bound(tr, meas, np.array([0.02 * N, 10.0]), accel_sigma=0.0, P0=P0, t0=0.0)
+    P = crlb.bound(tr, meas, np.array([0.02 * N, 10.0]), accel_psd=0.0, P0=P0, t0=0.0)
     assert P[0, 2, 2] == pytest.approx(1.0 / (1.0 / s0 ** 2 + N / sd ** 2), rel=1e-9)
     assert P[0, 0, 0] == pytest.approx(s0 ** 2)  # depth says nothing about north
     # With white acceleration q, the position variance of an unobserved axis grows
     # by q dt^3 / 3 over dt when the velocity starts known.
     q = 0.05
-    P = crlb.bound(tr, [], np.array([0.0, 10.0]), accel_sigma=q, P0=np.diag([0.0] * 3 + [0.0] * 3), t0=0.0)
+    P = crlb.bound(tr, [], np.array([0.0, 10.0]), accel_psd=q, P0=np.diag([0.0] * 3 + [0.0] * 3), t0=0.0)
     assert P[1, 0, 0] == pytest.approx(q ** 2 * 10.0 ** 3 / 3, rel=1e-9)
     assert P[1, 3, 3] == pytest.approx(q ** 2 * 10.0, rel=1e-9)

@@ -48,7 +48,7 @@ def test_correct_generator_passes(good_log, tmp_path):
 
 def test_wrong_sigma_fails(tmp_path):
     real = synthetic_log.default_sensors()
-    real["range2"]["noise"]["sigma"] = [0.12]  # generator 20 % noisier than designed
+    real["range2"]["noise"]["covariance"] = [[0.12 ** 2]]  # generator 20 % noisier than designed
     path = _write(tmp_path / "sigma.lcmlog", sensors=real, designed=synthetic_log.default_sensors())
     assert verify_sensors.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
     doc, failed = _failed(tmp_path / "v.json")
