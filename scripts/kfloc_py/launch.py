@@ -14,6 +14,7 @@ import os
 import pathlib
 import selectors
 import shlex
+import shutil
 import signal
 import sys
 import time
@@ -97,7 +98,7 @@ def find_logger():
             return str(candidate.resolve())
     except ImportError:
         pass
-    found = launch_file.shutil.which("lcm-logger")
+    found = shutil.which("lcm-logger")
     if not found:
         raise launch_file.LaunchFileError("lcm-logger", None, None,
                                           "not found (run scripts/setup: it comes with the lcm wheel)")

@@ -61,7 +61,8 @@ class ManagedProcess:
         try:
             self.popen = subprocess.Popen(
                 self.argv, env=self.env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                stderr=subprocess.STDOUT, start_new_session=True)
+                stderr=subprocess.STDOUT, start_new_session=True,
+                preexec_fn=_stop_with_parent)
         except OSError as error:
             # Not startable (e.g. exec format error): a failed run, like exit code 127.
             self.on_event(self.name, f"cannot start {self.argv[0]}: {error.strerror}")
@@ -238,6 +239,18 @@ class ManagedProcess:
         stamp = time.strftime("%Y-%m-%d %H:%M:%S")
         self._log.write(f"----- [launch] {stamp} {self.name}: {what} -----\n".encode())
         self._log.flush()
+
+
+def _stop_with_parent():
+    """In the child before exec: SIGTERM when the launcher dies (even by SIGKILL), so
+    that no process outlives a launcher that could not stop it (Linux prctl)."""
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):
+        pass
 
 
 def describe_exit(code):

@@ -8,6 +8,7 @@ import json
 import os
 import pathlib
 import pty
+import re
 import signal
 import subprocess
 import sys
@@ -141,6 +142,42 @@ def test_signal_stops_everything(env, tmp_path, sig):
     assert not any(p["killed"] for p in data["processes"])
     assert_all_gone(data)
     assert {ch for ch, _ in read_log(out / "run.lcmlog")} == {"SIM_TRUTH", "SENSOR_DVL"}
+
+
+def test_no_process_outlives_a_killed_launcher(env, tmp_path):
+    # SIGKILL cannot be handled: the children's parent-death signal must stop them.
+    proc = subprocess.Popen(launch_argv(FIXTURES / "two-publishers.yaml", "--out",
+                                        tmp_path / "run"),
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    pids = []
+    try:
+        for line in proc.stdout:
+            pids += [int(p) for p in re.findall(r"started \(pid (\d+)\)", line)]
+            if "publishing dvl" in line:
+                break
+    finally:
+        proc.kill()
+        proc.wait()
+    assert len(pids) == 4  # logger, truth, dvl twice
+    deadline = time.monotonic() + 3
+    alive = pids
+    while alive and time.monotonic() < deadline:
+        time.sleep(0.05)
+        alive = [p for p in pids if _alive(p)]
+    assert alive == []
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie is gone for our purpose; /proc tells.
+    try:
+        return pathlib.Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except OSError:
+        return False
 
 
 def test_required_failure_ends_the_run_non_zero(env, tmp_path):

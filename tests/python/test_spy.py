@@ -9,8 +9,10 @@ import os
 import pathlib
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -38,6 +40,13 @@ def test_classpath_keeps_the_users_entries(jar):
     env = spy.spy_environment(jar, {"CLASSPATH": "/opt/other.jar"})
     assert env["CLASSPATH"] == f"{jar}:/opt/other.jar"
     assert spy.spy_environment(jar, {})["CLASSPATH"] == str(jar)
+
+
+def _read(path):
+    try:
+        return path.read_text()
+    except OSError:
+        return ""
 
 
 def free_display():
@@ -74,11 +83,25 @@ processes:
     env = dict(os.environ, KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(ROOT),
                PYTHONPATH=f"{build_dir / 'lcmtypes'}:{ROOT / 'scripts'}")
     out = tmp_path / "run"
-    result = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch", str(launch),
-                                        "--out", str(out), "--duration", "3.5",
+    # Runs until lcm-spy has scanned its class path (a few seconds for the JVM, more on
+    # a loaded machine), then is stopped like a user would, with SIGINT.
+    proc = subprocess.Popen(netns.wrap([sys.executable, "-m", "kfloc_py.launch", str(launch),
+                                        "--out", str(out), "--duration", "60",
                                         "--grace-period", "2"]),
-                            env=env, capture_output=True, text=True, timeout=60)
-    assert result.returncode == 0, result.stdout + result.stderr
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True)
+    try:
+        deadline = time.monotonic() + 45
+        while time.monotonic() < deadline and proc.poll() is None:
+            if "LCM types" in _read(out / "spy.log"):
+                break
+            time.sleep(0.2)
+        time.sleep(1.0)  # with messages arriving
+        proc.send_signal(signal.SIGINT)
+        output, _ = proc.communicate(timeout=20)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, output
     log = (out / "spy.log").read_text()
     found = re.search(r"Found (\d+) LCM types", log)
     assert found, log
