@@ -22,7 +22,7 @@ import time
 from kfloc_py import launch_file
 from kfloc_py.launch_console import Console
 from kfloc_py.launch_process import ManagedProcess, describe_exit
-from kfloc_py.launch_rates import SELF_TEST_CHANNEL, LcmListener, RateCounter
+from kfloc_py.launch_rates import SELF_TEST_CHANNEL, LcmListener, LcmUrlError, RateCounter
 
 LOGGER_NAME = "lcm-logger"
 LOG_FILE = "run.lcmlog"
@@ -224,10 +224,14 @@ class Launcher:
         previous = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
         old_wakeup = signal.set_wakeup_fd(wake_w)
         try:
-            self._start_logger()
             self.listener = LcmListener(self.run.lcm_url, self.rates)
+            self._start_logger()
             self._loop(wake_r)
         finally:
+            # Only reached with processes up when something went wrong in the loop.
+            for p in self.procs + [self.logger]:
+                if p.up:
+                    p.kill_group()
             signal.set_wakeup_fd(old_wakeup)
             for s, handler in previous.items():
                 signal.signal(s, handler)
@@ -383,7 +387,11 @@ def main(argv=None):
     except launch_file.LaunchFileError as error:
         print(f"scripts/launch: error: {error}", file=sys.stderr)
         return 2
-    return Launcher(run).execute()
+    try:
+        return Launcher(run).execute()
+    except LcmUrlError as error:
+        print(f"scripts/launch: error: {error}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -169,6 +169,10 @@ class ManagedProcess:
         if self.state == STATE_STOPPING:
             self.stop_deadline = 0.0
 
+    def kill_group(self):
+        self.killed = True
+        self._signal_group(signal.SIGKILL)
+
     def _signal_group(self, sig):
         if self.popen is None:
             return

@@ -40,12 +40,19 @@ class RateCounter:
         return sum(self.counts.values())
 
 
+class LcmUrlError(Exception):
+    pass
+
+
 class LcmListener:
     """Subscribes to all channels; `fileno()` goes into the launcher's select loop."""
 
     def __init__(self, url, counter):
         import lcm  # the wheel's module; imported here so that tests of the rest need none
-        self.lcm = lcm.LCM(url) if url else lcm.LCM()
+        try:
+            self.lcm = lcm.LCM(url) if url else lcm.LCM()
+        except RuntimeError as error:
+            raise LcmUrlError(f"cannot open LCM URL {url or '(default)'}: {error}") from None
         self.counter = counter
         self.subscription = self.lcm.subscribe(".*", self._on_message)
 

@@ -429,3 +429,14 @@ def test_wrapper_script_shows_help(env):
     result = subprocess.run([str(ROOT / "scripts" / "launch"), "--help"], env=env,
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 0 and "--duration" in result.stdout
+
+
+def test_bad_lcm_url_is_an_error_before_any_process_starts(env, tmp_path):
+    out = tmp_path / "run"
+    result = subprocess.run([sys.executable, "-m", "kfloc_py.launch",
+                             str(FIXTURES / "two-publishers.yaml"), "--out", str(out),
+                             "--lcm-url", "bogus://nowhere"],
+                            env=env, capture_output=True, text=True, timeout=10)
+    assert result.returncode == 2
+    assert "cannot open LCM URL bogus://nowhere" in result.stderr
+    assert "started" not in result.stdout
