@@ -167,6 +167,7 @@ class Launcher:
         self.rates = RateCounter()
         self.stop_reason = None
         self.stop_signals = 0
+        self.pending_signal = None
         self.logger_stopping = False
         self.logger_lost = False  # exited on its own: whatever its code, the log is cut
 
@@ -261,7 +262,6 @@ class Launcher:
         selector.register(wake_r, selectors.EVENT_READ, "wake")
         selector.register(self.listener.fileno(), selectors.EVENT_READ, "lcm")
         registered = {}
-        self.pending_signal = None
         handled_signals = 0
         next_sample = next_status = self.t0 + TTY_STATUS_PERIOD
         status_period = TTY_STATUS_PERIOD if self.console.tty else self.run.status_interval

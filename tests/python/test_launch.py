@@ -297,6 +297,34 @@ def test_sigkill_after_grace_period(env, tmp_path):
     assert_all_gone(summary(out))
 
 
+def test_second_sigint_kills_without_waiting_for_the_grace_period(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        defaults: {{grace_period: 30}}
+        processes:
+          - name: stubborn
+            command: {FAKE}, --ignore-sigint]
+        """)
+    out = tmp_path / "run"
+    proc = subprocess.Popen(launch_argv(path, "--out", out), env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        for line in proc.stdout:
+            if "publishing" in line:
+                break
+        proc.send_signal(signal.SIGINT)
+        for line in proc.stdout:
+            if "ignoring SIGINT" in line:
+                break
+        start = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        proc.communicate(timeout=10)
+        assert time.monotonic() - start < 3  # not the 30 s grace period
+    finally:
+        proc.kill()
+    stubborn = summary(out)["by_name"]["stubborn"]
+    assert stubborn["killed"] and stubborn["exit_codes"] == [-signal.SIGKILL]
+
+
 def test_launch_file_lcm_url_is_used_by_logger_and_rates(env, tmp_path):
     path = write_launch(tmp_path, f"""\
         environment:
