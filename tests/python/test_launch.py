@@ -246,8 +246,6 @@ def test_gives_up_after_max_restarts_with_growing_back_off(env, tmp_path):
 def test_restart_always_reruns_a_clean_exit(env, tmp_path):
     path = write_launch(tmp_path, f"""\
         processes:
-          - name: steady
-            command: {FAKE}, --channel, A]
           - name: oneshot
             command: {FAKE}, --exit-after, 0.01]
             restart: always
@@ -255,10 +253,12 @@ def test_restart_always_reruns_a_clean_exit(env, tmp_path):
             restart_delay: 0.05
         """)
     out = tmp_path / "run"
-    result = run_launch(env, path, "--out", out, "--duration", 1.5)
+    result = run_launch(env, path, "--out", out, "--duration", 20)
     assert result.returncode == 0, result.stdout
-    oneshot = summary(out)["by_name"]["oneshot"]
-    assert oneshot["exit_codes"] == [0, 0, 0] and not oneshot["gave_up"]
+    data = summary(out)
+    assert data["by_name"]["oneshot"]["exit_codes"] == [0, 0, 0]
+    assert not data["by_name"]["oneshot"]["gave_up"]
+    assert data["stop_reason"] == "every process has exited"
 
 
 def test_ends_run_process_finishing_ends_the_run(env, tmp_path):
