@@ -1,0 +1,48 @@
+# Underwater scenario: read by kfloc-simulator, every kfloc-driver, kfloc-batch-generate
+# and the estimator. Every key is described in docs/sensors.md.
+scenario:
+  name: underwater-survey
+  seed: 1
+  duration: 600.0          # s (ten minutes)
+
+sound_speed: 1500.0        # m/s, acoustic time of flight of the ranges
+
+# World frame NED: x north, y east, z down (= depth), metres.
+mission:
+  type: lawnmower          # lawnmower | waypoints
+  start: {position: [-10.0, 0.0, 2.0], yaw_deg: 0.0}
+  repeat: true             # after the last leg fly back and survey again
+  vehicle:
+    speed: 1.0             # m/s through the water
+    max_turn_rate_deg: 6.0
+    max_yaw_accel_deg: 3.0
+    max_pitch_deg: 15.0
+    max_pitch_rate_deg: 3.0
+    current: [0.05, 0.1, 0.0]   # m/s, north/east/down: the vehicle crabs, DVL v != 0
+  lawnmower:               # survey of 100 m x 80 m: legs north-south, 20 m apart
+    origin: [0.0, 0.0]
+    heading_deg: 0.0
+    leg_length: 100.0
+    leg_spacing: 20.0
+    legs: 5
+    depths: [5.0, 10.0, 15.0, 10.0]   # per leg: depth changes in the turns
+
+# Four seafloor transponders 25 m outside the corners of the survey area at different
+# depths: every point of the area sees them from four quadrants (good horizontal
+# geometry) and the depth spread keeps the vertical geometry from being degenerate.
+beacons:
+  - {id: 1, position: [-25.0, -25.0, 40.0]}
+  - {id: 2, position: [125.0, -25.0, 45.0]}
+  - {id: 3, position: [125.0, 105.0, 35.0]}
+  - {id: 4, position: [-25.0, 105.0, 50.0]}
+
+sensors:
+  preset: seed-table-3.6   # or: datasheet (config/presets/<name>.yaml)
+  outliers: true           # false: the clean case (every outlier probability 0)
+  correlated: true         # false: no correlated (t_gap) noise
+  # Per-sensor overrides of the preset, any key of docs/sensors.md, e.g.:
+  # range: {outliers: {probability: 0.05}}   # every range
+  # range3: {dropout_probability: 0.1}       # one beacon
+
+# The estimator's own section (read by the estimator; the simulation ignores it).
+estimator: {}

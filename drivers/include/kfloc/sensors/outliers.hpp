@@ -1,0 +1,45 @@
+#pragma once
+// Outliers (thesis Table 2.9): for every sample s ~ U(0, 1); when s < probability the
+// sample gets an outlier offset on every channel, drawn from a configurable distribution
+// (the thesis' own is not legible):
+//   gaussian   offset ~ N(0, scale^2)
+//   laplace    offset ~ Laplace(0, scale)            heavy-tailed, variance 2 scale^2
+//   uniform    offset ~ U(low, high)
+//   multipath  offset = low + Exponential(mean scale)  always positive: a longer path
+// The offsets are drawn for every sample, outlier or not, so the stream stays aligned.
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "kfloc/sensors/random.hpp"
+
+namespace kfloc::sensors {
+
+struct OutlierParams {
+  double probability = 0.0;
+  std::string distribution = "gaussian";
+  double scale = 1.0;
+  double low = 0.0;
+  double high = 0.0;
+
+  static const std::vector<std::string>& distributions();
+};
+
+class Outliers {
+ public:
+  Outliers(OutlierParams params, int channels, std::uint64_t seed);
+
+  // True when this sample is an outlier; `offset` is then the offset to add (zero else).
+  bool draw(Eigen::VectorXd& offset);
+  const OutlierParams& params() const { return params_; }
+
+ private:
+  double draw_offset();
+
+  OutlierParams params_;
+  int channels_;
+  Rng rng_;
+};
+
+}  // namespace kfloc::sensors

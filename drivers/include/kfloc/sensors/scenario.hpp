@@ -1,0 +1,56 @@
+#pragma once
+// The scenario file (config/underwater.yaml) that the simulator, every driver, the batch
+// generator and the estimator read: run settings, mission, beacons, sound speed and the
+// sensors (a preset plus per-sensor overrides). Loading resolves the preset, so every
+// sensor is complete; resolved_yaml() writes the whole scenario back with nothing left
+// implicit (it loads again to the same scenario). Keys: docs/sensors.md.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kfloc/sensors/sensor_params.hpp"
+#include "kfloc/sim/mission.hpp"
+
+namespace kfloc::sensors {
+
+struct Beacon {
+  int id = 0;                 // 1-based; its sensor is range<id>
+  Eigen::Vector3d position;   // world NED, m
+};
+
+struct Scenario {
+  std::string name;
+  std::string file;                // as given to load_scenario()
+  std::uint64_t seed = 0;          // master seed: every random stream derives from it
+  double duration = 600.0;         // s
+  double truth_step = 0.01;        // s, simulator step
+  double sound_speed = 1500.0;     // m/s
+  sim::MissionSpec mission;
+  std::vector<Beacon> beacons;
+  std::string preset;              // name of the preset the sensors came from ("none")
+  bool outliers = true;            // false: every outlier probability set to 0
+  bool correlated = true;          // false: every correlated sigma set to 0
+  std::vector<SensorParams> sensors;  // dvl, ahrs, depth, range<id> per beacon
+  YAML::Node estimator;            // the estimator's section, kept verbatim
+
+  // Throws std::invalid_argument listing the known sensors when `name` is not one.
+  const SensorParams& sensor(const std::string& name) const;
+  const Beacon& beacon(int id) const;
+  Eigen::Vector3d beacon_position(const SensorParams& range) const;
+};
+
+// Loads a scenario file; presets are looked up as <scenario dir>/presets/<name>.yaml.
+// Throws ConfigError naming file, key and line.
+Scenario load_scenario(const std::string& path);
+// Parses scenario text; `origin` names it in errors, `preset_dir` holds the presets.
+Scenario parse_scenario(const std::string& text, const std::string& origin,
+                        const std::string& preset_dir);
+
+// The scenario with the preset applied: every sensor complete (sensors.preset: none,
+// sensors.resolved_from: <preset>), mission defaults filled in, estimator verbatim.
+std::string resolved_yaml(const Scenario& scenario);
+
+}  // namespace kfloc::sensors

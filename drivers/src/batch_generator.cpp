@@ -1,0 +1,67 @@
+#include "kfloc/sensors/batch_generator.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "kfloc/sensors/messages.hpp"
+#include "kfloc/sensors/publication_queue.hpp"
+#include "kfloc/sensors/sensor_sampler.hpp"
+#include "kfloc/sim/underwater_vehicle.hpp"
+
+namespace kfloc::sensors {
+
+BatchResult generate_batch_log(const Scenario& scenario, const std::string& path,
+                               bool (*cancelled)()) {
+  lcm::LogFile log(path, "w");
+  if (!log.good()) throw std::runtime_error(path + ": cannot open the log for writing");
+
+  sim::UnderwaterVehicle vehicle(scenario.mission, scenario.truth_step);
+  std::vector<SensorSampler> samplers;
+  for (const auto& p : scenario.sensors) samplers.emplace_back(scenario, p.name);
+  const std::string resolved = resolved_yaml(scenario);
+
+  BatchResult result;
+  PublicationQueue queue;
+  std::vector<Measurement> measurements;
+  auto write = [&](Utime timestamp, const EncodedMessage& m) {
+    lcm::LogEvent event{};
+    event.timestamp = timestamp;
+    event.channel = m.channel;
+    event.datalen = static_cast<std::int32_t>(m.bytes.size());
+    event.data = const_cast<std::uint8_t*>(m.bytes.data());
+    if (log.writeEvent(&event) != 0) throw std::runtime_error(path + ": write failed");
+    ++result.events;
+    ++result.per_channel[m.channel];
+  };
+
+  const auto steps = static_cast<std::int64_t>(std::llround(scenario.duration / scenario.truth_step));
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    const sim::TruthState& truth = vehicle.state();
+    if (truth.utime % 1000000 == 0) {
+      if (cancelled != nullptr && cancelled()) break;
+      queue.push(truth.utime, {kScenarioChannel,
+                               encode(scenario_message(scenario, truth.utime, resolved))});
+    }
+    queue.push(truth.utime, {kTruthChannel, encode(to_message(truth))});
+    for (auto& sampler : samplers) {
+      measurements.clear();
+      sampler.push_truth(truth, measurements);
+      for (const auto& m : measurements) {
+        queue.push(m.publish_utime, encode_measurement(m));
+        queue.push(m.publish_utime, encode_noise(m));
+      }
+    }
+    queue.release(truth.utime, write);
+    ++result.truth_steps;
+    vehicle.step();
+  }
+  // Whatever is still queued would be published after the simulation ended: a live run
+  // never publishes it either.
+  return result;
+}
+
+}  // namespace kfloc::sensors

@@ -1,0 +1,61 @@
+#include "kfloc/sensors/sensor_sampler.hpp"
+
+#include "kfloc/sensors/sensor_models.hpp"
+
+namespace kfloc::sensors {
+namespace {
+// A truth sample older than this before an instant is treated as missing: at the
+// 0.01 s step that is four lost SIM_TRUTH messages in a row.
+constexpr double kMaxTruthGap = 0.05;  // s
+}  // namespace
+
+SensorSampler::SensorSampler(const Scenario& scenario, const std::string& sensor_name)
+    : params_(scenario.sensor(sensor_name)),
+      beacon_(scenario.beacon_position(params_)),
+      sound_speed_(scenario.sound_speed),
+      clock_(params_.period, params_.jitter_sigma,
+             derive_seed(scenario.seed, params_.name + "/jitter")),
+      truth_(kMaxTruthGap),
+      noise_(params_, scenario.seed) {
+  advance_clock();
+}
+
+void SensorSampler::advance_clock() {
+  next_instant_s_ = clock_.next();
+  next_instant_ = to_utime(next_instant_s_);
+}
+
+void SensorSampler::push_truth(const sim::TruthState& truth, std::vector<Measurement>& out) {
+  if (!truth.finite() || !truth_.push(truth)) {
+    ++counters_.truth_rejected;
+    return;
+  }
+  while (next_instant_ <= truth.utime) {
+    Measurement m;
+    m.params = &params_;
+    m.seq = clock_.index();
+    m.utime = next_instant_;
+    const double t = next_instant_s_;
+    ++counters_.instants;
+    const auto state = truth_.at(m.utime);
+    m.clean = state ? clean_measurement(params_.kind, *state, beacon_)
+                    : Eigen::VectorXd::Zero(params_.channels());
+    m.noise = noise_.apply(t, m.clean);  // drawn for every instant: streams stay aligned
+    advance_clock();
+    if (!state) {
+      ++counters_.no_truth;
+      continue;
+    }
+    if (m.noise.dropped) {
+      ++counters_.dropped;
+      continue;
+    }
+    m.latency = params_.latency;
+    if (params_.time_of_flight) m.latency += m.clean[0] / sound_speed_;
+    m.publish_utime = m.utime + to_utime(m.latency);
+    ++counters_.produced;
+    out.push_back(std::move(m));
+  }
+}
+
+}  // namespace kfloc::sensors

@@ -1,0 +1,69 @@
+// kfloc-simulator: the underwater vehicle's ground truth on SIM_TRUTH at the simulator
+// step (100 Hz), paced against the wall clock by --speed: the clock of the whole system.
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <thread>
+
+#include "kfloc/common/clock.hpp"
+#include "kfloc/common/lcm_io.hpp"
+#include "kfloc/common/process.hpp"
+#include "kfloc/common/shutdown.hpp"
+#include "kfloc/sensors/cli.hpp"
+#include "kfloc/sensors/messages.hpp"
+#include "kfloc/sim/underwater_vehicle.hpp"
+
+using namespace kfloc;
+using namespace kfloc::sensors;
+
+namespace {
+template <typename T>
+void publish(lcm::LCM& lcm, const std::string& channel, const T& msg) {
+  if (lcm.publish(channel, &msg) != 0) spdlog::warn("publishing on {} failed", channel);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Truth simulator: publishes SIM_TRUTH (100 Hz) and SIM_SCENARIO (1 Hz)"};
+  ProcessOptions process;
+  ScenarioOptions scenario_options;
+  double speed = 1.0;
+  double start_delay = 0.5;
+  add_process_options(app, process);
+  add_scenario_options(app, scenario_options, /*with_duration=*/true);
+  app.add_option("--speed", speed, "simulated seconds per wall second")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--start-delay", start_delay,
+                 "wall seconds to wait before t = 0, so that drivers started together "
+                 "are subscribed")
+      ->check(CLI::NonNegativeNumber);
+
+  return run_process("kfloc-simulator", app, process, argc, argv, [&] {
+    const Scenario scenario = load_with_options(scenario_options);
+    const std::string resolved = resolved_yaml(scenario);
+    const auto lcm = open_lcm(process.lcm_url);
+    sim::UnderwaterVehicle vehicle(scenario.mission, scenario.truth_step);
+    const auto steps = std::llround(scenario.duration / scenario.truth_step);
+    spdlog::info("scenario '{}' seed {}: {} s at speed {}, {} waypoints", scenario.name,
+                 scenario.seed, scenario.duration, speed, scenario.mission.waypoints.size());
+    std::this_thread::sleep_for(std::chrono::duration<double>(start_delay));
+
+    const PacedClock clock(0, speed);
+    for (long long k = 0; k <= steps && !shutdown_requested(); ++k) {
+      const sim::TruthState& truth = vehicle.state();
+      clock.sleep_until(truth.utime);
+      if (truth.utime % 1000000 == 0) {
+        publish(*lcm, kScenarioChannel, scenario_message(scenario, truth.utime, resolved));
+      }
+      publish(*lcm, kTruthChannel, to_message(truth));
+      if (truth.utime % 60000000 == 0) {
+        spdlog::info("t={:.0f} s position ({:.1f}, {:.1f}, {:.1f}) waypoint {}",
+                     to_seconds(truth.utime), truth.position.x(), truth.position.y(),
+                     truth.position.z(), vehicle.waypoint_index());
+      }
+      vehicle.step();
+    }
+    spdlog::info("done at t={:.2f} s", to_seconds(vehicle.state().utime - to_utime(scenario.truth_step)));
+    return 0;
+  });
+}
