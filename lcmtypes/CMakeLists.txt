@@ -14,6 +14,11 @@ target_include_directories(kfloc_lcmtypes INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/lcmtypes>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kfloc_lcmtypes INTERFACE lcm)
+# lcm_coretypes.h (LCM 1.5.3) decodes doubles through an int64_t* cast of a double*, which
+# breaks strict aliasing: GCC 12 at -O2 then decodes every double as 0. Every translation
+# unit that includes the generated types is compiled without that assumption (exported, so
+# find_package(kfloc) consumers get it too). tests/common checks the decoded values.
+target_compile_options(kfloc_lcmtypes INTERFACE -fno-strict-aliasing)
 set_target_properties(kfloc_lcmtypes PROPERTIES EXPORT_NAME lcmtypes)
 
 # Python: build/lcmtypes/kfloc is the package; scripts put build/lcmtypes on sys.path.
