@@ -1,0 +1,107 @@
+// EKF vs UKF step times on the underwater model (6 states, attitude input):
+//   Predict      one prediction, dt = 0.01 s (the AHRS rate of Table 2.4)
+//   RangeUpdate  one range-to-beacon update (M = 1, distance-adaptive R, chi-square gate)
+//   DvlUpdate    one DVL update (M = 3, full R)
+//   Step         predict + range update: the step of the thesis' range-aided loop
+// The measurements are the filter's own predictions plus a fixed small offset, so the belief
+// stays in a steady state over millions of iterations. Results: docs/benchmarks.md.
+#include <benchmark/benchmark.h>
+
+#include <array>
+
+#include "kfloc/filter/filter.hpp"
+#include "kfloc/models/underwater.hpp"
+
+namespace {
+
+using namespace kfloc;
+using filter::Covariance;
+using filter::State;
+using filter::Vector;
+
+struct Scenario {
+  models::UnderwaterProcess process{Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(), true};
+  std::array<models::RangeToBeacon, 4> beacons{
+      models::RangeToBeacon({0, 0, 0}), models::RangeToBeacon({200, 0, 0}),
+      models::RangeToBeacon({0, 200, 0}), models::RangeToBeacon({200, 200, 0})};
+  models::Dvl dvl;
+  filter::MeasurementNoise<1> range_noise =
+      filter::MeasurementNoise<1>::linear(Covariance<1>(0.01), Vector<1>(0.001));
+  filter::ChiSquareGate<1> gate1{0.997};
+  filter::ChiSquareGate<3> gate3{0.997};
+  Covariance<3> Rv = Covariance<3>::Identity() * 0.01;
+  models::Attitude att;
+
+  template <class Filter>
+  Filter make_filter() const {
+    Filter f;
+    State<6> x;
+    x << 80, 120, 20, 1.0, 0.0, 0.0;
+    f.initialize(x, Covariance<6>::Identity());
+    return f;
+  }
+
+  template <class Filter>
+  void range_update(Filter& f, std::size_t k) const {
+    const auto& b = beacons[k % beacons.size()];
+    const Covariance<1> R = range_noise.covariance_for(b, f.state());
+    benchmark::DoNotOptimize(f.update(b, b.h(f.state()) + Vector<1>(0.05), R, gate1));
+  }
+};
+
+template <class Filter>
+void Predict(benchmark::State& st) {
+  const Scenario s;
+  Filter f = s.make_filter<Filter>();
+  const Filter start = f;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.predict(s.process, s.att, 0.01));
+    if (++k % 1000 == 0) f = start;  // keep the covariance from growing without bound
+  }
+}
+
+template <class Filter>
+void RangeUpdate(benchmark::State& st) {
+  const Scenario s;
+  Filter f = s.make_filter<Filter>();
+  std::size_t k = 0;
+  for (auto _ : st) s.range_update(f, k++);
+}
+
+template <class Filter>
+void DvlUpdate(benchmark::State& st) {
+  const Scenario s;
+  Filter f = s.make_filter<Filter>();
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(
+        f.update(s.dvl, s.dvl.h(f.state()) + Vector<3>(0.01, 0.0, 0.0), s.Rv, s.gate3));
+  }
+}
+
+template <class Filter>
+void Step(benchmark::State& st) {
+  const Scenario s;
+  Filter f = s.make_filter<Filter>();
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(f.predict(s.process, s.att, 0.01));
+    s.range_update(f, k++);
+  }
+}
+
+using Ekf = filter::Ekf<models::UnderwaterProcess>;
+using Ukf = filter::Ukf<models::UnderwaterProcess>;
+
+BENCHMARK_TEMPLATE(Predict, Ekf);
+BENCHMARK_TEMPLATE(Predict, Ukf);
+BENCHMARK_TEMPLATE(RangeUpdate, Ekf);
+BENCHMARK_TEMPLATE(RangeUpdate, Ukf);
+BENCHMARK_TEMPLATE(DvlUpdate, Ekf);
+BENCHMARK_TEMPLATE(DvlUpdate, Ukf);
+BENCHMARK_TEMPLATE(Step, Ekf);
+BENCHMARK_TEMPLATE(Step, Ukf);
+
+}  // namespace
+
+BENCHMARK_MAIN();

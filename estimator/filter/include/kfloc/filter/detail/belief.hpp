@@ -1,0 +1,56 @@
+#pragma once
+// The Gaussian belief (x, P) that Ekf and Ukf share, with the guarded commit that keeps it
+// finite and symmetric positive definite: a candidate that fails the checks is refused and the
+// previous belief stays.
+#include <cstdint>
+
+#include "kfloc/filter/detail/checks.hpp"
+#include "kfloc/filter/types.hpp"
+
+namespace kfloc::filter::detail {
+
+template <class Process>
+class Belief {
+ public:
+  static constexpr int N = Process::N;
+  using StateType = State<N>;
+  using CovarianceType = Covariance<N>;
+
+  // Sets the belief; refuses (returns false, unchanged) a non-finite x0 or a P0 that is not
+  // symmetric positive definite.
+  bool initialize(const StateType& x0, const CovarianceType& P0) {
+    if (!all_finite(x0) || !all_finite(P0) || !P0.isApprox(P0.transpose(), 1e-9)) return false;
+    CovarianceType P = P0;
+    symmetrize<N>(P);
+    if (!is_positive_definite<N>(P)) return false;
+    x_ = Process::normalize(x0);
+    P_ = P;
+    ++revision_;
+    return true;
+  }
+
+  const StateType& state() const { return x_; }
+  const CovarianceType& covariance() const { return P_; }
+  // Incremented by every change of the belief. Innovations record it so that correct() refuses
+  // one computed before the last change. (A copy keeps the number: do not apply an innovation
+  // of one copy to another.)
+  std::uint64_t revision() const { return revision_; }
+
+ protected:
+  // Accepts (x, P) when finite and P (symmetrised) is positive definite.
+  bool commit(const StateType& x, CovarianceType P) {
+    if (!all_finite(x) || !all_finite(P)) return false;
+    symmetrize<N>(P);
+    if (!is_positive_definite<N>(P)) return false;
+    x_ = Process::normalize(x);
+    P_ = P;
+    ++revision_;
+    return true;
+  }
+
+  StateType x_ = StateType::Zero();
+  CovarianceType P_ = CovarianceType::Identity();
+  std::uint64_t revision_ = 0;
+};
+
+}  // namespace kfloc::filter::detail

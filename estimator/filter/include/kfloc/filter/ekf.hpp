@@ -1,0 +1,123 @@
+#pragma once
+// Extended Kalman filter over a process model type (see model_base.hpp for the concepts).
+//
+//   Ekf<Process> ekf;
+//   ekf.initialize(x0, P0);                              // false (and unchanged) if invalid
+//   ekf.predict(process, u, dt);                         // PredictStatus
+//   auto inn = ekf.innovate(meas, z, R, gate);           // Innovation<N, M>, before correction
+//   if (inn.passes_gate()) ekf.correct(inn);             // UpdateStatus
+//   ekf.update(meas, z, R, gate);                        // innovate + gate + correct
+//
+// Equations (x state, P covariance):
+//   predict, additive noise:      x <- f(x,u,dt);      P <- F P F' + Q
+//   predict, non-additive noise:  x <- f(x,u,0,dt);    P <- F P F' + G Qw G'
+//   innovate:  zhat = h(x);  nu = residual(z, zhat);  S = H P H' + R;  nis = nu' S^-1 nu
+//   correct:   K = P H' S^-1 (LLT solve, no inverse);  x <- normalize(x + K nu)
+//              P <- (I - K H) P (I - K H)' + K R K'   (Joseph form: stays PSD under rounding)
+// P is symmetrised after every step and checked for positive definiteness; a step that would
+// make x or P non-finite or P indefinite is refused and leaves the filter untouched.
+// The filter holds only fixed-size members: copying it is a complete snapshot, and no step
+// allocates. Ukf<Process> has the same interface, so an engine can be templated on the filter.
+#include <cstdint>
+#include <cmath>
+#include <limits>
+
+#include "kfloc/filter/detail/belief.hpp"
+#include "kfloc/filter/detail/checks.hpp"
+#include "kfloc/filter/gating.hpp"
+#include "kfloc/filter/innovation.hpp"
+#include "kfloc/filter/traits.hpp"
+#include "kfloc/filter/types.hpp"
+
+namespace kfloc::filter {
+
+template <class Process>
+class Ekf : public detail::Belief<Process> {
+  using Base = detail::Belief<Process>;
+  using Base::P_;
+  using Base::revision_;
+  using Base::x_;
+
+ public:
+  static constexpr int N = Process::N;
+  using ProcessModel = Process;
+  using StateType = State<N>;
+  using CovarianceType = Covariance<N>;
+  template <class Meas>
+  using InnovationFor = Innovation<N, Meas::M>;
+
+  // initialize(x0, P0), state(), covariance(), revision(): see detail/belief.hpp.
+
+  PredictStatus predict(const Process& process, const typename Process::Input& u, double dt) {
+    if (!std::isfinite(dt) || dt < 0.0) return PredictStatus::RejectedInvalid;
+    const Jacobian<N, N> F = process.F(x_, u, dt);
+    StateType x;
+    CovarianceType P;
+    if constexpr (has_noise_input_v<Process>) {
+      constexpr int W = Process::W;
+      x = process.f(x_, u, Noise<W>::Zero(), dt);
+      const Jacobian<N, W> G = process.G(x_, u, dt);
+      const Covariance<W> Qw = process.noise_covariance(x_, u, dt);
+      P.noalias() = F * P_ * F.transpose();
+      P.noalias() += G * Qw * G.transpose();
+    } else {
+      x = process.f(x_, u, dt);
+      P.noalias() = F * P_ * F.transpose();
+      P += process.Q(x_, u, dt);
+    }
+    if (!detail::all_finite(x) || !detail::all_finite(P)) return PredictStatus::RejectedInvalid;
+    return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+  }
+
+  template <class Meas>
+  InnovationFor<Meas> innovate(const Meas& meas, const Vector<Meas::M>& z,
+                               const Covariance<Meas::M>& R,
+                               const ChiSquareGate<Meas::M>& gate =
+                                   ChiSquareGate<Meas::M>::disabled()) const {
+    static_assert(Meas::N == N, "measurement model is for a different state dimension");
+    InnovationFor<Meas> inn;
+    inn.revision = revision_;
+    inn.z = z;
+    inn.R = R;
+    if (!detail::all_finite(z) || !detail::all_finite(R)) {
+      inn.status = InnovationStatus::RejectedInvalid;
+      return inn;
+    }
+    inn.zhat = meas.h(x_);
+    inn.nu = Meas::residual(z, inn.zhat);
+    inn.H = meas.H(x_);
+    inn.cross_covariance.noalias() = P_ * inn.H.transpose();
+    inn.S.noalias() = inn.H * inn.cross_covariance;
+    inn.S += R;
+    detail::finish_innovation(inn, gate.threshold());
+    return inn;
+  }
+
+  // Applies an innovation from innovate() on this filter's current state; does not look at the
+  // gate (the caller decided). Refuses an innovation computed before the last state change.
+  template <int M>
+  UpdateStatus correct(const Innovation<N, M>& inn) {
+    if (!inn.valid()) return detail::to_update_status(inn);
+    if (inn.revision != revision_) return UpdateStatus::RejectedStale;
+    // K = P H' S^-1  <=>  S K' = H P  (S symmetric): one LLT solve, no inverse.
+    const Jacobian<N, M> K = inn.S_llt.solve(inn.cross_covariance.transpose()).transpose();
+    const StateType x = x_ + K * inn.nu;
+    Jacobian<N, N> IKH = Jacobian<N, N>::Identity();
+    IKH.noalias() -= K * inn.H;
+    CovarianceType P;
+    P.noalias() = IKH * P_ * IKH.transpose();
+    P.noalias() += K * inn.R * K.transpose();
+    return this->commit(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;
+  }
+
+  template <class Meas>
+  UpdateStatus update(const Meas& meas, const Vector<Meas::M>& z, const Covariance<Meas::M>& R,
+                      const ChiSquareGate<Meas::M>& gate = ChiSquareGate<Meas::M>::disabled()) {
+    const auto inn = innovate(meas, z, R, gate);
+    if (!inn.valid()) return detail::to_update_status(inn);
+    if (!inn.passes_gate()) return UpdateStatus::RejectedGate;
+    return correct(inn);
+  }
+};
+
+}  // namespace kfloc::filter

@@ -1,0 +1,47 @@
+#pragma once
+// Compile-time detection of a model's form (see model_base.hpp for the concepts).
+//   has_noise_input_v<P>   P has non-additive process noise (static constexpr int W)
+//   noise_dim_v<P>         W, or 0 for additive models
+//   has_distance_v<Meas>   Meas has double distance(const State&) const (adaptive noise)
+#include <type_traits>
+#include <utility>
+
+#include "kfloc/filter/types.hpp"
+
+namespace kfloc::filter {
+
+template <class P, class = void>
+struct has_noise_input : std::false_type {};
+template <class P>
+struct has_noise_input<P, std::void_t<decltype(P::W)>> : std::true_type {};
+template <class P>
+inline constexpr bool has_noise_input_v = has_noise_input<P>::value;
+
+template <class P, bool = has_noise_input_v<P>>
+struct noise_dim : std::integral_constant<int, 0> {};
+template <class P>
+struct noise_dim<P, true> : std::integral_constant<int, P::W> {};
+template <class P>
+inline constexpr int noise_dim_v = noise_dim<P>::value;
+
+template <class Meas, class = void>
+struct has_distance : std::false_type {};
+template <class Meas>
+struct has_distance<Meas, std::void_t<decltype(std::declval<const Meas&>().distance(
+                              std::declval<const State<Meas::N>&>()))>> : std::true_type {};
+template <class Meas>
+inline constexpr bool has_distance_v = has_distance<Meas>::value;
+
+// The distance a distance-adaptive noise policy uses: the model's distance(x), or 0.
+template <class Meas>
+double distance_of(const Meas& meas, const State<Meas::N>& x) {
+  if constexpr (has_distance_v<Meas>) {
+    return meas.distance(x);
+  } else {
+    (void)meas;
+    (void)x;
+    return 0.0;
+  }
+}
+
+}  // namespace kfloc::filter

@@ -1,0 +1,335 @@
+// Ekf and Ukf: exactness against the linear Kalman filter, gating, input guards, recoverable
+// numeric failures, stale innovations, snapshots, angle handling, long-run positive
+// definiteness.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "kfloc/models/underwater.hpp"
+#include "support.hpp"
+
+namespace kfloc::filter {
+namespace {
+
+using test::Gaussian;
+using test::LinearCv;
+using test::LinearCvNoiseInput;
+using test::LinearMeas;
+using test::ReferenceKf;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Covariance<3> meas_cov() {
+  Covariance<3> R;
+  R << 0.4, 0.1, 0.0, 0.1, 0.3, -0.05, 0.0, -0.05, 0.2;  // full matrix, correlated
+  return R;
+}
+
+State<4> x0() { return State<4>(1.0, -2.0, 0.5, 0.3); }
+Covariance<4> P0() {
+  Covariance<4> P = Covariance<4>::Identity() * 2.0;
+  P(0, 2) = P(2, 0) = 0.3;
+  return P;
+}
+
+// Runs a filter and the reference KF side by side on a seeded linear scenario and returns the
+// largest absolute difference of state and covariance seen over all steps.
+// discrete_q(dt) is the discrete process noise covariance the reference uses.
+template <class Filter, class Process, class DiscreteQ>
+double max_difference_to_kf(Filter& filter, const Process& process, DiscreteQ discrete_q) {
+  Gaussian g(42);
+  ReferenceKf kf{x0(), P0()};
+  EXPECT_TRUE(filter.initialize(x0(), P0()));
+  const LinearMeas meas;
+  const Covariance<3> R = meas_cov();
+  double worst = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const double dt = 0.05 + 0.05 * g.uniform();
+    typename Process::Input u;
+    u.accel = Eigen::Vector2d(g.normal(), g.normal());
+    EXPECT_EQ(filter.predict(process, u, dt), PredictStatus::Ok);
+    kf.predict(LinearCv::A(dt), LinearCv::A(dt) * kf.x + LinearCv::B(dt) * u.accel,
+               discrete_q(dt));
+    if (k % 2 == 0) {
+      const Vector<3> z = meas.h(kf.x) + g.sample<3>(R) * 3.0;
+      EXPECT_EQ(filter.update(meas, z, R), UpdateStatus::Fused);
+      kf.update(meas.Hm, z, R);
+    }
+    worst = std::max(worst, (filter.state() - kf.x).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (filter.covariance() - kf.P).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+Covariance<4> additive_q(double dt) { return LinearCv{}.Q(State<4>::Zero(), {}, dt); }
+Covariance<4> input_q(double dt) {
+  return LinearCv::B(dt) * LinearCvNoiseInput{}.Qw * LinearCv::B(dt).transpose();
+}
+
+TEST(LinearExactness, EkfEqualsKalmanFilter) {
+  Ekf<LinearCv> ekf;
+  EXPECT_LT(max_difference_to_kf(ekf, LinearCv{}, additive_q), 1e-9);
+}
+
+TEST(LinearExactness, UkfEqualsKalmanFilterForSeveralScalings) {
+  for (const UnscentedParams p : {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 1.0},
+                                  UnscentedParams{0.1, 2.0, 0.0}}) {
+    Ukf<LinearCv> ukf(p);
+    EXPECT_LT(max_difference_to_kf(ukf, LinearCv{}, additive_q), 1e-9) << "alpha " << p.alpha;
+  }
+}
+
+TEST(LinearExactness, AugmentedUkfAndEkfWithNonAdditiveNoiseEqualKalmanFilter) {
+  static_assert(has_noise_input_v<LinearCvNoiseInput> && !has_noise_input_v<LinearCv>);
+  Ukf<LinearCvNoiseInput> ukf(UnscentedParams{0.5, 2.0, 0.0});
+  static_assert(decltype(ukf)::NA == 6);
+  EXPECT_LT(max_difference_to_kf(ukf, LinearCvNoiseInput{}, input_q), 1e-9);
+  Ekf<LinearCvNoiseInput> ekf;
+  EXPECT_LT(max_difference_to_kf(ekf, LinearCvNoiseInput{}, input_q), 1e-9);
+}
+
+template <class F>
+class BothFilters : public ::testing::Test {};
+using FilterTypes = ::testing::Types<Ekf<LinearCv>, Ukf<LinearCv>>;
+TYPED_TEST_SUITE(BothFilters, FilterTypes);
+
+TYPED_TEST(BothFilters, InnovationIsExposedBeforeCorrection) {
+  TypeParam f;
+  ASSERT_TRUE(f.initialize(x0(), P0()));
+  const LinearMeas meas;
+  const Vector<3> z(1.5, -2.0, 0.0);
+  const ChiSquareGate<3> gate(0.99);
+  const auto inn = f.innovate(meas, z, meas_cov(), gate);
+  ASSERT_TRUE(inn.valid());
+  EXPECT_TRUE(f.state() == x0());  // innovate() does not touch the belief
+  const Covariance<3> S = meas.Hm * P0() * meas.Hm.transpose() + meas_cov();
+  const Vector<3> nu = z - meas.Hm * x0();
+  EXPECT_TRUE(inn.nu.isApprox(nu, 1e-12));
+  EXPECT_TRUE(inn.S.isApprox(S, 1e-12));
+  EXPECT_NEAR(inn.nis, nu.dot(S.inverse() * nu), 1e-12);
+  EXPECT_DOUBLE_EQ(inn.gate, gate.threshold());
+  EXPECT_NEAR(inn.test_ratio, inn.nis / gate.threshold(), 1e-15);
+  EXPECT_EQ(f.correct(inn), UpdateStatus::Fused);
+  // An innovation is bound to the belief it was computed from.
+  EXPECT_EQ(f.correct(inn), UpdateStatus::RejectedStale);
+}
+
+TYPED_TEST(BothFilters, NonFiniteInputsAreRejectedAndNeverReachTheState) {
+  TypeParam f;
+  ASSERT_TRUE(f.initialize(x0(), P0()));
+  const LinearMeas meas;
+  const auto x_before = f.state();
+  const auto P_before = f.covariance();
+  const auto rev = f.revision();
+  const Covariance<3> R = meas_cov();
+  for (const double bad : {kNaN, kInf, -kInf}) {
+    EXPECT_EQ(f.update(meas, Vector<3>(0.0, bad, 0.0), R), UpdateStatus::RejectedInvalid);
+    Covariance<3> Rbad = R;
+    Rbad(1, 2) = bad;
+    EXPECT_EQ(f.update(meas, Vector<3>(0.0, 0.0, 0.0), Rbad), UpdateStatus::RejectedInvalid);
+    LinearCv::Input u;
+    u.accel = Eigen::Vector2d(bad, 0.0);
+    EXPECT_EQ(f.predict(LinearCv{}, u, 0.1), PredictStatus::RejectedInvalid);
+    EXPECT_EQ(f.predict(LinearCv{}, {}, bad), PredictStatus::RejectedInvalid);
+  }
+  EXPECT_EQ(f.predict(LinearCv{}, {}, -0.1), PredictStatus::RejectedInvalid);
+  State<4> bad_x = x0();
+  bad_x[2] = kNaN;
+  EXPECT_FALSE(f.initialize(bad_x, P0()));
+  EXPECT_FALSE(f.initialize(x0(), -P0()));
+  EXPECT_TRUE(f.state() == x_before);
+  EXPECT_TRUE(f.covariance() == P_before);
+  EXPECT_EQ(f.revision(), rev);
+}
+
+// A model whose Q is so negative that the predicted covariance is indefinite.
+struct BrokenQ : LinearCv {
+  Covariance<4> Q(const State<4>&, const Input&, double) const {
+    return -100.0 * Covariance<4>::Identity();
+  }
+};
+
+TEST(NumericFailure, IndefiniteCovarianceIsReportedAndStateKept) {
+  Ekf<BrokenQ> ekf;
+  Ukf<BrokenQ> ukf;
+  ASSERT_TRUE(ekf.initialize(x0(), P0()));
+  ASSERT_TRUE(ukf.initialize(x0(), P0()));
+  EXPECT_EQ(ekf.predict(BrokenQ{}, {}, 0.1), PredictStatus::NumericFailure);
+  EXPECT_EQ(ukf.predict(BrokenQ{}, {}, 0.1), PredictStatus::NumericFailure);
+  EXPECT_TRUE(ekf.state() == x0() && ekf.covariance() == P0());
+  EXPECT_TRUE(ukf.state() == x0() && ukf.covariance() == P0());
+}
+
+TEST(NumericFailure, UkfAugmentedCholeskyFailureIsRecoverable) {
+  Ukf<LinearCvNoiseInput> ukf;
+  ASSERT_TRUE(ukf.initialize(x0(), P0()));
+  LinearCvNoiseInput broken;
+  broken.Qw = -Covariance<2>::Identity();  // augmented covariance not PD: Cholesky fails
+  EXPECT_EQ(ukf.predict(broken, {}, 0.1), PredictStatus::NumericFailure);
+  EXPECT_TRUE(ukf.state() == x0() && ukf.covariance() == P0());
+  // The filter is intact: a valid step afterwards works.
+  EXPECT_EQ(ukf.predict(LinearCvNoiseInput{}, {}, 0.1), PredictStatus::Ok);
+}
+
+TYPED_TEST(BothFilters, IndefiniteInnovationCovarianceIsANumericFailure) {
+  TypeParam f;
+  ASSERT_TRUE(f.initialize(x0(), P0()));
+  const LinearMeas meas;
+  const auto inn = f.innovate(meas, Vector<3>(0, 0, 0), -100.0 * Covariance<3>::Identity());
+  EXPECT_EQ(inn.status, InnovationStatus::NumericFailure);
+  EXPECT_EQ(f.correct(inn), UpdateStatus::NumericFailure);
+  EXPECT_TRUE(f.state() == x0() && f.covariance() == P0());
+  EXPECT_EQ(f.update(meas, Vector<3>(1, -2, 0), meas_cov()), UpdateStatus::Fused);
+}
+
+TYPED_TEST(BothFilters, CopyIsASnapshotForRewindAndReplay) {
+  TypeParam f;
+  ASSERT_TRUE(f.initialize(x0(), P0()));
+  const LinearMeas meas;
+  const TypeParam snapshot = f;
+  ASSERT_EQ(f.predict(LinearCv{}, {}, 0.1), PredictStatus::Ok);
+  ASSERT_EQ(f.update(meas, Vector<3>(1, -2, 0), meas_cov()), UpdateStatus::Fused);
+  const auto x_first = f.state();
+  const auto P_first = f.covariance();
+  f = snapshot;  // rewind
+  EXPECT_TRUE(f.state() == x0());
+  ASSERT_EQ(f.predict(LinearCv{}, {}, 0.1), PredictStatus::Ok);
+  ASSERT_EQ(f.update(meas, Vector<3>(1, -2, 0), meas_cov()), UpdateStatus::Fused);
+  EXPECT_TRUE(f.state() == x_first);  // replay is bit-identical
+  EXPECT_TRUE(f.covariance() == P_first);
+}
+
+// Seeded run of the linear model: every 10th measurement is an outlier of 30 sigma on one
+// component. With a 99.9 % gate a consistent measurement is rejected with probability 0.001:
+// over the 450 good ones the expected number of false rejections is 0.45, and P(X >= 5) for
+// Binomial(450, 0.001) is below 2e-4, so "at most 4" is a safe bound that still catches a
+// gate that is too tight.
+TYPED_TEST(BothFilters, GatingRejectsOutliersAndKeepsGoodData) {
+  TypeParam f;
+  Gaussian g(7);
+  const LinearCv process;
+  const LinearMeas meas;
+  const Covariance<3> R = meas_cov();
+  const ChiSquareGate<3> gate(0.999);
+  State<4> truth = x0();
+  ASSERT_TRUE(f.initialize(truth, P0() * 0.01));
+  int outliers = 0, outliers_rejected = 0, good = 0, good_rejected = 0;
+  for (int k = 0; k < 500; ++k) {
+    const double dt = 0.1;
+    truth = process.f(truth, {}, dt) + g.sample<4>(process.Q(truth, {}, dt));
+    ASSERT_EQ(f.predict(process, {}, dt), PredictStatus::Ok);
+    Vector<3> z = meas.h(truth) + g.sample<3>(R);
+    const bool outlier = k % 10 == 5;
+    if (outlier) z[k % 3] += (k % 20 < 10 ? 30.0 : -30.0) * std::sqrt(R(k % 3, k % 3));
+    const UpdateStatus s = f.update(meas, z, R, gate);
+    ASSERT_TRUE(s == UpdateStatus::Fused || s == UpdateStatus::RejectedGate);
+    if (outlier) {
+      ++outliers;
+      outliers_rejected += s == UpdateStatus::RejectedGate;
+    } else {
+      ++good;
+      good_rejected += s == UpdateStatus::RejectedGate;
+    }
+  }
+  EXPECT_EQ(outliers_rejected, outliers);
+  EXPECT_LE(good_rejected, 4) << "of " << good;
+  EXPECT_LT((f.state() - truth).template head<2>().norm(), 1.0);
+}
+
+TEST(Gate, QuantileComputedAtConfiguration) {
+  EXPECT_NEAR(ChiSquareGate<1>(0.95).threshold(), 3.841458820694124, 1e-9);
+  EXPECT_NEAR(ChiSquareGate<3>(0.99).threshold(), 11.344866730144373, 1e-9);
+  EXPECT_EQ(ChiSquareGate<2>::disabled().threshold(), kInf);
+  EXPECT_THROW(ChiSquareGate<2>(0.0), std::invalid_argument);
+  EXPECT_THROW(ChiSquareGate<2>(1.5), std::invalid_argument);
+  EXPECT_THROW(ChiSquareGate<2>{kNaN}, std::invalid_argument);
+}
+
+template <class F>
+class AngleFilters : public ::testing::Test {};
+using AngleFilterTypes = ::testing::Types<Ekf<test::Heading>, Ukf<test::Heading>>;
+TYPED_TEST_SUITE(AngleFilters, AngleFilterTypes);
+
+TYPED_TEST(AngleFilters, UpdateAcrossThePiCut) {
+  TypeParam f;
+  Covariance<2> P = Covariance<2>::Identity() * 0.01;
+  ASSERT_TRUE(f.initialize(State<2>(kPi - 0.05, 0.0), P));
+  const test::Compass compass;
+  const Covariance<1> R = Covariance<1>::Identity() * 0.01;
+  const auto inn = f.innovate(compass, Vector<1>(-kPi + 0.05), R);
+  ASSERT_TRUE(inn.valid());
+  EXPECT_NEAR(inn.nu[0], 0.1, 1e-9);  // the short way round
+  ASSERT_EQ(f.correct(inn), UpdateStatus::Fused);
+  // Equal weights: the estimate lands on the cut, +-pi.
+  EXPECT_NEAR(std::abs(f.state()[0]), kPi, 1e-6);
+  EXPECT_LE(std::abs(f.state()[0]), kPi);
+}
+
+TYPED_TEST(AngleFilters, PredictionWrapsAndKeepsSpread) {
+  TypeParam f;
+  Covariance<2> P;
+  P << 0.04, 0.0, 0.0, 0.01;  // sigma points straddle the cut
+  ASSERT_TRUE(f.initialize(State<2>(kPi - 0.02, 1.0), P));
+  ASSERT_EQ(f.predict(test::Heading{}, {}, 0.1), PredictStatus::Ok);
+  EXPECT_NEAR(f.state()[0], -kPi + 0.08, 1e-3);  // pi + 0.08 wrapped, not pulled towards 0
+  // A linear-Gaussian spread of ~0.2 rad is barely shrunk by the circular mean.
+  EXPECT_NEAR(f.covariance()(0, 0), 0.04 + 0.01 * 0.01 + 1e-5, 2e-3);
+}
+
+// Long seeded underwater run with ranges, depth and DVL: the covariance stays exactly
+// symmetric and positive definite at every step, and bounded.
+template <class F>
+class UnderwaterFilters : public ::testing::Test {};
+using UnderwaterTypes =
+    ::testing::Types<Ekf<models::UnderwaterProcess>, Ukf<models::UnderwaterProcess>>;
+TYPED_TEST_SUITE(UnderwaterFilters, UnderwaterTypes);
+
+TYPED_TEST(UnderwaterFilters, CovarianceStaysSymmetricPositiveDefinite) {
+  using namespace models;
+  TypeParam f;
+  Gaussian g(11);
+  const UnderwaterProcess process(Eigen::Vector3d(0.02, 0.02, 0.005).asDiagonal(), true);
+  const std::array<RangeToBeacon, 4> beacons = {
+      RangeToBeacon({0, 0, 0}), RangeToBeacon({100, 0, 0}), RangeToBeacon({0, 100, 0}),
+      RangeToBeacon({100, 100, 0})};
+  const Dvl dvl;
+  const Depth depth;
+  State<6> truth;
+  truth << 30, 40, 10, 1.0, 0.1, 0.0;
+  Covariance<6> P0u = Covariance<6>::Identity();
+  ASSERT_TRUE(f.initialize(truth, P0u));
+  Attitude att;
+  att.covariance = Eigen::Matrix3d::Identity() * std::pow(0.1 * kPi / 180.0, 2);
+  const auto R1 = Covariance<1>::Identity() * 0.01;
+  const auto Rd = Covariance<1>::Identity() * 0.04;
+  const Covariance<3> Rv = Covariance<3>::Identity() * 0.01;
+  for (int k = 0; k < 20000; ++k) {
+    const double dt = 0.01;
+    att.yaw = wrap_angle(0.2 * std::sin(k * 1e-3) + k * 2e-4);
+    truth = process.f(truth, att, dt) + g.sample<6>(process.Q(truth, att, dt));
+    ASSERT_EQ(f.predict(process, att, dt), PredictStatus::Ok) << k;
+    if (k % 10 == 0) {
+      const auto& b = beacons[(k / 10) % 4];
+      ASSERT_EQ(f.update(b, b.h(truth) + Vector<1>(0.1 * g.normal()), R1), UpdateStatus::Fused);
+    }
+    if (k % 2 == 0) {
+      ASSERT_EQ(f.update(depth, depth.h(truth) + Vector<1>(0.2 * g.normal()), Rd),
+                UpdateStatus::Fused);
+    }
+    if (k % 20 == 0) {
+      ASSERT_EQ(f.update(dvl, dvl.h(truth) + g.sample<3>(Rv), Rv), UpdateStatus::Fused);
+    }
+    const Covariance<6>& P = f.covariance();
+    ASSERT_TRUE(P == P.transpose()) << k;
+    ASSERT_EQ(Eigen::LLT<Covariance<6>>(P).info(), Eigen::Success) << k;
+  }
+  const Eigen::SelfAdjointEigenSolver<Covariance<6>> eig(f.covariance());
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+  EXPECT_LT(eig.eigenvalues().maxCoeff(), 1.0);  // bounded: it converged, not diverged
+  EXPECT_LT((f.state() - truth).template head<3>().norm(), 1.0);
+}
+
+}  // namespace
+}  // namespace kfloc::filter

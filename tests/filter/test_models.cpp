@@ -1,0 +1,260 @@
+// Underwater models: Jacobians against numeric differentiation, the discretised Q against
+// numeric integration of the continuous model, measurement-noise policies, trilateration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "kfloc/models/underwater.hpp"
+#include "support.hpp"
+
+namespace kfloc::models {
+namespace {
+
+using filter::Covariance;
+using filter::Jacobian;
+using filter::State;
+using filter::Vector;
+using filter::test::Gaussian;
+using filter::test::numeric_jacobian;
+
+// Analytic and numeric Jacobians agree to within the central difference's rounding error
+// (|x| ~ 50, step 1e-6: about 1e-8), far below any modelling mistake.
+template <class A, class B>
+void expect_close(const A& analytic, const B& numeric, double tol = 1e-6) {
+  EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), tol) << "analytic\n"
+                                                             << analytic << "\nnumeric\n"
+                                                             << numeric;
+}
+
+State<6> random_state(Gaussian& g) {
+  State<6> x;
+  for (int i = 0; i < 6; ++i) x[i] = (i < 3 ? 50.0 : 1.5) * g.normal();
+  return x;
+}
+
+Attitude random_attitude(Gaussian& g) {
+  Attitude a;
+  a.roll = 0.3 * g.normal();
+  a.pitch = 0.3 * g.normal();
+  a.yaw = 3.0 * (2.0 * g.uniform() - 1.0);
+  a.covariance = Eigen::Vector3d(1e-4, 2e-4, 5e-4).asDiagonal();
+  return a;
+}
+
+TEST(Rotation, IsProperAndFollowsNedConvention) {
+  Gaussian g(1);
+  for (int k = 0; k < 20; ++k) {
+    const Attitude a = random_attitude(g);
+    const Eigen::Matrix3d R = body_to_world(a.roll, a.pitch, a.yaw);
+    EXPECT_TRUE((R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-14));
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
+  }
+  // Heading east (yaw = +90 deg): body forward is world east.
+  const Eigen::Vector3d v = body_to_world(0, 0, filter::kPi / 2) * Eigen::Vector3d::UnitX();
+  EXPECT_TRUE(v.isApprox(Eigen::Vector3d::UnitY(), 1e-15));
+  // Nose up (pitch > 0): forward velocity climbs, i.e. negative down component.
+  EXPECT_LT((body_to_world(0, 0.2, 0) * Eigen::Vector3d::UnitX()).z(), 0.0);
+}
+
+TEST(Rotation, AttitudeJacobianMatchesNumeric) {
+  Gaussian g(2);
+  for (int k = 0; k < 20; ++k) {
+    const Attitude a = random_attitude(g);
+    const Eigen::Vector3d v(1.2 * g.normal(), 0.5 * g.normal(), 0.3 * g.normal());
+    const auto fn = [&](const Vector<3>& att) -> Vector<3> {
+      return body_to_world(att[0], att[1], att[2]) * v;
+    };
+    const Eigen::Matrix3d Jn = numeric_jacobian<3, 3>(fn, Vector<3>(a.roll, a.pitch, a.yaw));
+    expect_close(rotate_jacobian(a.roll, a.pitch, a.yaw, v), Jn);
+  }
+}
+
+TEST(UnderwaterProcess, JacobianMatchesNumeric) {
+  Gaussian g(3);
+  const UnderwaterProcess process;
+  for (int k = 0; k < 20; ++k) {
+    const State<6> x = random_state(g);
+    const Attitude a = random_attitude(g);
+    const double dt = 0.2 * g.uniform();
+    const auto fn = [&](const Vector<6>& s) -> Vector<6> { return process.f(s, a, dt); };
+    expect_close(process.F(x, a, dt), numeric_jacobian<6, 6>(fn, x));
+  }
+}
+
+// Q must equal int_0^dt Phi(s) L Sa L' Phi(s)' ds with Phi(s) = F(s) (constant attitude) and
+// L = [0; I] the input of the white acceleration: checked by composite Simpson integration.
+TEST(UnderwaterProcess, DiscreteNoiseMatchesNumericIntegration) {
+  Eigen::Matrix3d Sa;
+  Sa << 0.02, 0.005, 0.0, 0.005, 0.03, -0.002, 0.0, -0.002, 0.01;  // full matrix
+  const UnderwaterProcess process(Sa);
+  Attitude a;
+  a.roll = 0.1;
+  a.pitch = -0.2;
+  a.yaw = 2.0;
+  const double dt = 0.7;
+  const State<6> x = State<6>::Zero();
+  Jacobian<6, 3> L = Jacobian<6, 3>::Zero();
+  L.bottomRows<3>().setIdentity();
+  const int n = 200;  // even number of Simpson intervals; the integrand is a polynomial of degree 2
+  Covariance<6> integral = Covariance<6>::Zero();
+  for (int i = 0; i <= n; ++i) {
+    const double s = dt * i / n;
+    const Jacobian<6, 6> Phi = process.F(x, a, s);
+    const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    integral += w * Phi * L * Sa * L.transpose() * Phi.transpose();
+  }
+  integral *= dt / (3.0 * n);
+  EXPECT_TRUE(process.Q(x, a, dt).isApprox(integral, 1e-12));
+}
+
+TEST(UnderwaterProcess, AttitudeUncertaintyInflatesPositionNoiseWithSpeed) {
+  const UnderwaterProcess plain(Eigen::Matrix3d::Identity() * 0.01, false);
+  const UnderwaterProcess inflated(Eigen::Matrix3d::Identity() * 0.01, true);
+  Attitude a;
+  a.covariance = Eigen::Matrix3d::Identity() * 1e-4;
+  State<6> x = State<6>::Zero();
+  const double dt = 0.1;
+  EXPECT_TRUE(plain.Q(x, a, dt).isApprox(inflated.Q(x, a, dt)));  // at rest: no effect
+  x[3] = 2.0;  // 2 m/s forward; yaw error moves position sideways: var = 1e-4 * (2 * 0.1)^2
+  const Covariance<6> dQ = inflated.Q(x, a, dt) - plain.Q(x, a, dt);
+  EXPECT_NEAR(dQ(1, 1), 1e-4 * 0.04, 1e-15);
+  EXPECT_NEAR(dQ(2, 2), 1e-4 * 0.04, 1e-15);  // pitch error moves it vertically
+  EXPECT_NEAR(dQ(0, 0), 0.0, 1e-15);
+  EXPECT_TRUE(dQ.bottomRows<3>().isZero());
+}
+
+TEST(UnderwaterMeasurements, JacobiansMatchNumeric) {
+  Gaussian g(4);
+  const Dvl dvl;
+  const Depth depth;
+  const RangeToBeacon range(Eigen::Vector3d(10.0, -20.0, 2.0));
+  for (int k = 0; k < 20; ++k) {
+    const State<6> x = random_state(g);
+    expect_close(dvl.H(x), numeric_jacobian<3, 6>([&](const Vector<6>& s) { return dvl.h(s); }, x));
+    expect_close(depth.H(x),
+                 numeric_jacobian<1, 6>([&](const Vector<6>& s) { return depth.h(s); }, x));
+    expect_close(range.H(x),
+                 numeric_jacobian<1, 6>([&](const Vector<6>& s) { return range.h(s); }, x));
+    EXPECT_DOUBLE_EQ(range.distance(x), range.h(x)[0]);
+  }
+  // At the beacon itself the direction is undefined: no information, no NaN.
+  State<6> at = State<6>::Zero();
+  at.head<3>() = range.beacon();
+  EXPECT_TRUE(range.H(at).isZero());
+}
+
+TEST(UnderwaterMeasurements, NonAdditiveTestModelJacobiansMatchNumeric) {
+  const filter::test::LinearCvNoiseInput m;
+  const State<4> x(1, 2, 3, 4);
+  const filter::test::LinearCv::Input u;
+  const double dt = 0.3;
+  const auto fw = [&](const Vector<2>& w) -> Vector<4> { return m.f(x, u, w, dt); };
+  expect_close(m.G(x, u, dt), numeric_jacobian<4, 2>(fw, Vector<2>::Zero()));
+}
+
+TEST(MeasurementNoise, FixedLinearAndQuadraticKeepCorrelation) {
+  Covariance<2> R0;
+  R0 << 0.04, 0.012, 0.012, 0.09;  // sigma0 = (0.2, 0.3), rho = 0.2
+  const Vector<2> k(0.01, 0.02);
+  const auto fixed = filter::MeasurementNoise<2>::fixed(R0);
+  const auto lin = filter::MeasurementNoise<2>::linear(R0, k);
+  const auto quad = filter::MeasurementNoise<2>::quadratic(R0, k);
+  EXPECT_TRUE(fixed.covariance(100.0) == R0);
+  EXPECT_TRUE(lin.covariance(0.0).isApprox(R0));
+  const double d = 50.0;
+  const Covariance<2> Rl = lin.covariance(d);
+  EXPECT_NEAR(std::sqrt(Rl(0, 0)), 0.2 + 0.01 * d, 1e-12);
+  EXPECT_NEAR(std::sqrt(Rl(1, 1)), 0.3 + 0.02 * d, 1e-12);
+  EXPECT_NEAR(Rl(0, 1) / std::sqrt(Rl(0, 0) * Rl(1, 1)), 0.2, 1e-12);
+  const Covariance<2> Rq = quad.covariance(-d);  // |d|
+  EXPECT_NEAR(Rq(0, 0), 0.04 + std::pow(0.01 * d, 2), 1e-12);
+  EXPECT_NEAR(Rq(1, 1), 0.09 + std::pow(0.02 * d, 2), 1e-12);
+  EXPECT_NEAR(Rq(0, 1) / std::sqrt(Rq(0, 0) * Rq(1, 1)), 0.2, 1e-12);
+  EXPECT_TRUE(Rq == Rq.transpose());
+}
+
+TEST(MeasurementNoise, UsesTheModelsPredictedRange) {
+  const RangeToBeacon beacon(Eigen::Vector3d(0, 0, 0));
+  const auto noise = filter::MeasurementNoise<1>::linear(Covariance<1>(0.01), Vector<1>(0.001));
+  State<6> x = State<6>::Zero();
+  x.head<3>() = Eigen::Vector3d(300, 400, 0);  // 500 m away
+  EXPECT_NEAR(std::sqrt(noise.covariance_for(beacon, x)(0, 0)), 0.1 + 0.5, 1e-12);
+  // A model without distance(): d = 0.
+  EXPECT_NEAR(filter::MeasurementNoise<1>::linear(Covariance<1>(0.04), Vector<1>(1.0))
+                  .covariance_for(Depth{}, x)(0, 0),
+              0.04, 1e-15);
+  static_assert(filter::has_distance_v<RangeToBeacon> && !filter::has_distance_v<Depth>);
+}
+
+TEST(MeasurementNoise, InvalidConfigurationThrows) {
+  Covariance<2> bad;
+  bad << 1.0, 2.0, 2.0, 1.0;
+  EXPECT_THROW(filter::MeasurementNoise<2>::fixed(bad), std::invalid_argument);
+  EXPECT_THROW(filter::MeasurementNoise<2>::linear(Covariance<2>::Identity(), Vector<2>(-1, 0)),
+               std::invalid_argument);
+  Covariance<2> asym = Covariance<2>::Identity();
+  asym(0, 1) = 0.1;
+  EXPECT_THROW(filter::MeasurementNoise<2>::fixed(asym), std::invalid_argument);
+}
+
+std::vector<BeaconRange> ranges_to(const Eigen::Vector3d& p, double sigma, Gaussian* g) {
+  std::vector<BeaconRange> out;
+  for (const Eigen::Vector3d& b : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(200, 0, 1),
+                                  Eigen::Vector3d(0, 200, 2), Eigen::Vector3d(200, 200, 0)}) {
+    out.push_back({b, (p - b).norm() + (g ? sigma * g->normal() : 0.0), sigma});
+  }
+  return out;
+}
+
+TEST(Trilateration, ExactRangesGiveTheExactPosition) {
+  const Eigen::Vector3d p(60.0, 130.0, 25.0);
+  const auto res = trilaterate(ranges_to(p, 0.1, nullptr), p.z(), 0.2);
+  ASSERT_TRUE(res.ok()) << to_string(res.status);
+  EXPECT_LT((res.position - p).norm(), 1e-8);
+  EXPECT_NEAR(std::sqrt(res.covariance(2, 2)), 0.2, 0.05);  // depth dominated by the sensor
+  EXPECT_EQ(Eigen::LLT<Eigen::Matrix3d>(res.covariance).info(), Eigen::Success);
+}
+
+// Seeded Monte Carlo: the reported covariance describes the actual error. 200 trials; the
+// normalised squared error is chi-square(3) with mean 3 and variance 6, so the sample mean
+// has standard deviation sqrt(6/200) = 0.17: accept 3 +- 0.7 (about 4 sigma).
+TEST(Trilateration, CovarianceMatchesMonteCarloError) {
+  Gaussian g(5);
+  const Eigen::Vector3d p(60.0, 130.0, 25.0);
+  double sum = 0.0;
+  const int trials = 200;
+  for (int t = 0; t < trials; ++t) {
+    const auto res = trilaterate(ranges_to(p, 0.1, &g), p.z() + 0.2 * g.normal(), 0.2);
+    ASSERT_TRUE(res.ok());
+    const Eigen::Vector3d e = res.position - p;
+    sum += e.dot(res.covariance.llt().solve(e));
+  }
+  EXPECT_NEAR(sum / trials, 3.0, 0.7);
+}
+
+TEST(Trilateration, FailuresAreClear) {
+  const Eigen::Vector3d p(60.0, 130.0, 25.0);
+  auto three = ranges_to(p, 0.1, nullptr);
+  three.pop_back();
+  EXPECT_TRUE(trilaterate(three, p.z(), 0.2).ok());
+  three.pop_back();
+  EXPECT_EQ(trilaterate(three, p.z(), 0.2).status, TrilaterationStatus::TooFewRanges);
+
+  std::vector<BeaconRange> collinear;
+  for (double x : {0.0, 100.0, 200.0}) {
+    const Eigen::Vector3d b(x, 0.0, 0.0);
+    collinear.push_back({b, (p - b).norm(), 0.1});
+  }
+  EXPECT_EQ(trilaterate(collinear, p.z(), 0.2).status, TrilaterationStatus::DegenerateGeometry);
+
+  auto bad = ranges_to(p, 0.1, nullptr);
+  bad[1].range = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(trilaterate(bad, p.z(), 0.2).status, TrilaterationStatus::InvalidInput);
+  EXPECT_EQ(trilaterate(ranges_to(p, 0.1, nullptr), p.z(), 0.0).status,
+            TrilaterationStatus::InvalidInput);
+}
+
+}  // namespace
+}  // namespace kfloc::models

@@ -1,0 +1,109 @@
+// No heap allocation per predict/update step, for Ekf and Ukf on the underwater model (additive
+// noise) and on a model with non-additive noise (augmented UKF). The global operator new is
+// replaced in this binary and counts every allocation; the count must not move while steps run.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "kfloc/models/underwater.hpp"
+#include "support.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+// GCC's -Wmismatched-new-delete flags free() inside our own operator delete once it is inlined
+// next to a call of our operator new; the pair is malloc/free underneath, so it is matched.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return ::operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
+  return ::operator new(size, t);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace kfloc::filter {
+namespace {
+
+TEST(AllocationCounter, SeesAllocations) {
+  // Direct calls of the replaceable functions (a new-expression may legally be elided).
+  const long before = g_allocations.load();
+  void* p = ::operator new(64);
+  ::operator delete(p);
+  EXPECT_EQ(g_allocations.load() - before, 1);
+}
+
+template <class F>
+class NoAllocation : public ::testing::Test {};
+using Filters = ::testing::Types<Ekf<models::UnderwaterProcess>, Ukf<models::UnderwaterProcess>>;
+TYPED_TEST_SUITE(NoAllocation, Filters);
+
+TYPED_TEST(NoAllocation, UnderwaterStepsDoNotAllocate) {
+  using namespace models;
+  // Configuration may allocate (gates call boost once); the steps may not.
+  const UnderwaterProcess process(Eigen::Matrix3d::Identity() * 0.01, true);
+  const RangeToBeacon beacon({0, 0, 0});
+  const Dvl dvl;
+  const Depth depth;
+  const ChiSquareGate<1> gate1(0.997);
+  const ChiSquareGate<3> gate3(0.997);
+  const auto range_noise = MeasurementNoise<1>::linear(Covariance<1>(0.01), Vector<1>(0.001));
+  TypeParam f;
+  State<6> x;
+  x << 50, 60, 10, 1, 0, 0;
+  ASSERT_TRUE(f.initialize(x, Covariance<6>::Identity()));
+  Attitude att;
+  att.covariance = Eigen::Matrix3d::Identity() * 1e-6;
+  int fused = 0;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 1000; ++k) {
+    att.yaw = 1e-3 * k;
+    fused += f.predict(process, att, 0.01) == PredictStatus::Ok;
+    const Covariance<1> R = range_noise.covariance_for(beacon, f.state());
+    fused += f.update(beacon, Vector<1>(78.7), R, gate1) == UpdateStatus::Fused;
+    const auto inn = f.innovate(depth, Vector<1>(10.0), Covariance<1>(0.04));
+    if (inn.passes_gate()) fused += f.correct(inn) == UpdateStatus::Fused;
+    fused += f.update(dvl, Vector<3>(1, 0, 0), Covariance<3>::Identity() * 0.01, gate3) ==
+             UpdateStatus::Fused;
+    f.update(dvl, Vector<3>(NAN, 0, 0), Covariance<3>::Identity() * 0.01);  // rejected path
+  }
+  const long during = g_allocations.load() - before;
+  EXPECT_EQ(during, 0);
+  EXPECT_GT(fused, 3000);  // the steps really ran
+}
+
+TEST(NoAllocation, AugmentedUkfStepsDoNotAllocate) {
+  Ukf<test::LinearCvNoiseInput> ukf;
+  Ekf<test::LinearCvNoiseInput> ekf;
+  const test::LinearMeas meas;
+  const Covariance<3> R = Covariance<3>::Identity() * 0.1;
+  ASSERT_TRUE(ukf.initialize(State<4>::Zero(), Covariance<4>::Identity()));
+  ASSERT_TRUE(ekf.initialize(State<4>::Zero(), Covariance<4>::Identity()));
+  const long before = g_allocations.load();
+  for (int k = 0; k < 1000; ++k) {
+    ukf.predict(test::LinearCvNoiseInput{}, {}, 0.05);
+    ekf.predict(test::LinearCvNoiseInput{}, {}, 0.05);
+    ukf.update(meas, Vector<3>(0.1, 0.2, 0.0), R);
+    ekf.update(meas, Vector<3>(0.1, 0.2, 0.0), R);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace kfloc::filter
