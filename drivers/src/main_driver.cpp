@@ -47,7 +47,10 @@ int main(int argc, char** argv) {
     Utime last_heard = monotonic_utime(), last_status = last_heard;
     std::int64_t seen = 0;
     while (!shutdown_requested()) {
-      if (!handle_for(*lcm, 100)) throw std::runtime_error("LCM receive failed");
+      // A signal interrupts the wait (EINTR): that is a shutdown, not an LCM failure.
+      if (!handle_for(*lcm, 100) && !shutdown_requested()) {
+        throw std::runtime_error("LCM receive failed");
+      }
       const Utime now = monotonic_utime();
       if (node.counters().truth_received != seen) {
         seen = node.counters().truth_received;
