@@ -3,6 +3,7 @@
 // definiteness.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 

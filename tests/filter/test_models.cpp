@@ -50,12 +50,30 @@ TEST(Rotation, IsProperAndFollowsNedConvention) {
     const Eigen::Matrix3d R = body_to_world(a.roll, a.pitch, a.yaw);
     EXPECT_TRUE((R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-14));
     EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
+    const RotationFactors f = rotation_factors(a.roll, a.pitch, a.yaw);
+    EXPECT_LT((R - f.z * f.y * f.x).cwiseAbs().maxCoeff(), 1e-15);  // multiplied out right
   }
   // Heading east (yaw = +90 deg): body forward is world east.
   const Eigen::Vector3d v = body_to_world(0, 0, filter::kPi / 2) * Eigen::Vector3d::UnitX();
   EXPECT_TRUE(v.isApprox(Eigen::Vector3d::UnitY(), 1e-15));
   // Nose up (pitch > 0): forward velocity climbs, i.e. negative down component.
   EXPECT_LT((body_to_world(0, 0.2, 0) * Eigen::Vector3d::UnitX()).z(), 0.0);
+}
+
+TEST(Rotation, AttitudeInputCachesItsRotationPerAngles) {
+  Attitude a;
+  EXPECT_TRUE(a.rotation().isIdentity());
+  a.yaw = 0.3;
+  EXPECT_TRUE(a.rotation() == body_to_world(0, 0, 0.3));
+  a.roll = -0.1;
+  a.pitch = 0.2;
+  EXPECT_TRUE(a.rotation() == body_to_world(-0.1, 0.2, 0.3));
+  const Attitude copy = a;
+  a.yaw = 1.0;
+  EXPECT_TRUE(copy.rotation() == body_to_world(-0.1, 0.2, 0.3));
+  EXPECT_TRUE(a.rotation() == body_to_world(-0.1, 0.2, 1.0));
+  a.pitch = NAN;
+  EXPECT_FALSE(a.rotation().allFinite());  // a bad input propagates (and is then rejected)
 }
 
 TEST(Rotation, AttitudeJacobianMatchesNumeric) {

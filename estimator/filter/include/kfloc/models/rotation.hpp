@@ -28,8 +28,14 @@ inline RotationFactors rotation_factors(double roll, double pitch, double yaw) {
 }
 
 inline Eigen::Matrix3d body_to_world(double roll, double pitch, double yaw) {
-  const RotationFactors r = rotation_factors(roll, pitch, yaw);
-  return r.z * r.y * r.x;
+  const double cr = std::cos(roll), sr = std::sin(roll);
+  const double cp = std::cos(pitch), sp = std::sin(pitch);
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  Eigen::Matrix3d R;  // Rz(yaw) Ry(pitch) Rx(roll), multiplied out
+  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
+      -sp, cp * sr, cp * cr;
+  return R;
 }
 
 // Columns: d(R_nb v)/d roll, d pitch, d yaw.

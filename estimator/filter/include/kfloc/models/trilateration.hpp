@@ -16,6 +16,7 @@
 // degenerate geometry (beacons horizontally collinear or coincident: with depth known the
 // position is then ambiguous, mirrored about the beacons' line; or A singular), no
 // convergence. Runs once at start-up; it may allocate (it takes a std::vector).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 

@@ -38,7 +38,7 @@ class Depth : public filter::MeasurementModelBase<uw::kStateDim, 1> {
 class RangeToBeacon : public filter::MeasurementModelBase<uw::kStateDim, 1> {
  public:
   // Below this range (m) the direction to the beacon is undefined and H is set to zero: the
-  // measurement then carries no positional information (it still updates nothing).
+  // measurement then carries no positional information.
   static constexpr double kMinRange = 1e-6;
 
   explicit RangeToBeacon(const Eigen::Vector3d& beacon = Eigen::Vector3d::Zero())

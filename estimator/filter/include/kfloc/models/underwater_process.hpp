@@ -32,6 +32,24 @@ struct Attitude {
   double yaw = 0.0;
   // Covariance of (roll, pitch, yaw) in rad^2; used only when the model inflates Q with it.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+
+  // R_nb(roll, pitch, yaw), recomputed only when the angles changed since the last call: the
+  // UKF evaluates f at 2N + 1 sigma points with the same input, and the trigonometry would
+  // otherwise dominate its prediction. (The cache makes one Attitude object unsafe to share
+  // between threads; copies are independent.)
+  const Eigen::Matrix3d& rotation() const {
+    if (roll != cached_[0] || pitch != cached_[1] || yaw != cached_[2]) {
+      R_ = body_to_world(roll, pitch, yaw);
+      cached_[0] = roll;
+      cached_[1] = pitch;
+      cached_[2] = yaw;
+    }
+    return R_;
+  }
+
+ private:
+  mutable Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
+  mutable double cached_[3] = {0.0, 0.0, 0.0};  // R_ above is R_nb(0, 0, 0)
 };
 
 class UnderwaterProcess : public filter::ProcessModelBase<uw::kStateDim> {
@@ -48,7 +66,7 @@ class UnderwaterProcess : public filter::ProcessModelBase<uw::kStateDim> {
   bool uses_attitude_covariance() const { return use_attitude_covariance_; }
 
   StateT f(const StateT& x, const Input& u, double dt) const {
-    const Eigen::Matrix3d R = body_to_world(u.roll, u.pitch, u.yaw);
+    const Eigen::Matrix3d& R = u.rotation();
     StateT out = x;
     out.head<3>() += R * x.tail<3>() * dt;
     return out;
@@ -56,12 +74,12 @@ class UnderwaterProcess : public filter::ProcessModelBase<uw::kStateDim> {
 
   filter::Jacobian<N, N> F(const StateT& /*x*/, const Input& u, double dt) const {
     filter::Jacobian<N, N> J = filter::Jacobian<N, N>::Identity();
-    J.topRightCorner<3, 3>() = body_to_world(u.roll, u.pitch, u.yaw) * dt;
+    J.topRightCorner<3, 3>() = u.rotation() * dt;
     return J;
   }
 
   filter::Covariance<N> Q(const StateT& x, const Input& u, double dt) const {
-    const Eigen::Matrix3d R = body_to_world(u.roll, u.pitch, u.yaw);
+    const Eigen::Matrix3d& R = u.rotation();
     const double dt2 = dt * dt;
     filter::Covariance<N> q;
     q.topLeftCorner<3, 3>() = R * Sa_ * R.transpose() * (dt2 * dt / 3.0);
