@@ -44,5 +44,38 @@ sensors:
   # range: {outliers: {probability: 0.05}}   # every range
   # range3: {dropout_probability: 0.1}       # one beacon
 
-# The estimator's own section (read by the estimator; the simulation ignores it).
-estimator: {}
+# The estimator's own section (read by kfloc-estimator and kfloc-replay; the simulation
+# ignores it). State [n, e, d, u, v, w]: docs/models.md. How the values were chosen:
+# docs/results.md, "Tuning".
+estimator:
+  model: underwater
+  lag: 0.3                 # s: late measurements inside this horizon are fused in order
+  gate_probability: 0.999  # chi-square gate per update
+  max_consecutive_range_rejections: 40   # then the filter re-initialises
+  process:
+    # sqrt of the body-frame acceleration spectral density, m/s^(3/2) per axis
+    # (or a full 3x3 spectral density matrix in m^2/s^3)
+    acceleration_noise: [0.03, 0.03, 0.03]
+    max_step: 0.05         # s: longer predictions are split
+  ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
+  initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  sensors:                 # names match the drivers' (gating is evaluated per name)
+    ahrs: {channel: SENSOR_AHRS, type: attitude}
+    dvl:
+      channel: SENSOR_DVL
+      type: velocity
+      noise: {covariance: [0.1, 0.1, 0.1]}          # m/s, Table 3.6
+    depth:
+      channel: SENSOR_DEPTH
+      type: depth
+      noise: {covariance: [0.2]}                    # m, Table 3.6
+    # Ranges, m: sigma(d) = 0.1 + k d (form linear; slope k = 0 is the fixed case)
+    range1: {channel: SENSOR_RANGE1, type: range, beacon: 1,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+    range2: {channel: SENSOR_RANGE2, type: range, beacon: 2,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+    range3: {channel: SENSOR_RANGE3, type: range, beacon: 3,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+    range4: {channel: SENSOR_RANGE4, type: range, beacon: 4,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}

@@ -1,6 +1,6 @@
 kfloc_add_test(kfloc_common_tests
-  SOURCES config_test.cpp clock_test.cpp
-  LIBS kfloc_common)
+  SOURCES config_test.cpp clock_test.cpp lcm_decode_test.cpp
+  LIBS kfloc_common kfloc_lcmtypes)
 
 # Encodes one message of every kind in C++ for the cross-language round-trip test.
 add_executable(kfloc_encode_samples encode_samples.cpp)

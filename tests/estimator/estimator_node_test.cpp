@@ -1,0 +1,164 @@
+#include <gtest/gtest.h>
+
+#include <map>
+#include <vector>
+
+#include "kfloc/ahrs_t.hpp"
+#include "kfloc/depth_t.hpp"
+#include "kfloc/dvl_t.hpp"
+#include "kfloc/estimator/estimator_node.hpp"
+#include "kfloc/range_t.hpp"
+#include "synthetic_underwater.hpp"
+
+namespace kfloc::estimator {
+namespace {
+
+struct Message {
+  std::string channel;
+  std::vector<std::uint8_t> bytes;
+  bool operator==(const Message& o) const { return channel == o.channel && bytes == o.bytes; }
+};
+
+class RecordingPublisher final : public Publisher {
+ public:
+  void publish(const std::string& channel, const void* data, int size) override {
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    messages.push_back({channel, std::vector<std::uint8_t>(p, p + size)});
+  }
+  std::vector<Message> messages;
+  int count(const std::string& channel) const {
+    int n = 0;
+    for (const auto& m : messages) n += m.channel == channel;
+    return n;
+  }
+};
+
+template <typename T>
+Message encode(const std::string& channel, const T& msg) {
+  Message m{channel, std::vector<std::uint8_t>(static_cast<std::size_t>(msg.getEncodedSize()))};
+  msg.encode(m.bytes.data(), 0, static_cast<int>(m.bytes.size()));
+  return m;
+}
+
+// The synthetic measurements as the LCM messages the drivers would publish.
+std::vector<Message> as_messages(const testing::Dataset& d) {
+  std::vector<Message> out;
+  for (const auto& m : d.measurements) {
+    switch (m.kind) {
+      case SensorKind::Attitude: {
+        ahrs_t a{};
+        a.utime = m.utime;
+        for (int k = 0; k < 3; ++k) {
+          a.attitude[k] = m.z[static_cast<std::size_t>(k)];
+          a.angular_rate[k] = m.z[static_cast<std::size_t>(k + 3)];
+        }
+        out.push_back(encode("SENSOR_AHRS", a));
+        break;
+      }
+      case SensorKind::Velocity: {
+        dvl_t v{};
+        v.utime = m.utime;
+        v.bottom_lock = true;
+        for (int k = 0; k < 3; ++k) v.velocity[k] = m.z[static_cast<std::size_t>(k)];
+        out.push_back(encode("SENSOR_DVL", v));
+        break;
+      }
+      case SensorKind::Depth: {
+        depth_t dd{};
+        dd.utime = m.utime;
+        dd.depth = m.z[0];
+        out.push_back(encode("SENSOR_DEPTH", dd));
+        break;
+      }
+      case SensorKind::Range: {
+        range_t r{};
+        r.utime = m.utime;
+        r.beacon_id = m.id;
+        r.range = m.z[0];
+        out.push_back(encode("SENSOR_RANGE" + std::to_string(m.id), r));
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  return out;
+}
+
+std::unique_ptr<EstimatorNode> make_node(Publisher& pub, const std::string& algorithm) {
+  const auto scenario = Config::parse(testing::kScenario, "test-scenario");
+  return std::make_unique<EstimatorNode>(
+      make_estimator(scenario, algorithm),
+      read_node_options(scenario.child("estimator"), algorithm), pub);
+}
+
+TEST(EstimatorNode, PublishesEstimatesInnovationsAndStatus) {
+  const auto input = as_messages(testing::make_dataset(30.0, 8));
+  RecordingPublisher pub;
+  auto node = make_node(pub, "ukf");
+  EXPECT_EQ(node->channels().size(), 7u);
+  for (const auto& m : input) {
+    node->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
+  }
+  node->flush();
+  EXPECT_GT(pub.count("EST_UKF"), 1000);
+  EXPECT_GT(pub.count("INNOV_UKF"), 1000);
+  EXPECT_GE(pub.count("STATUS_UKF"), 50);  // 2 Hz over 30 s
+  estimate_t est;
+  const auto& last = *std::find_if(pub.messages.rbegin(), pub.messages.rend(),
+                                   [](const Message& m) { return m.channel == "EST_UKF"; });
+  ASSERT_EQ(est.decode(last.bytes.data(), 0, static_cast<int>(last.bytes.size())),
+            static_cast<int>(last.bytes.size()));
+  EXPECT_EQ(est.filter, "ukf");
+  EXPECT_EQ(est.n, 6);
+  EXPECT_EQ(est.state_names[3], "u");
+  EXPECT_NEAR(est.covariance[0][1], est.covariance[1][0], 1e-15);
+  const auto status = node->status();
+  EXPECT_EQ(+status.health, +estimator_status_t::HEALTH_OK) << status.message;
+  EXPECT_EQ(status.num_sensors, 7);
+  EXPECT_GT(status.sensors[testing::kRange1].fused_count, 250);
+}
+
+// Garbage bytes and non-finite values are counted and dropped; the estimate stays finite.
+TEST(EstimatorNode, MalformedAndNonFiniteMessagesAreCountedAndDropped) {
+  const auto input = as_messages(testing::make_dataset(20.0, 9));
+  RecordingPublisher pub;
+  auto node = make_node(pub, "ekf");
+  for (const auto& m : input) {
+    node->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
+  }
+  const std::uint8_t garbage[7] = {1, 2, 3, 4, 5, 6, 7};
+  node->on_message("SENSOR_RANGE2", garbage, sizeof(garbage), 0);
+  range_t nan_range{};
+  nan_range.utime = node->core().newest();
+  nan_range.beacon_id = 2;
+  nan_range.range = std::numeric_limits<double>::quiet_NaN();
+  const auto bad = encode("SENSOR_RANGE2", nan_range);
+  node->on_message(bad.channel, bad.bytes.data(), static_cast<int>(bad.bytes.size()), 0);
+  node->flush();
+  EXPECT_EQ(node->counters().malformed, 1);
+  EXPECT_EQ(node->counters().invalid, 1);
+  Estimate e;
+  ASSERT_TRUE(node->core().estimate_at(node->core().fused_until(), e));
+  EXPECT_TRUE(e.x.allFinite() && e.P.allFinite());
+}
+
+// Same inputs, same outputs: what replay relies on to reproduce a live run.
+TEST(EstimatorNode, SameInputsGiveIdenticalOutputs) {
+  const auto input = as_messages(testing::make_dataset(20.0, 10));
+  RecordingPublisher a, b;
+  auto na = make_node(a, "ekf");
+  auto nb = make_node(b, "ekf");
+  for (const auto& m : input) {
+    na->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 1);
+    nb->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 999);
+  }
+  std::vector<Message> ea, eb;  // status carries wall-clock latency: compare the rest
+  for (const auto& m : a.messages) if (m.channel != "STATUS_EKF") ea.push_back(m);
+  for (const auto& m : b.messages) if (m.channel != "STATUS_EKF") eb.push_back(m);
+  EXPECT_GT(ea.size(), 500u);
+  EXPECT_TRUE(ea == eb);
+}
+
+}  // namespace
+}  // namespace kfloc::estimator
