@@ -105,7 +105,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
   bool ok = false;
   switch (spec.kind) {
     case SensorKind::Attitude: {
-      ahrs_t msg;
+      ahrs_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
         m.dim = 6;
@@ -117,7 +117,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       break;
     }
     case SensorKind::Velocity: {
-      dvl_t msg;
+      dvl_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
         m.dim = 3;
@@ -132,7 +132,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       break;
     }
     case SensorKind::Depth: {
-      depth_t msg;
+      depth_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
         m.dim = 1;
@@ -141,7 +141,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       break;
     }
     case SensorKind::Range: {
-      range_t msg;
+      range_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         if (msg.beacon_id != spec.id) return false;
         m.utime = msg.utime;
@@ -152,7 +152,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       break;
     }
     case SensorKind::Odometry: {
-      wheel_odometry_t msg;
+      wheel_odometry_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
         m.dim = 4;
@@ -162,7 +162,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       break;
     }
     case SensorKind::Landmark: {
-      lrf_scan_t msg;
+      lrf_scan_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         ++state.received;
         state.seen = true;
