@@ -39,9 +39,11 @@ BatchResult generate_batch_log(const Scenario& scenario, const std::string& path
   };
 
   const auto steps = static_cast<std::int64_t>(std::llround(scenario.duration / scenario.truth_step));
+  Utime next_scenario = 0;  // SIM_SCENARIO at t = 0 and then once per simulated second
   for (std::int64_t k = 0; k <= steps; ++k) {
     const sim::TruthState& truth = vehicle.state();
-    if (truth.utime % 1000000 == 0) {
+    if (truth.utime >= next_scenario) {
+      next_scenario += 1000000;
       if (cancelled != nullptr && cancelled()) break;
       queue.push(truth.utime, {kScenarioChannel,
                                encode(scenario_message(scenario, truth.utime, resolved))});

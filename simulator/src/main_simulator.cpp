@@ -49,10 +49,12 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::duration<double>(start_delay));
 
     const PacedClock clock(0, speed);
+    Utime next_scenario = 0;  // SIM_SCENARIO at t = 0 and then once per simulated second
     for (long long k = 0; k <= steps && !shutdown_requested(); ++k) {
       const sim::TruthState& truth = vehicle.state();
       clock.sleep_until(truth.utime);
-      if (truth.utime % 1000000 == 0) {
+      if (truth.utime >= next_scenario) {
+        next_scenario += 1000000;
         publish(*lcm, kScenarioChannel, scenario_message(scenario, truth.utime, resolved));
       }
       publish(*lcm, kTruthChannel, to_message(truth));
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
       }
       vehicle.step();
     }
-    spdlog::info("done at t={:.2f} s", to_seconds(vehicle.state().utime - to_utime(scenario.truth_step)));
+    spdlog::info("done at t={:.2f} s", to_seconds(vehicle.state().utime) - scenario.truth_step);
     return 0;
   });
 }
