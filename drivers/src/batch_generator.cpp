@@ -21,6 +21,7 @@ BatchResult generate_batch_log(const Scenario& scenario, const std::string& path
 
   sim::UnderwaterVehicle vehicle(scenario.mission, scenario.truth_step);
   std::vector<SensorSampler> samplers;
+  samplers.reserve(scenario.sensors.size());  // Measurement::params points into them
   for (const auto& p : scenario.sensors) samplers.emplace_back(scenario, p.name);
   const std::string resolved = resolved_yaml(scenario);
 
