@@ -29,12 +29,14 @@ int main(int argc, char** argv) {
   CLI::App app{"kfloc-estimator: real-time EKF/UKF fusion of the sensor channels"};
   kfloc::ProcessOptions common;
   kfloc::add_process_options(app, common);
-  std::string config_path, algorithm = "ekf", name;
+  std::string config_path, algorithm = "ekf", name, section = "estimator";
   kfloc::estimator::RealtimeOptions rt;
   app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--filter", algorithm, "ekf or ukf")->check(CLI::IsMember({"ekf", "ukf"}));
   app.add_option("--name", name, "instance name: channels EST_<NAME>, ... (default: --filter)");
+  app.add_option("--section", section, "the scenario's estimator section to use")
+      ->capture_default_str();
   app.add_option("--rt-priority", rt.priority, "SCHED_FIFO priority 1..99 (0: off)")
       ->check(CLI::Range(0, 99));
   app.add_option("--cpu", rt.cpus, "pin to these CPUs (repeatable)");
@@ -43,9 +45,9 @@ int main(int argc, char** argv) {
   return kfloc::run_process("kfloc-estimator", app, common, argc, argv, [&] {
     if (name.empty()) name = algorithm;
     const auto scenario = kfloc::Config::load(config_path);
-    auto core = kfloc::estimator::make_estimator(scenario, algorithm);
-    const auto options = kfloc::estimator::read_node_options(scenario.child("estimator"), name);
-    scenario.child("estimator").finish();
+    auto core = kfloc::estimator::make_estimator(scenario, algorithm, section);
+    const auto options = kfloc::estimator::read_node_options(scenario.child(section), name);
+    scenario.child(section).finish();
 
     auto lcm = kfloc::open_lcm(common.lcm_url);
     LcmPublisher publisher(*lcm);

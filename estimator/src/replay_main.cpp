@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   kfloc::ProcessOptions common;
   kfloc::add_process_options(app, common);
   std::string config_path, in_path, out_path;
-  std::vector<std::string> filters{"ekf"}, names;
+  std::vector<std::string> filters{"ekf"}, names, sections;
   bool estimates_only = false;
   app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
       ->required()->check(CLI::ExistingFile);
@@ -49,11 +49,14 @@ int main(int argc, char** argv) {
   app.add_option("--filter", filters, "ekf and/or ukf (repeatable)")
       ->check(CLI::IsMember({"ekf", "ukf"}));
   app.add_option("--name", names, "instance names, one per --filter (default: the filter)");
+  app.add_option("--section", sections,
+                 "estimator sections of the scenario, one per --filter (default: estimator)");
   app.add_flag("--estimates-only", estimates_only, "do not copy the input events");
 
   return kfloc::run_process("kfloc-replay", app, common, argc, argv, [&]() -> int {
-    if (!names.empty() && names.size() != filters.size()) {
-      spdlog::error("--name must be given once per --filter");
+    if ((!names.empty() && names.size() != filters.size()) ||
+        (!sections.empty() && sections.size() != filters.size())) {
+      spdlog::error("--name and --section must be given once per --filter, or not at all");
       return 1;
     }
     const auto scenario = kfloc::Config::load(config_path);
@@ -67,14 +70,15 @@ int main(int argc, char** argv) {
     std::vector<std::set<std::string>> subscribed;
     for (std::size_t i = 0; i < filters.size(); ++i) {
       const std::string name = names.empty() ? filters[i] : names[i];
-      auto core = kfloc::estimator::make_estimator(scenario, filters[i]);
+      const std::string section = sections.empty() ? "estimator" : sections[i];
+      auto core = kfloc::estimator::make_estimator(scenario, filters[i], section);
       nodes.push_back(std::make_unique<kfloc::estimator::EstimatorNode>(
-          std::move(core), kfloc::estimator::read_node_options(scenario.child("estimator"), name),
+          std::move(core), kfloc::estimator::read_node_options(scenario.child(section), name),
           publisher));
+      scenario.child(section).finish();
       const auto channels = nodes.back()->channels();
       subscribed.emplace_back(channels.begin(), channels.end());
     }
-    scenario.child("estimator").finish();
 
     std::int64_t events = 0;
     while (const lcm::LogEvent* event = in.readNextEvent()) {

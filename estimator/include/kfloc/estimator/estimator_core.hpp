@@ -47,9 +47,11 @@ class EstimatorCore {
   virtual const std::string& algorithm() const = 0;
 };
 
-// Builds the estimator for `algorithm` ("ekf" or "ukf") from the scenario's `estimator`
-// section (and the parts of the scenario the model needs, e.g. beacon positions).
+// Builds the estimator for `algorithm` ("ekf" or "ukf") from the scenario's section named
+// `section` (default `estimator`; a scenario may hold several, e.g. one per experiment)
+// and the parts of the scenario the model needs (beacon or landmark positions).
 // Throws ConfigError with file, key and line on bad configuration.
-std::unique_ptr<EstimatorCore> make_estimator(const Config& scenario, const std::string& algorithm);
+std::unique_ptr<EstimatorCore> make_estimator(const Config& scenario, const std::string& algorithm,
+                                              const std::string& section = "estimator");
 
 }  // namespace kfloc::estimator
