@@ -1,0 +1,158 @@
+# Indoor scenario (thesis Part A): a differential-drive robot with wheel odometry and a
+# laser range finder (LRF) that sees reflectors, in a 100 m x 40 m floor. Read by
+# kfloc-simulator, kfloc-driver (--sensor odometry | lrf), kfloc-batch-generate and the
+# estimator. Every key is described in docs/sensors.md ("Indoor scenario").
+#
+# Frame: planar world x in [0, 100], y in [0, 40] (m), z up; heading theta counter-
+# clockwise from +x, in (-pi, pi]. Bearings: counter-clockwise from the robot's forward axis.
+scenario:
+  name: indoor-floor
+  seed: 1
+  duration: 420.0          # s: one pass of the route (about 400 s) and a little more
+
+# Floor plan: the outer walls, an east-west corridor (y 18..22) along the whole floor,
+# rooms south and north of it with 2 m doorways, and a hall (x 60..100, y 22..40) with
+# two doors and three free-standing pillars.
+world:
+  size: [100.0, 40.0]
+  walls:                   # segments [[x1, y1], [x2, y2]], m
+    # outer walls
+    - [[0.0, 0.0], [100.0, 0.0]]
+    - [[100.0, 0.0], [100.0, 40.0]]
+    - [[100.0, 40.0], [0.0, 40.0]]
+    - [[0.0, 40.0], [0.0, 0.0]]
+    # corridor, south side (y = 18): doorways x 11-13, 36-38, 61-63, 86-88
+    - [[0.0, 18.0], [11.0, 18.0]]
+    - [[13.0, 18.0], [36.0, 18.0]]
+    - [[38.0, 18.0], [61.0, 18.0]]
+    - [[63.0, 18.0], [86.0, 18.0]]
+    - [[88.0, 18.0], [100.0, 18.0]]
+    # corridor, north side (y = 22): doorways x 14-16, 44-46, 70-72 and 92-94 (hall)
+    - [[0.0, 22.0], [14.0, 22.0]]
+    - [[16.0, 22.0], [44.0, 22.0]]
+    - [[46.0, 22.0], [70.0, 22.0]]
+    - [[72.0, 22.0], [92.0, 22.0]]
+    - [[94.0, 22.0], [100.0, 22.0]]
+    # south rooms S1..S4 (x 0-25, 25-50, 50-75, 75-100)
+    - [[25.0, 0.0], [25.0, 18.0]]
+    - [[50.0, 0.0], [50.0, 18.0]]
+    - [[75.0, 0.0], [75.0, 18.0]]
+    # north rooms N1 (x 0-30), N2 (x 30-60) and the hall (x 60-100)
+    - [[30.0, 22.0], [30.0, 40.0]]
+    - [[60.0, 22.0], [60.0, 40.0]]
+  # Reflector positions are the reflectors' centres. Wall reflectors sit 5 cm in front of
+  # the wall face they are mounted on (so a wall hides them from its other side), corner
+  # reflectors 10 cm into the room on the corner's diagonal; pillars stand free.
+  landmarks:
+    # corridor, south face (y = 18.05)
+    - {id: 1, position: [5.0, 18.05], kind: reflector}
+    - {id: 2, position: [20.0, 18.05], kind: reflector}
+    - {id: 3, position: [30.0, 18.05], kind: reflector}
+    - {id: 4, position: [45.0, 18.05], kind: reflector}
+    - {id: 5, position: [55.0, 18.05], kind: reflector}
+    - {id: 6, position: [68.0, 18.05], kind: reflector}
+    - {id: 7, position: [80.0, 18.05], kind: reflector}
+    - {id: 8, position: [97.0, 18.05], kind: reflector}
+    # corridor, north face (y = 21.95)
+    - {id: 9, position: [10.0, 21.95], kind: reflector}
+    - {id: 10, position: [25.0, 21.95], kind: reflector}
+    - {id: 11, position: [40.0, 21.95], kind: reflector}
+    - {id: 12, position: [52.0, 21.95], kind: reflector}
+    - {id: 13, position: [65.0, 21.95], kind: reflector}
+    - {id: 14, position: [78.0, 21.95], kind: reflector}
+    - {id: 15, position: [88.0, 21.95], kind: reflector}
+    # corridor ends
+    - {id: 16, position: [0.05, 20.0], kind: reflector}
+    - {id: 17, position: [99.95, 20.0], kind: reflector}
+    # room S2 (x 25-50, y 0-18): corners and walls
+    - {id: 18, position: [25.1, 0.1], kind: corner}
+    - {id: 19, position: [49.9, 0.1], kind: corner}
+    - {id: 20, position: [49.9, 17.9], kind: corner}
+    - {id: 21, position: [25.1, 17.9], kind: corner}
+    - {id: 22, position: [37.5, 0.05], kind: reflector}
+    - {id: 23, position: [25.05, 9.0], kind: reflector}
+    - {id: 24, position: [49.95, 9.0], kind: reflector}
+    # hall (x 60-100, y 22-40): pillars, corners and walls
+    - {id: 25, position: [70.0, 31.0], kind: pillar}
+    - {id: 26, position: [80.0, 31.0], kind: pillar}
+    - {id: 27, position: [90.0, 31.0], kind: pillar}
+    - {id: 28, position: [60.1, 39.9], kind: corner}
+    - {id: 29, position: [99.9, 39.9], kind: corner}
+    - {id: 30, position: [99.9, 22.1], kind: corner}
+    - {id: 31, position: [60.1, 22.1], kind: corner}
+    - {id: 32, position: [80.0, 39.95], kind: reflector}
+    - {id: 33, position: [99.95, 31.0], kind: reflector}
+    - {id: 34, position: [60.05, 31.0], kind: reflector}
+    - {id: 35, position: [82.0, 22.05], kind: reflector}
+
+# The robot's route: east along the corridor, through room S2 (a stop in it), on to the
+# hall, twice round the pillars (the loop), out of the hall's second door and back west
+# along the corridor to a stop at the start.
+route:
+  start: {position: [8.0, 20.0], heading_deg: 0.0}
+  repeat: true             # after the last waypoint start over at the first
+  waypoints:               # [x, y] or {at: [x, y], stop: seconds}
+    - [37.0, 20.0]         # 0  corridor, at door S2
+    - [37.0, 15.0]         # 1  through the door
+    - [44.0, 9.0]          # 2
+    - {at: [31.0, 5.0], stop: 5.0}   # 3  stop in room S2
+    - [31.0, 13.0]         # 4
+    - [37.0, 15.5]         # 5
+    - [37.0, 20.0]         # 6  back in the corridor
+    - [71.0, 20.0]         # 7  at hall door 1
+    - [71.0, 25.0]         # 8  in the hall
+    - [75.0, 26.0]         # 9  loop round the pillars (9..12, twice)
+    - [75.0, 36.0]         # 10
+    - [95.0, 36.0]         # 11
+    - [95.0, 26.0]         # 12
+    - [93.0, 24.5]         # 13 hall door 2
+    - [93.0, 20.0]         # 14 corridor
+    - {at: [8.0, 20.0], stop: 5.0}   # 15 back at the start
+  loops:
+    - {from: 9, to: 12, times: 2}
+
+# Differential drive: nominal geometry (what the odometry assumes) and the kinematic
+# limits of the truth simulation (a unicycle following the route).
+robot:
+  wheel_radius: 0.10       # m, nominal
+  track: 0.50              # m, nominal distance between the wheels
+  speed: 0.8               # m/s cruise
+  max_accel: 0.5           # m/s^2, |dv/dt|
+  max_turn_rate_deg: 45.0  # |omega|
+  max_turn_accel_deg: 90.0 # |d omega / dt|, deg/s^2
+  heading_gain: 1.5        # omega command per rad of heading error, 1/s
+  acceptance_radius: 0.4   # m: a waypoint counts as reached inside this distance
+
+sensors:
+  preset: none             # the indoor sensors are configured here in full
+  outliers: true           # false: no slip events, no false detections
+  odometry:
+    period: 0.02           # s (50 Hz)
+    jitter_sigma: 0.0005   # s
+    latency: 0.002         # s
+    ticks_per_revolution: 4096
+    wheel_radius_error: [0.004, -0.003]   # true radius = nominal * (1 + e), left, right
+    track_error: 0.01      # true track = nominal * (1 + e)
+    # Wheel-travel noise per interval: Var n_w = k_w^2 |d_w|, corr(n_l, n_r) = correlation
+    noise: {k: [0.01, 0.01], correlation: 0.3}
+    # Slip events: probability per interval p = probability + turn_probability * |omega|
+    # (omega in rad/s); a slipping wheel rolls (1 + f) times its ground travel, f ~ Exp(mean)
+    slip: {probability: 0.002, turn_probability: 0.02, mean_fraction: 0.05}
+  lrf:
+    period: 0.2            # s (5 Hz)
+    jitter_sigma: 0.002    # s
+    latency: 0.02          # s
+    fov_deg: 270.0
+    min_range: 0.2         # m
+    max_range: 30.0        # m
+    known_ids: true        # false: every observation has landmark_id -1 (associate!)
+    # sigma_r = range_sigma + range_slope * d; full 2x2 covariance with `correlation`
+    noise: {range_sigma: 0.02, range_slope: 0.01, bearing_sigma_deg: 0.5, correlation: 0.3}
+    miss_probability: 0.05           # per visible landmark and scan
+    false_detections: {rate: 0.3}    # Poisson mean per scan; uniform in the field of view
+    range_resolution: 0.001          # m
+    bearing_resolution_deg: 0.0
+
+# ---- estimator sections (owned by the estimator) ----
+estimator:
+  model: indoor
