@@ -28,4 +28,4 @@ def test_consumer_project_builds_and_runs(build_dir, root, tmp_path):
     assert build.returncode == 0, build.stdout + build.stderr
     run = subprocess.run([str(consumer_build / "consumer")], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
-    assert "encoded" in run.stdout
+    assert "encoded" in run.stdout and "n=1.000" in run.stdout, run.stdout
