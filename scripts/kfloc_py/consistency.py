@@ -18,15 +18,25 @@ from . import stats
 
 
 def nees(err: np.ndarray, cov: np.ndarray):
-    """e' P^-1 e per epoch, NaN where P is not positive definite."""
+    """e' P^-1 e per epoch, NaN where P is not positive definite or e, P not finite."""
+    err = np.asarray(err, dtype=float)
+    cov = np.asarray(cov, dtype=float)
     out = np.full(len(err), np.nan)
-    for k in range(len(err)):
-        try:
-            L = np.linalg.cholesky(cov[k])
-        except np.linalg.LinAlgError:
-            continue
-        y = np.linalg.solve(L, err[k])
-        out[k] = y @ y
+    if len(err) == 0:
+        return out
+    good = np.all(np.isfinite(cov), axis=(1, 2)) & np.all(np.isfinite(err), axis=1)
+    ok = good.copy()
+    L = np.zeros_like(cov)
+    try:  # all epochs at once; one P that is not positive definite fails it, then one by one
+        L[good] = np.linalg.cholesky(cov[good])
+    except np.linalg.LinAlgError:
+        for k in np.flatnonzero(good):
+            try:
+                L[k] = np.linalg.cholesky(cov[k])
+            except np.linalg.LinAlgError:
+                ok[k] = False
+    y = np.linalg.solve(L[ok], err[ok][..., None])[..., 0]
+    out[ok] = np.einsum("ki,ki->k", y, y)
     return out
 
 

@@ -61,8 +61,9 @@ def measurement_jacobian(kind: str, position: np.ndarray, beacon=None) -> np.nda
 
 
 def joseph_update(P, H, R):
-    S = H @ P @ H.T + R
-    K = np.linalg.solve(S, H @ P).T
+    HP = H @ P
+    S = HP @ H.T + R
+    K = (HP / S[0, 0]).T if len(S) == 1 else np.linalg.solve(S, HP).T   # scalar: no solve
     A = np.eye(len(P)) - K @ H
     return A @ P @ A.T + K @ R @ K.T
 

@@ -109,7 +109,7 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     meas_t = {}
     for n in sensor_data.sensor_names(log):
         ch = log.channel(sensor_data.sensor_channel(n))
-        if ch is not None:
+        if ch is not None and crlb.sensor_kind(n):  # (not decoding the AHRS: the bound has no use for it)
             meas_t[n] = np.array([m.utime for m in ch.messages], dtype=float) * 1e-6
     meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
     if not meas:
@@ -152,7 +152,7 @@ def evaluate_log(path, opts: Options):
     sc_msg, scenario = _scenario(log)
     results, series = {}, []
     for name, ch in sorted(log.of_type("estimate_t").items()):
-        if not name.startswith("EST_"):
+        if not name.startswith("EST_") or not ch.messages:  # (every message corrupt: as if absent)
             continue
         r, s = evaluate_estimator(log, ch, truth, opts)
         results[s.name] = r

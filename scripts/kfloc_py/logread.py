@@ -33,13 +33,45 @@ def _fingerprint_table():
 _TYPES = _fingerprint_table()
 
 
-@dataclasses.dataclass
 class Channel:
-    """All decoded messages of one channel in log order, with their receive times."""
-    name: str
-    type_name: str
-    timestamps: list = dataclasses.field(default_factory=list)  # event timestamps, us
-    messages: list = dataclasses.field(default_factory=list)
+    """All decoded messages of one channel in log order, with their receive times.
+
+    Decoded on first use: an evaluation touches a fraction of a log's channels (not
+    the 100 Hz AHRS, for one), and decoding is most of the cost of reading a log. A
+    message that fails to decode is counted in the log's `undecodable` then."""
+
+    def __init__(self, name: str, type_name: str, cls=None, undecodable: dict | None = None):
+        self.name, self.type_name = name, type_name
+        self._cls, self._undecodable = cls, undecodable if undecodable is not None else {}
+        self._raw: list = []          # (timestamp, data) not decoded yet
+        self._timestamps: list = []   # event timestamps, us
+        self._messages: list = []
+
+    def _add_raw(self, timestamp: int, data: bytes):
+        self._raw.append((timestamp, data))
+
+    def _decode(self):
+        if not self._raw:
+            return
+        for ts, data in self._raw:
+            try:
+                msg = self._cls.decode(data)
+            except Exception:  # truncated or corrupt message: count it, keep the rest
+                self._undecodable[self.name] = self._undecodable.get(self.name, 0) + 1
+                continue
+            self._timestamps.append(ts)
+            self._messages.append(msg)
+        self._raw = []
+
+    @property
+    def messages(self) -> list:
+        self._decode()
+        return self._messages
+
+    @property
+    def timestamps(self) -> list:
+        self._decode()
+        return self._timestamps
 
     @property
     def receive_us(self) -> np.ndarray:
@@ -50,7 +82,8 @@ class Channel:
 class Log:
     path: str
     channels: dict
-    undecodable: dict      # channel -> count of messages that could not be decoded
+    undecodable: dict      # channel -> count of messages that could not be decoded (unknown
+                           # type: at reading; corrupt: when the channel is first used)
     clock: str             # "batch" (event timestamps are simulated us) or "live" (wall clock)
 
     def of_type(self, type_name: str) -> dict:
@@ -85,16 +118,10 @@ def read_log(path) -> Log:
             if cls is None:
                 undecodable[event.channel] = undecodable.get(event.channel, 0) + 1
                 continue
-            try:
-                msg = cls.decode(event.data)
-            except Exception:  # truncated or corrupt message: count it, keep reading
-                undecodable[event.channel] = undecodable.get(event.channel, 0) + 1
-                continue
             ch = channels.get(event.channel)
             if ch is None:
-                ch = channels[event.channel] = Channel(event.channel, cls.__name__)
-            ch.timestamps.append(event.timestamp)
-            ch.messages.append(msg)
+                ch = channels[event.channel] = Channel(event.channel, cls.__name__, cls, undecodable)
+            ch._add_raw(event.timestamp, event.data)
     finally:
         log.close()
     return Log(str(path), channels, undecodable, _classify_clock(channels))
@@ -104,7 +131,10 @@ def finite(*values) -> bool:
     """True when every number in the (nested) values is finite."""
     for v in values:
         if isinstance(v, (list, tuple)):
-            if not finite(*v):
+            if v and isinstance(v[0], (list, tuple)):   # LCM arrays are homogeneous
+                if not finite(*v):
+                    return False
+            elif not all(map(math.isfinite, v)):
                 return False
         elif not math.isfinite(v):
             return False

@@ -1,0 +1,387 @@
+"""scripts/montecarlo: N seeds of a scenario through kfloc-batch-generate and kfloc-replay
+(EKF and UKF), each run evaluated like scripts/evaluate, then per estimator the mean and
+95 % interval over runs of every statistic, NEES/NIS over runs with their chi-square
+intervals, the PCRLB ratio and the paired EKF - UKF difference. How the numbers are
+defined: kfloc_py/montecarlo_stats.py and docs/results.md."""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import yaml
+
+from . import evaluate, thesis
+from . import montecarlo_stats as mcs
+
+SCHEMA = "kfloc.montecarlo/1"
+NEES_GRID_S = 1.0   # s: spacing of the common epochs of the per-epoch NEES average
+
+
+# --- scenario with overrides --------------------------------------------------------
+
+def parse_set(item: str):
+    """'a.b.c=VALUE' -> (['a', 'b', 'c'], VALUE parsed as YAML: false, 0.1, [1, 2])."""
+    key, sep, value = item.partition("=")
+    if not sep or not key or any(not p for p in key.split(".")):
+        raise ValueError(f"--set {item!r}: expected KEY=VALUE with a dotted KEY, e.g. sensors.outliers=false")
+    try:
+        parsed = yaml.safe_load(value)
+    except yaml.YAMLError as e:
+        raise ValueError(f"--set {item!r}: the value is not YAML: {e}") from None
+    return key.split("."), parsed
+
+
+def apply_set(doc: dict, path: list, value) -> None:
+    """Sets doc[path] = value; missing mappings on the way are created (a per-sensor
+    override such as sensors.range3.dropout_probability), a non-mapping is an error."""
+    node = doc
+    for i, p in enumerate(path[:-1]):
+        nxt = node.get(p)
+        if nxt is None:
+            nxt = node[p] = {}
+        if not isinstance(nxt, dict):
+            raise ValueError(f"--set {'.'.join(path)}: {'.'.join(path[:i + 1])} is not a mapping")
+        node = nxt
+    node[path[-1]] = value
+
+
+def derived_scenario(scenario: pathlib.Path, sets: list, directory: pathlib.Path) -> pathlib.Path:
+    """The scenario with the --set overrides, written into `directory`, with its presets
+    reachable the way the drivers look them up (<scenario dir>/presets)."""
+    with open(scenario) as f:
+        doc = yaml.safe_load(f)
+    if not isinstance(doc, dict):
+        raise ValueError(f"{scenario}: not a YAML mapping")
+    for item in sets:
+        apply_set(doc, *parse_set(item))
+    out = directory / scenario.name
+    with open(out, "w") as f:
+        f.write(f"# {scenario} with --set {' '.join(sets) or '(none)'} (scripts/montecarlo)\n")
+        yaml.safe_dump(doc, f, sort_keys=False)
+    presets = scenario.resolve().parent / "presets"
+    if presets.is_dir():
+        (directory / "presets").symlink_to(presets)
+    return out
+
+
+# --- one run ------------------------------------------------------------------------
+
+def _bin(name: str) -> str:
+    build = os.environ.get("KFLOC_BUILD")
+    if build and (pathlib.Path(build) / "bin" / name).is_file():
+        return str(pathlib.Path(build) / "bin" / name)
+    found = shutil.which(name)
+    if not found:
+        raise FileNotFoundError(f"{name} not found (build first; scripts/montecarlo does)")
+    return found
+
+
+def _check(cmd: list, what: str):
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if p.returncode != 0:
+        tail = "\n".join(p.stdout.strip().splitlines()[-5:])
+        raise RuntimeError(f"{what} failed (exit {p.returncode}): {' '.join(cmd)}\n{tail}")
+
+
+def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip: float,
+            keep: bool) -> dict:
+    """Generate, replay and evaluate one seed. Returns the evaluation document, the
+    per-epoch NEES on the common grid and the wall time of each stage."""
+    w = pathlib.Path(workdir)
+    raw, est = w / f"run_{seed:05d}_sensors.lcm", w / f"run_{seed:05d}.lcm"
+    t0 = time.monotonic()
+    gen = [_bin("kfloc-batch-generate"), "--config", scenario, "--seed", str(seed), "--out", str(raw)]
+    if duration is not None:
+        gen += ["--duration", repr(duration)]
+    _check(gen + ["--log-level", "warn"], f"seed {seed}: kfloc-batch-generate")
+    t1 = time.monotonic()
+    _check([_bin("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
+            "--filter", "ekf", "--filter", "ukf", "--log-level", "warn"], f"seed {seed}: kfloc-replay")
+    t2 = time.monotonic()
+    if not keep:
+        raw.unlink()  # the replayed log holds the inputs too
+    doc, series, truth = evaluate.evaluate_log(str(est), evaluate.Options(skip=skip))
+    t3 = time.monotonic()
+    grid = np.arange(0.0, truth.t[-1] - truth.t[0] + 1e-9, NEES_GRID_S)
+    nees = {}
+    for s in series:
+        t = s.est.t[s.idx] - truth.t[0]
+        nees[s.name] = mcs.sample_on_grid(t, s.nees_pos, grid, NEES_GRID_S).tolist()
+    if not keep:
+        est.unlink()
+    return {"seed": seed, "doc": evaluate._finite_or_null(doc), "nees_grid": nees,
+            "wall": {"generate": t1 - t0, "replay": t2 - t1, "evaluate": t3 - t2}}
+
+
+# --- aggregation --------------------------------------------------------------------
+
+def summarize(runs: list) -> dict:
+    """Per estimator: every statistic over runs, NEES/NIS over runs, gating totals; and
+    the paired differences between estimators."""
+    names = []
+    for r in runs:
+        for n in r["doc"]["estimators"]:
+            if n not in names:
+                names.append(n)
+    out, flat = {}, {}
+    for n in names:
+        rs = [r for r in runs if n in r["doc"]["estimators"]]
+        res = [r["doc"]["estimators"][n] for r in rs]
+        flat[n] = [mcs.flatten(x) for x in res]
+        e = {"runs": len(rs), "seeds": [r["seed"] for r in rs],
+             "algorithm": res[0].get("algorithm"), "model": res[0].get("model"),
+             "thesis": thesis.reference_for(res[0].get("model"), res[0].get("algorithm")),
+             "statistics": mcs.aggregate(flat[n])}
+        e["nees"] = mcs.pooled_chi2_average(
+            [{"n": x.get("n"), "average": x.get("anees"), "n_eff": x.get("anees_n_eff"), "dof": 3} for x in res])
+        ep = mcs.epochwise_average([r["nees_grid"][n] for r in rs if n in r["nees_grid"]], 3)
+        e["nees_epochwise"] = {k: v for k, v in ep.items() if not isinstance(v, np.ndarray)}
+        e["nees_epochwise"]["grid_s"] = NEES_GRID_S
+        full = [x["anees_full"] for x in res if x.get("anees_full", {}).get("average") is not None]
+        if full:
+            e["nees_full"] = mcs.pooled_chi2_average(
+                [{"n": x2.get("n"), "average": f["average"], "n_eff": f.get("n_eff"), "dof": f["dof"]}
+                 for x2, f in zip([x for x in res if x.get("anees_full", {}).get("average") is not None], full)])
+            e["nees_full"]["state_names"] = full[0].get("state_names")
+        sensors = sorted({s for x in res for s in x.get("nis", {})})
+        e["nis"] = {s: mcs.pooled_chi2_average([x["nis"][s] for x in res if s in x.get("nis", {})])
+                    for s in sensors}
+        e["gating"] = gating_totals(res)
+        b = [x.get("crlb", {}).get("rmse") for x in res]
+        if all(v is not None for v in b):
+            rm = np.array([x["rmse"] for x in res])
+            e["crlb"] = {"bound_rmse": mcs.t_interval(b), "ratio": mcs.t_interval([x["crlb"]["ratio"] for x in res]),
+                         "ratio_of_rms": float(np.sqrt(np.mean(rm ** 2)) / np.sqrt(np.mean(np.square(b))))}
+        out[n] = e
+    pairs = {}
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            both = [r for r in runs if a in r["doc"]["estimators"] and b in r["doc"]["estimators"]]
+            pa = [mcs.flatten(r["doc"]["estimators"][a]) for r in both]
+            pb = [mcs.flatten(r["doc"]["estimators"][b]) for r in both]
+            pairs[f"{a}-{b}"] = mcs.paired(pa, pb)
+    return {"estimators": out, "paired": pairs}
+
+
+def gating_totals(res: list) -> dict:
+    """Counts summed over runs, with the rates they give."""
+    out = {}
+    keys = ("outliers_injected", "outliers_seen", "outliers_rejected", "outliers_fused",
+            "good_seen", "good_rejected", "unmatched_updates")
+    for s in sorted({s for x in res for s in x.get("gating", {})}):
+        g = [x["gating"][s] for x in res if s in x.get("gating", {})]
+        t = {k: int(sum(v.get(k) or 0 for v in g)) for k in keys}
+        t["outlier_rejection_rate"] = t["outliers_rejected"] / t["outliers_seen"] if t["outliers_seen"] else None
+        t["good_rejected_rate"] = t["good_rejected"] / t["good_seen"] if t["good_seen"] else None
+        exp = [v["good_rejected_expected_rate"] for v in g if v.get("good_rejected_expected_rate") is not None]
+        t["good_rejected_expected_rate"] = float(np.mean(exp)) if exp else None
+        out[s] = t
+    return out
+
+
+# --- printing -----------------------------------------------------------------------
+
+MAIN_STATS = (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("RMSE", "rmse"),
+              ("median", "median"), ("min", "min"), ("RMSE N", "rmse_axis[0]"), ("RMSE E", "rmse_axis[1]"),
+              ("RMSE D", "rmse_axis[2]"), ("ANEES (3)", "anees"), ("ANEES full", "anees_full.average"),
+              ("CRLB RMSE", "crlb.rmse"), ("RMSE/CRLB", "crlb.ratio"))
+
+
+def _ci(s: dict, d: int = 4) -> str:
+    if not s or s.get("mean") is None:
+        return "-"
+    lo, hi = s["ci"]
+    return f"{s['mean']:.{d}f}" + ("" if lo is None else f" [{lo:.{d}f}, {hi:.{d}f}]")
+
+
+def _iv(v, d=3):
+    return "-" if not v or v[0] is None else f"[{v[0]:.{d}f}, {v[1]:.{d}f}]"
+
+
+def statistics_table(summary: dict) -> str:
+    est = summary["estimators"]
+    names = list(est)
+    pair = next(iter(summary["paired"]), None)
+    header = ["statistic"] + [f"{n} mean [95% CI]" for n in names]
+    if pair:
+        header.append(f"{pair} [95% CI]")
+    header += [f"thesis {est[n]['algorithm'].upper()}" for n in names if est[n].get("thesis")]
+    rows = [header]
+    for label, key in MAIN_STATS:
+        if not any(key in est[n]["statistics"] for n in names):
+            continue
+        row = [label] + [_ci(est[n]["statistics"].get(key)) for n in names]
+        if pair:
+            row.append(_ci(summary["paired"][pair].get(key)))
+        row += [f"{est[n]['thesis'][key]:.4f}" if key in est[n]["thesis"] else "-"
+                for n in names if est[n].get("thesis")]
+        rows.append(row)
+    return evaluate._render(rows)
+
+
+def consistency_table(summary: dict) -> str:
+    rows = [["estimator", "quantity", "dof", "average", "95% chi2 (N_eff)", "inside", "runs: mean [95% CI]",
+             "nominal chi2 (N)", "per-epoch inside"]]
+    for n, e in summary["estimators"].items():
+        items = [("NEES pos", e["nees"])]
+        if "nees_full" in e:
+            items.append(("NEES full", e["nees_full"]))
+        items += [(f"NIS {s}", v) for s, v in e["nis"].items()]
+        for label, v in items:
+            if v.get("average") is None:
+                continue
+            epi = e["nees_epochwise"] if label == "NEES pos" else {}
+            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}", _iv(v["interval_n_eff"]),
+                         "yes" if v["inside_n_eff"] else "NO",
+                         f"{v['run_mean']:.3f} " + _iv(v["run_ci"]), _iv(v["interval_nominal"]),
+                         f"{epi['fraction_inside']:.2f} of {epi['epochs']} (M={epi['runs_per_epoch']})"
+                         if epi.get("fraction_inside") is not None else "-"])
+    return evaluate._render(rows)
+
+
+def gating_table(summary: dict) -> str:
+    rows = [["estimator", "sensor", "outliers rejected/seen", "good rejected/seen", "rate (expected)"]]
+    for n, e in summary["estimators"].items():
+        for s, g in e["gating"].items():
+            rate = g["good_rejected_rate"]
+            exp = g["good_rejected_expected_rate"]
+            rows.append([n, s, f"{g['outliers_rejected']}/{g['outliers_seen']}",
+                         f"{g['good_rejected']}/{g['good_seen']}",
+                         "-" if rate is None else f"{rate:.4f} ({exp:.4f})" if exp is not None else f"{rate:.4f}"])
+    return evaluate._render(rows) if len(rows) > 1 else "(no gating data)"
+
+
+def print_summary(doc: dict, out=sys.stdout):
+    print(f"\n{doc['scenario']}{' --set ' + ' '.join(doc['overrides']) if doc['overrides'] else ''}: "
+          f"{doc['runs_ok']} runs (seeds {doc['seeds'][0]}..{doc['seeds'][-1]}), "
+          f"{doc['duration_s'] if doc['duration_s'] is not None else 'scenario'} s each, "
+          f"{doc['jobs']} jobs, {doc['wall_time_s']:.1f} s wall", file=out)
+    print("\nPosition error (m) over runs: mean of the per-run statistic and its 95% t-interval:", file=out)
+    print(statistics_table(doc), file=out)
+    print("\nConsistency over runs (chi-square intervals: see docs/results.md):", file=out)
+    print(consistency_table(doc), file=out)
+    print("\nGating over all runs:", file=out)
+    print(gating_table(doc), file=out)
+    for n, e in doc["estimators"].items():
+        c = e.get("crlb")
+        if c:
+            print(f"PCRLB {n}: bound RMSE {_ci(c['bound_rmse'])} m, RMSE/bound {_ci(c['ratio'], 3)}", file=out)
+
+
+# --- driver -------------------------------------------------------------------------
+
+class Progress:
+    """A one-line progress bar on stderr (a line per 10 % when stderr is not a terminal)."""
+
+    def __init__(self, total: int, out=sys.stderr):
+        self.total, self.done, self.out = total, 0, out
+        self.t0 = time.monotonic()
+        self.tty = out.isatty()
+        self.last_decile = -1
+
+    def step(self, note: str = ""):
+        self.done += 1
+        el = time.monotonic() - self.t0
+        eta = el / self.done * (self.total - self.done)
+        filled = int(30 * self.done / self.total)
+        line = (f"[{'#' * filled}{'.' * (30 - filled)}] {self.done}/{self.total} runs  "
+                f"{el:5.0f} s elapsed, ETA {eta:4.0f} s  {note}")
+        if self.tty:
+            print("\r" + line.ljust(100), end="" if self.done < self.total else "\n", file=self.out, flush=True)
+        elif self.done * 10 // self.total > self.last_decile:
+            self.last_decile = self.done * 10 // self.total
+            print(line, file=self.out, flush=True)
+
+
+def run(scenario: pathlib.Path, runs: int, jobs: int, seed0: int, duration, sets: list, skip: float,
+        keep: bool, workdir: pathlib.Path, progress=True) -> dict:
+    derived = derived_scenario(scenario, sets, workdir)
+    seeds = list(range(seed0, seed0 + runs))
+    results, failed = [], []
+    t0 = time.monotonic()
+    bar = Progress(runs) if progress else None
+    with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
+        futs = {pool.submit(run_one, s, str(derived), str(workdir), duration, skip, keep): s for s in seeds}
+        for f in concurrent.futures.as_completed(futs):
+            try:
+                results.append(f.result())
+                note = ""
+            except Exception as e:  # a failed run is reported, the others still count
+                failed.append({"seed": futs[f], "error": str(e)})
+                note = f"seed {futs[f]} FAILED"
+            if bar:
+                bar.step(note)
+    wall = time.monotonic() - t0
+    results.sort(key=lambda r: r["seed"])
+    doc = {"schema": SCHEMA, "scenario": str(scenario), "overrides": list(sets), "runs": runs,
+           "runs_ok": len(results), "seeds": seeds, "seed0": seed0, "duration_s": duration, "skip_s": skip,
+           "jobs": jobs, "wall_time_s": wall,
+           "stage_wall_s": {k: float(np.sum([r["wall"][k] for r in results])) for k in ("generate", "replay", "evaluate")}
+           if results else {},
+           "failed": failed}
+    if results:
+        doc.update(summarize(results))
+        doc["per_run"] = [{"seed": r["seed"], "estimators": {
+            n: {k: x.get(k) for k in ("rmse", "mean", "std", "max", "anees")} |
+               {"crlb_ratio": (x.get("crlb") or {}).get("ratio")}
+            for n, x in r["doc"]["estimators"].items()}} for r in results]
+    return doc
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="montecarlo", description=__doc__)
+    p.add_argument("scenario", metavar="SCENARIO", type=pathlib.Path, help="scenario YAML, e.g. config/underwater.yaml")
+    p.add_argument("--runs", type=int, required=True, metavar="N", help="number of seeds")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="J",
+                   help="parallel runs (default: all cores)")
+    p.add_argument("--json", metavar="FILE", help="write every number as JSON (docs/results.md)")
+    p.add_argument("--duration", type=float, metavar="S", help="simulated seconds per run (default: the scenario's)")
+    p.add_argument("--seed0", type=int, default=1, metavar="K", help="seeds K..K+N-1 (default 1)")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario key in a temporary copy (repeatable), e.g. sensors.outliers=false")
+    p.add_argument("--skip", type=float, default=0.0, metavar="S",
+                   help="leave out each estimator's first S seconds (as scripts/evaluate --skip)")
+    p.add_argument("--keep", action="store_true", help="keep the temporary directory with the logs")
+    p.add_argument("--no-progress", action="store_true")
+    args = p.parse_args(argv)
+    if args.runs < 1 or args.jobs < 1:
+        p.error("--runs and --jobs must be >= 1")
+    if args.duration is not None and not args.duration > 0:
+        p.error("--duration must be > 0")
+    if not args.scenario.is_file():
+        print(f"montecarlo: {args.scenario}: no such file", file=sys.stderr)
+        return 2
+    workdir = pathlib.Path(tempfile.mkdtemp(prefix="kfloc-montecarlo-"))
+    try:
+        doc = run(args.scenario, args.runs, args.jobs, args.seed0, args.duration, args.sets, args.skip,
+                  args.keep, workdir, progress=not args.no_progress)
+    except (OSError, ValueError, yaml.YAMLError) as e:
+        print(f"montecarlo: {e}", file=sys.stderr)
+        shutil.rmtree(workdir, ignore_errors=True)
+        return 2
+    finally:
+        if args.keep:
+            print(f"montecarlo: logs kept in {workdir}", file=sys.stderr)
+        else:
+            shutil.rmtree(workdir, ignore_errors=True)
+    for f in doc["failed"]:
+        print(f"montecarlo: {f['error']}", file=sys.stderr)
+    if doc["runs_ok"]:
+        print_summary(doc)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(evaluate._finite_or_null(doc), f, indent=1, allow_nan=False)
+    return 0 if not doc["failed"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
