@@ -11,7 +11,12 @@ add_library(kfloc_sensorsim
   src/sensor_params.cpp
   src/sensor_models.cpp
   src/noise_channel.cpp
+  src/indoor_sensor_params.cpp
   src/scenario.cpp
+  src/measurement_source.cpp
+  src/wheel_odometry.cpp
+  src/lrf.cpp
+  src/make_truth_world.cpp
   src/sensor_sampler.cpp)
 add_library(kfloc::sensorsim ALIAS kfloc_sensorsim)
 target_include_directories(kfloc_sensorsim PUBLIC

@@ -10,7 +10,7 @@
 #include "kfloc/sensors/messages.hpp"
 #include "kfloc/sensors/publication_queue.hpp"
 #include "kfloc/sensors/sensor_sampler.hpp"
-#include "kfloc/sim/underwater_vehicle.hpp"
+#include "kfloc/sensors/make_truth_world.hpp"
 
 namespace kfloc::sensors {
 
@@ -19,7 +19,7 @@ BatchResult generate_batch_log(const Scenario& scenario, const std::string& path
   lcm::LogFile log(path, "w");
   if (!log.good()) throw std::runtime_error(path + ": cannot open the log for writing");
 
-  sim::UnderwaterVehicle vehicle(scenario.mission, scenario.truth_step);
+  const auto world = make_truth_world(scenario);
   std::vector<SensorSampler> samplers;
   samplers.reserve(scenario.sensors.size());  // Measurement::params points into them
   for (const auto& p : scenario.sensors) samplers.emplace_back(scenario, p.name);
@@ -42,14 +42,14 @@ BatchResult generate_batch_log(const Scenario& scenario, const std::string& path
   const auto steps = static_cast<std::int64_t>(std::llround(scenario.duration / scenario.truth_step));
   Utime next_scenario = 0;  // SIM_SCENARIO at t = 0 and then once per simulated second
   for (std::int64_t k = 0; k <= steps; ++k) {
-    const sim::TruthState& truth = vehicle.state();
+    const sim::TruthState& truth = world->state();
     if (truth.utime >= next_scenario) {
       next_scenario += 1000000;
       if (cancelled != nullptr && cancelled()) break;
       queue.push(truth.utime, {kScenarioChannel,
                                encode(scenario_message(scenario, truth.utime, resolved))});
     }
-    queue.push(truth.utime, {kTruthChannel, encode(to_message(truth))});
+    queue.push(truth.utime, {kTruthChannel, encode(to_message(truth, world->vehicle()))});
     for (auto& sampler : samplers) {
       measurements.clear();
       sampler.push_truth(truth, measurements);
@@ -60,7 +60,7 @@ BatchResult generate_batch_log(const Scenario& scenario, const std::string& path
     }
     queue.release(truth.utime, write);
     ++result.truth_steps;
-    vehicle.step();
+    world->step();
   }
   // Whatever is still queued would be published after the simulation ended: a live run
   // never publishes it either.

@@ -1,4 +1,5 @@
-// kfloc-driver: one simulated sensor as its own process (dvl, ahrs, depth, range<k>).
+// kfloc-driver: one simulated sensor as its own process (dvl, ahrs, depth, range<k>;
+// indoor: odometry, lrf).
 #include <spdlog/spdlog.h>
 
 #include "kfloc/common/clock.hpp"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   double idle_exit = 0.0;
   add_process_options(app, process);
   add_scenario_options(app, scenario_options, /*with_duration=*/false);
-  app.add_option("--sensor", sensor, "dvl, ahrs, depth, range1, range2, ...")->required();
+  app.add_option("--sensor", sensor, "dvl, ahrs, depth, range1, range2, ... (underwater); odometry, lrf (indoor)")->required();
   app.add_option("--exit-after-idle", idle_exit,
                  "exit (code 0) after this many wall seconds without truth, once truth was "
                  "heard (0: run until SIGINT/SIGTERM)")

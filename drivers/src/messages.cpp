@@ -6,8 +6,10 @@
 #include "kfloc/ahrs_t.hpp"
 #include "kfloc/depth_t.hpp"
 #include "kfloc/dvl_t.hpp"
+#include "kfloc/lrf_scan_t.hpp"
 #include "kfloc/range_t.hpp"
 #include "kfloc/sensor_noise_t.hpp"
+#include "kfloc/wheel_odometry_t.hpp"
 
 namespace kfloc::sensors {
 namespace {
@@ -98,6 +100,34 @@ EncodedMessage encode_measurement(const Measurement& m) {
       msg.seq = m.seq;
       msg.beacon_id = p.beacon_id;
       msg.range = z[0];
+      out.bytes = encode(msg);
+      break;
+    }
+    case SensorKind::odometry: {
+      // velocity and yaw rate as the robot computes them: nominal track, measured travel
+      wheel_odometry_t msg;
+      msg.utime = m.utime;
+      msg.seq = m.seq;
+      msg.dt = m.interval;
+      msg.delta_left = z[0];
+      msg.delta_right = z[1];
+      msg.velocity = m.interval > 0.0 ? 0.5 * (z[0] + z[1]) / m.interval : 0.0;
+      msg.yaw_rate = m.interval > 0.0 ? (z[1] - z[0]) / (p.odometry.track * m.interval) : 0.0;
+      out.bytes = encode(msg);
+      break;
+    }
+    case SensorKind::lrf: {
+      lrf_scan_t msg;
+      msg.utime = m.utime;
+      msg.seq = m.seq;
+      msg.num_observations = static_cast<std::int32_t>(m.landmark_ids.size());
+      for (size_t i = 0; i < m.landmark_ids.size(); ++i) {
+        landmark_observation_t o;
+        o.landmark_id = m.landmark_ids[i];
+        o.range = z[static_cast<Eigen::Index>(2 * i)];
+        o.bearing = z[static_cast<Eigen::Index>(2 * i + 1)];
+        msg.observations.push_back(o);
+      }
       out.bytes = encode(msg);
       break;
     }

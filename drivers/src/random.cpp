@@ -34,4 +34,11 @@ double laplace(Rng& rng, double b) {
 
 double exponential(Rng& rng, double mean) { return -mean * std::log(uniform01(rng)); }
 
+int poisson(Rng& rng, double mean) {
+  const double limit = std::exp(-mean);
+  int k = 0;
+  for (double product = uniform01(rng); product > limit; product *= uniform01(rng)) ++k;
+  return k;
+}
+
 }  // namespace kfloc::sensors

@@ -61,6 +61,28 @@ void check_shared_groups(const std::vector<SensorParams>& sensors, const Config&
   }
 }
 
+void read_indoor_world(const Config& root, Scenario& s) {
+  if (root.has("mission")) {
+    root.fail("mission", "belongs to an underwater scenario, but this file has `world:` "
+                         "(indoor); give one of them");
+  }
+  s.vehicle = "indoor";
+  s.world = sim::read_floor_plan(root.child("world"));
+  s.route = sim::read_route(root.child("route"));
+  s.robot = sim::read_robot(root.child("robot"));
+  if (s.world.clearance(s.route.start) < s.robot.track) {
+    root.child("route").child("start").fail("position", "is closer to a wall than the track");
+  }
+  for (const auto& w : s.route.expanded) {
+    if (w.at.x() < 0.0 || w.at.y() < 0.0 || w.at.x() > s.world.size.x() ||
+        w.at.y() > s.world.size.y()) {
+      root.child("route").fail("waypoints", "lie outside the floor `world.size`");
+    }
+  }
+  const std::string leg = sim::check_route(s.route, s.world, s.robot.track);
+  if (!leg.empty()) root.child("route").fail("waypoints", leg);
+}
+
 }  // namespace
 
 const SensorParams& Scenario::sensor(const std::string& sensor_name) const {
@@ -104,9 +126,13 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
   s.seed = static_cast<std::uint64_t>(seed);
   s.duration = run.get_positive("duration");
   s.truth_step = run.get_positive("truth_step", s.truth_step);
-  s.sound_speed = root.get_positive("sound_speed", s.sound_speed);
-  s.mission = sim::read_mission(root.child("mission"));
-  s.beacons = read_beacons(root);
+  if (root.has("world")) {
+    read_indoor_world(root, s);
+  } else {
+    s.sound_speed = root.get_positive("sound_speed", s.sound_speed);
+    s.mission = sim::read_mission(root.child("mission"));
+    s.beacons = read_beacons(root);
+  }
 
   const Config sensors = root.child("sensors");
   s.preset = sensors.get<std::string>("preset");
@@ -131,12 +157,17 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
     preset->ignore("description");
   }
 
-  std::vector<std::string> names{"dvl", "ahrs", "depth"};
-  for (const auto& b : s.beacons) names.push_back("range" + std::to_string(b.id));
+  std::vector<std::string> names{"odometry", "lrf"};
+  if (!s.indoor()) {
+    names = {"dvl", "ahrs", "depth"};
+    for (const auto& b : s.beacons) names.push_back("range" + std::to_string(b.id));
+  }
   std::optional<Config> preset_sensors;
   if (preset) preset_sensors = preset->child("sensors");
   for (const auto& sensor_name : names) {
     SensorParams p = default_params(sensor_name);
+    p.odometry.wheel_radius = s.robot.wheel_radius;  // the odometry's nominal geometry
+    p.odometry.track = s.robot.track;
     // The `range` section applies to every range; `range<k>` to one of them.
     const std::string kind = kind_name(p.kind);
     if (preset_sensors) apply_section(*preset_sensors, kind, p);
@@ -146,14 +177,24 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
     }
     apply_section(sensors, sensor_name, p);
     validate(p, sensors.where(sensor_name));
-    if (!s.outliers) p.outliers.probability = 0.0;
+    if (!s.outliers) {
+      p.outliers.probability = 0.0;
+      p.odometry.slip_probability = p.odometry.slip_turn_probability = 0.0;
+      p.lrf.false_rate = 0.0;
+    }
     if (!s.correlated) p.correlated.sigma.setZero();
     s.sensors.push_back(p);
   }
   check_shared_groups(s.sensors, root);
 
+  // The estimator's own sections, validated by the estimator.
+  for (const auto& key : root.keys()) {
+    if (key.rfind("estimator", 0) != 0) continue;
+    s.estimator_sections.emplace_back(key, YAML::Clone(root.node()[key]));
+    root.ignore(key);
+  }
   if (root.has("estimator")) s.estimator = YAML::Clone(root.node()["estimator"]);
-  root.ignore("estimator");  // the estimator's own section, validated by the estimator
+  root.ignore("estimator");
   if (preset) preset->finish();
   root.finish();
   return s;
@@ -166,22 +207,28 @@ std::string resolved_yaml(const Scenario& s) {
   doc["scenario"]["seed"] = static_cast<long long>(s.seed);
   doc["scenario"]["duration"] = yaml_number(s.duration);
   doc["scenario"]["truth_step"] = yaml_number(s.truth_step);
-  doc["sound_speed"] = yaml_number(s.sound_speed);
-  doc["mission"] = sim::mission_to_yaml(s.mission);
-  YAML::Node beacons(YAML::NodeType::Sequence);
-  for (const auto& b : s.beacons) {
-    YAML::Node beacon;
-    beacon["id"] = b.id;
-    beacon["position"] = sim::yaml_list(b.position);
-    beacons.push_back(beacon);
+  if (s.indoor()) {
+    doc["world"] = sim::floor_plan_to_yaml(s.world);
+    doc["route"] = sim::route_to_yaml(s.route);
+    doc["robot"] = sim::robot_to_yaml(s.robot);
+  } else {
+    doc["sound_speed"] = yaml_number(s.sound_speed);
+    doc["mission"] = sim::mission_to_yaml(s.mission);
+    YAML::Node beacons(YAML::NodeType::Sequence);
+    for (const auto& b : s.beacons) {
+      YAML::Node beacon;
+      beacon["id"] = b.id;
+      beacon["position"] = sim::yaml_list(b.position);
+      beacons.push_back(beacon);
+    }
+    doc["beacons"] = beacons;
   }
-  doc["beacons"] = beacons;
   doc["sensors"]["preset"] = "none";
   doc["sensors"]["resolved_from"] = s.preset;
   doc["sensors"]["outliers"] = s.outliers;
   doc["sensors"]["correlated"] = s.correlated;
   for (const auto& p : s.sensors) doc["sensors"][p.name] = to_yaml(p);
-  if (s.estimator) doc["estimator"] = s.estimator;
+  for (const auto& [key, section] : s.estimator_sections) doc[key] = section;
   return sim::yaml_dump(doc);
 }
 

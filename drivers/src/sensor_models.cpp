@@ -25,6 +25,9 @@ Eigen::VectorXd clean_measurement(SensorKind kind, const sim::TruthState& s,
     case SensorKind::ahrs: return clean_ahrs(s);
     case SensorKind::depth: return clean_depth(s);
     case SensorKind::range: return clean_range(s, beacon);
+    case SensorKind::odometry:  // measured over intervals: WheelOdometrySource
+    case SensorKind::lrf:       // variable number of observations: LrfSource
+      break;
   }
   return {};
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "kfloc/sensors/indoor_sensor_params.hpp"
 #include "kfloc/sim/yaml_emit.hpp"
 
 namespace kfloc::sensors {
@@ -99,20 +100,26 @@ std::string kind_name(SensorKind kind) {
     case SensorKind::ahrs: return "ahrs";
     case SensorKind::depth: return "depth";
     case SensorKind::range: return "range";
+    case SensorKind::odometry: return "odometry";
+    case SensorKind::lrf: return "lrf";
   }
   return "?";
 }
+
+bool is_indoor(SensorKind kind) { return kind == SensorKind::odometry || kind == SensorKind::lrf; }
 
 SensorKind kind_of(const std::string& name) {
   if (name == "dvl") return SensorKind::dvl;
   if (name == "ahrs") return SensorKind::ahrs;
   if (name == "depth") return SensorKind::depth;
+  if (name == "odometry") return SensorKind::odometry;
+  if (name == "lrf") return SensorKind::lrf;
   if (name.size() > 5 && name.compare(0, 5, "range") == 0 &&
       name.find_first_not_of("0123456789", 5) == std::string::npos && name[5] != '0') {
     return SensorKind::range;
   }
   throw std::invalid_argument("unknown sensor '" + name +
-                              "' (sensors: dvl, ahrs, depth, range1, range2, ...)");
+                              "' (sensors: dvl, ahrs, depth, range1, range2, ..., odometry, lrf)");
 }
 
 int channel_count(SensorKind kind) {
@@ -121,6 +128,8 @@ int channel_count(SensorKind kind) {
     case SensorKind::ahrs: return 6;
     case SensorKind::depth: return 1;
     case SensorKind::range: return 1;
+    case SensorKind::odometry: return 2;
+    case SensorKind::lrf: return 2;
   }
   return 0;
 }
@@ -131,6 +140,8 @@ std::vector<std::string> channel_names(SensorKind kind) {
     case SensorKind::ahrs: return {"roll", "pitch", "yaw", "p", "q", "r"};
     case SensorKind::depth: return {"depth"};
     case SensorKind::range: return {"range"};
+    case SensorKind::odometry: return {"left", "right"};
+    case SensorKind::lrf: return {"range", "bearing"};
   }
   return {};
 }
@@ -138,6 +149,7 @@ std::vector<std::string> channel_names(SensorKind kind) {
 std::vector<bool> angle_channels(SensorKind kind) {
   std::vector<bool> angles(static_cast<size_t>(channel_count(kind)), false);
   if (kind == SensorKind::ahrs) angles[0] = angles[1] = angles[2] = true;
+  if (kind == SensorKind::lrf) angles[1] = true;
   return angles;
 }
 
@@ -175,6 +187,12 @@ SensorParams read_sensor_params(const Config& c, SensorParams p) {
   if (p.time_of_flight && p.kind != SensorKind::range) {
     c.fail("time_of_flight", "applies to acoustic ranges only");
   }
+  if (is_indoor(p.kind)) {
+    read_indoor_keys(c, p);
+    p.dropout_probability = probability(c, "dropout_probability", p.dropout_probability);
+    if (p.period > 0.0) validate(p, c.where("jitter_sigma"));
+    return p;
+  }
   if (auto n = c.optional_child("noise")) read_noise(*n, p);
   if (auto k = c.optional_child("correlated")) read_correlated(*k, p);
   if (auto o = c.optional_child("outliers")) read_outliers(*o, p);
@@ -206,6 +224,11 @@ YAML::Node to_yaml(const SensorParams& p) {
   n["period"] = yaml_number(p.period);
   n["jitter_sigma"] = yaml_number(p.jitter_sigma);
   n["latency"] = yaml_number(p.latency);
+  if (is_indoor(p.kind)) {
+    indoor_keys_to_yaml(p, n);
+    n["dropout_probability"] = yaml_number(p.dropout_probability);
+    return n;
+  }
   n["time_of_flight"] = p.time_of_flight;
   n["noise"]["covariance"] = yaml_matrix(p.noise_covariance);
   n["noise"]["relative_sigma"] = yaml_number(p.relative_sigma);

@@ -1,7 +1,5 @@
 #include "kfloc/sensors/sensor_sampler.hpp"
 
-#include "kfloc/sensors/sensor_models.hpp"
-
 namespace kfloc::sensors {
 namespace {
 // A truth sample older than this before an instant is treated as missing: at the
@@ -11,12 +9,11 @@ constexpr double kMaxTruthGap = 0.05;  // s
 
 SensorSampler::SensorSampler(const Scenario& scenario, const std::string& sensor_name)
     : params_(scenario.sensor(sensor_name)),
-      beacon_(scenario.beacon_position(params_)),
       sound_speed_(scenario.sound_speed),
       clock_(params_.period, params_.jitter_sigma,
              derive_seed(scenario.seed, params_.name + "/jitter")),
       truth_(kMaxTruthGap),
-      noise_(params_, scenario.seed) {
+      source_(make_measurement_source(scenario, params_)) {
   advance_clock();
 }
 
@@ -30,6 +27,7 @@ void SensorSampler::push_truth(const sim::TruthState& truth, std::vector<Measure
     ++counters_.truth_rejected;
     return;
   }
+  source_->on_truth(truth);
   while (next_instant_ <= truth.utime) {
     Measurement m;
     m.params = &params_;
@@ -38,9 +36,7 @@ void SensorSampler::push_truth(const sim::TruthState& truth, std::vector<Measure
     const double t = next_instant_s_;
     ++counters_.instants;
     const auto state = truth_.at(m.utime);
-    m.clean = state ? clean_measurement(params_.kind, *state, beacon_)
-                    : Eigen::VectorXd::Zero(params_.channels());
-    m.noise = noise_.apply(t, m.clean);  // drawn for every instant: streams stay aligned
+    source_->measure(t, state, m);  // called for every instant: streams stay aligned
     advance_clock();
     if (!state) {
       ++counters_.no_truth;

@@ -1,5 +1,6 @@
-// kfloc-simulator: the underwater vehicle's ground truth on SIM_TRUTH at the simulator
-// step (100 Hz), paced against the wall clock by --speed: the clock of the whole system.
+// kfloc-simulator: the ground truth of the scenario's vehicle (the underwater vehicle or
+// the indoor robot) on SIM_TRUTH at the simulator step (100 Hz), paced against the wall
+// clock by --speed: the clock of the whole system.
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -11,7 +12,7 @@
 #include "kfloc/common/shutdown.hpp"
 #include "kfloc/sensors/cli.hpp"
 #include "kfloc/sensors/messages.hpp"
-#include "kfloc/sim/underwater_vehicle.hpp"
+#include "kfloc/sensors/make_truth_world.hpp"
 
 using namespace kfloc;
 using namespace kfloc::sensors;
@@ -42,30 +43,30 @@ int main(int argc, char** argv) {
     const Scenario scenario = load_with_options(scenario_options);
     const std::string resolved = resolved_yaml(scenario);
     const auto lcm = open_lcm(process.lcm_url);
-    sim::UnderwaterVehicle vehicle(scenario.mission, scenario.truth_step);
+    const auto world = make_truth_world(scenario);
     const auto steps = std::llround(scenario.duration / scenario.truth_step);
-    spdlog::info("scenario '{}' seed {}: {} s at speed {}, {} waypoints", scenario.name,
-                 scenario.seed, scenario.duration, speed, scenario.mission.waypoints.size());
+    spdlog::info("scenario '{}' ({}) seed {}: {} s at speed {}", scenario.name,
+                 world->vehicle(), scenario.seed, scenario.duration, speed);
     std::this_thread::sleep_for(std::chrono::duration<double>(start_delay));
 
     const PacedClock clock(0, speed);
     Utime next_scenario = 0;  // SIM_SCENARIO at t = 0 and then once per simulated second
     for (long long k = 0; k <= steps && !shutdown_requested(); ++k) {
-      const sim::TruthState& truth = vehicle.state();
+      const sim::TruthState& truth = world->state();
       clock.sleep_until(truth.utime);
       if (truth.utime >= next_scenario) {
         next_scenario += 1000000;
         publish(*lcm, kScenarioChannel, scenario_message(scenario, truth.utime, resolved));
       }
-      publish(*lcm, kTruthChannel, to_message(truth));
+      publish(*lcm, kTruthChannel, to_message(truth, world->vehicle()));
       if (truth.utime % 60000000 == 0) {
         spdlog::info("t={:.0f} s position ({:.1f}, {:.1f}, {:.1f}) waypoint {}",
                      to_seconds(truth.utime), truth.position.x(), truth.position.y(),
-                     truth.position.z(), vehicle.waypoint_index());
+                     truth.position.z(), world->waypoint_index());
       }
-      vehicle.step();
+      world->step();
     }
-    spdlog::info("done at t={:.2f} s", to_seconds(vehicle.state().utime) - scenario.truth_step);
+    spdlog::info("done at t={:.2f} s", to_seconds(world->state().utime) - scenario.truth_step);
     return 0;
   });
 }

@@ -2,7 +2,8 @@
 // The LCM side of the sensor simulation: channel names and conversions between the
 // library's types and the kfloc LCM messages. Channel contract (docs/sensors.md):
 //   SIM_TRUTH (truth_t), SIM_SCENARIO (scenario_t), SENSOR_<NAME> (dvl_t, ahrs_t,
-//   depth_t, range_t), SIM_NOISE_<NAME> (sensor_noise_t), NAME = DVL, AHRS, DEPTH, RANGE1...
+//   depth_t, range_t, wheel_odometry_t, lrf_scan_t), SIM_NOISE_<NAME> (sensor_noise_t),
+//   NAME = DVL, AHRS, DEPTH, RANGE1..., ODOMETRY, LRF
 
 #include <cstdint>
 #include <string>
@@ -32,7 +33,7 @@ struct EncodedMessage {
   std::vector<std::uint8_t> bytes;
 };
 
-// The sensor message (dvl_t, ahrs_t, depth_t, range_t) of a measurement.
+// The sensor message (dvl_t, ahrs_t, depth_t, range_t, wheel_odometry_t, lrf_scan_t).
 EncodedMessage encode_measurement(const Measurement& m);
 // The sensor_noise_t annotation of a measurement (same utime and seq).
 EncodedMessage encode_noise(const Measurement& m);

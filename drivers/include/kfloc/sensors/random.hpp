@@ -29,5 +29,8 @@ double standard_normal(Rng& rng);
 double laplace(Rng& rng, double b);
 // Exponential with the given mean.
 double exponential(Rng& rng, double mean);
+// Poisson with the given mean (Knuth's product of uniforms: mean + 1 draws on average,
+// meant for small means such as false detections per scan).
+int poisson(Rng& rng, double mean);
 
 }  // namespace kfloc::sensors

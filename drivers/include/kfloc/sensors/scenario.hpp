@@ -1,7 +1,9 @@
 #pragma once
-// The scenario file (config/underwater.yaml) that the simulator, every driver, the batch
-// generator and the estimator read: run settings, mission, beacons, sound speed and the
-// sensors (a preset plus per-sensor overrides). Loading resolves the preset, so every
+// The scenario file (config/underwater.yaml, config/indoor.yaml) that the simulator,
+// every driver, the batch generator and the estimator read: run settings, the world
+// (underwater: mission, beacons, sound speed; indoor: floor plan, route, robot) and the
+// sensors (a preset plus per-sensor overrides). A file with a `world:` section is an
+// indoor scenario, one with `mission:` an underwater one. Loading resolves the preset, so every
 // sensor is complete; resolved_yaml() writes the whole scenario back with nothing left
 // implicit (it loads again to the same scenario). Keys: docs/sensors.md.
 
@@ -12,7 +14,9 @@
 #include <vector>
 
 #include "kfloc/sensors/sensor_params.hpp"
+#include "kfloc/sim/floor_plan.hpp"
 #include "kfloc/sim/mission.hpp"
+#include "kfloc/sim/route.hpp"
 
 namespace kfloc::sensors {
 
@@ -22,19 +26,28 @@ struct Beacon {
 };
 
 struct Scenario {
+  std::string vehicle = "underwater";  // "underwater" or "indoor" (truth_t.vehicle)
   std::string name;
   std::string file;                // as given to load_scenario()
   std::uint64_t seed = 0;          // master seed: every random stream derives from it
   double duration = 600.0;         // s
   double truth_step = 0.01;        // s, simulator step
   double sound_speed = 1500.0;     // m/s
-  sim::MissionSpec mission;
-  std::vector<Beacon> beacons;
+  sim::MissionSpec mission;        // underwater
+  std::vector<Beacon> beacons;     // underwater
+  sim::FloorPlan world;            // indoor
+  sim::RouteSpec route;            // indoor
+  sim::RobotSpec robot;            // indoor
   std::string preset;              // name of the preset the sensors came from ("none")
   bool outliers = true;            // false: every outlier probability set to 0
   bool correlated = true;          // false: every correlated sigma set to 0
-  std::vector<SensorParams> sensors;  // dvl, ahrs, depth, range<id> per beacon
+  std::vector<SensorParams> sensors;  // dvl, ahrs, depth, range<id> per beacon | odometry, lrf
   YAML::Node estimator;            // the estimator's section, kept verbatim
+  // Every top-level section whose key starts with "estimator" (the default `estimator`
+  // and experiment variants such as `estimator_ekf_fixed`), verbatim, in file order.
+  std::vector<std::pair<std::string, YAML::Node>> estimator_sections;
+
+  bool indoor() const { return vehicle == "indoor"; }
 
   // Throws std::invalid_argument listing the known sensors when `name` is not one.
   const SensorParams& sensor(const std::string& name) const;

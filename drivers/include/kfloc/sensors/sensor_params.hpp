@@ -15,12 +15,16 @@
 
 namespace kfloc::sensors {
 
-enum class SensorKind { dvl, ahrs, depth, range };
+enum class SensorKind { dvl, ahrs, depth, range, odometry, lrf };
 
-// "dvl", "ahrs", "depth", "range".
+// "dvl", "ahrs", "depth", "range", "odometry", "lrf".
 std::string kind_name(SensorKind kind);
-// The kind of a sensor name: dvl, ahrs, depth, range<k> (k >= 1); throws otherwise.
+// True for the sensors of the indoor robot (odometry, lrf).
+bool is_indoor(SensorKind kind);
+// The kind of a sensor name: dvl, ahrs, depth, range<k> (k >= 1), odometry, lrf; throws
+// otherwise.
 SensorKind kind_of(const std::string& sensor_name);
+// Channels per measurement; for the LRF per observation (range, bearing).
 int channel_count(SensorKind kind);
 std::vector<std::string> channel_names(SensorKind kind);
 // True for angle channels (wrapped to (-pi, pi]): roll, pitch, yaw of the AHRS.
@@ -37,6 +41,50 @@ struct BiasParams {
   Eigen::VectorXd constant;            // per channel
   Eigen::VectorXd gauss_markov_sigma;  // stationary sigma per channel, 0 = off
   double gauss_markov_tau = 300.0;     // correlation time, s
+};
+
+// Wheel odometry of the differential-drive robot (docs/sensors.md, "Indoor scenario"):
+// per interval, the ground travel d_w of wheel w is measured by its encoder as
+//   rolled_w = d_w / (1 + e_w) + n_w (+ f_w |d_w| sign(d_w) when the wheel slips)
+// with e_w the radius error, n ~ N(0, Sigma), Sigma_ww = k_w^2 |d_w|,
+// Sigma_lr = correlation k_l k_r sqrt(|d_l| |d_r|), slip with probability
+// slip_probability + slip_turn_probability |omega| per interval, f_w ~ Exp(mean
+// slip_mean_fraction); the encoders count ticks of the accumulated rolled distance.
+struct OdometryParams {
+  double wheel_radius = 0.1;        // m, nominal (from robot:)
+  double track = 0.5;               // m, nominal (from robot:)
+  int ticks_per_revolution = 0;     // 0 = no quantisation
+  Eigen::Vector2d wheel_radius_error = Eigen::Vector2d::Zero();  // left, right (fractions)
+  double track_error = 0.0;         // true track = track (1 + track_error)
+  Eigen::Vector2d k = Eigen::Vector2d::Zero();  // sqrt(m): sigma_w = k_w sqrt(|d_w|)
+  double correlation = 0.0;         // between the left and right wheel noise
+  double slip_probability = 0.0;    // per interval
+  double slip_turn_probability = 0.0;  // per interval and rad/s of |omega|
+  double slip_mean_fraction = 0.0;  // mean extra rolled fraction of a slipping wheel
+
+  double tick() const;              // m of wheel travel per encoder tick (0: none)
+};
+
+// Laser range finder seeing point landmarks (docs/sensors.md, "Indoor scenario"):
+// landmarks inside the field of view, min_range..max_range and in line of sight, each
+// missed with miss_probability, else measured with range sigma_r = range_sigma +
+// range_slope d, bearing sigma_b and correlation rho (full 2x2 covariance); plus
+// Poisson(false_rate) false detections per scan, uniform in bearing and range.
+struct LrfParams {
+  double fov = 4.71238898038469;    // rad (270 deg), centred on the forward axis
+  double min_range = 0.1;           // m
+  double max_range = 30.0;          // m
+  bool known_ids = true;            // false: every observation carries id -1
+  double range_sigma = 0.0;         // m at d = 0
+  double range_slope = 0.0;         // m per m of range
+  double bearing_sigma = 0.0;       // rad
+  double correlation = 0.0;         // range-bearing correlation coefficient
+  double miss_probability = 0.0;
+  double false_rate = 0.0;          // mean false detections per scan
+  double range_resolution = 0.0;    // m, 0 = none
+  double bearing_resolution = 0.0;  // rad, 0 = none
+
+  double range_sigma_at(double d) const { return range_sigma + range_slope * d; }
 };
 
 struct SensorParams {
@@ -57,6 +105,8 @@ struct SensorParams {
   double scale_factor = 0.0;         // measured = (1 + s) clean + ...
   Eigen::VectorXd resolution;        // quantisation step per channel, 0 = none
   double dropout_probability = 0.0;
+  OdometryParams odometry;           // kind odometry only
+  LrfParams lrf;                     // kind lrf only
 
   int channels() const { return channel_count(kind); }
 };

@@ -5,28 +5,21 @@
 // model and the NoiseChannel, with its latency. The live driver process and the batch
 // generator both run this class, so a live run and a batch log carry the same values
 // for the same seed (the instant i of a sensor does not depend on when a process joined).
+// The value at an instant comes from the sensor's MeasurementSource.
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "kfloc/sensors/noise_channel.hpp"
+#include "kfloc/sensors/measurement.hpp"
+#include "kfloc/sensors/measurement_source.hpp"
 #include "kfloc/sensors/sample_clock.hpp"
 #include "kfloc/sensors/scenario.hpp"
 #include "kfloc/sensors/truth_buffer.hpp"
 
 namespace kfloc::sensors {
-
-struct Measurement {
-  const SensorParams* params = nullptr;
-  std::int64_t seq = 0;     // index of the sample instant
-  Utime utime = 0;          // measurement time (the jittered instant), us
-  double latency = 0.0;     // s: constant + time of flight
-  Utime publish_utime = 0;  // utime + latency, us
-  Eigen::VectorXd clean;
-  NoiseDraw noise;
-};
 
 struct SamplerCounters {
   std::int64_t instants = 0;     // sample instants passed
@@ -55,11 +48,10 @@ class SensorSampler {
   void advance_clock();
 
   SensorParams params_;
-  Eigen::Vector3d beacon_;
   double sound_speed_;
   SampleClock clock_;
   TruthBuffer truth_;
-  NoiseChannel noise_;
+  std::unique_ptr<MeasurementSource> source_;
   double next_instant_s_ = 0.0;
   Utime next_instant_ = 0;
   SamplerCounters counters_;

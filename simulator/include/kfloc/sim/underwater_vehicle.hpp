@@ -16,19 +16,21 @@
 
 #include "kfloc/sim/mission.hpp"
 #include "kfloc/sim/truth_state.hpp"
+#include "kfloc/sim/truth_world.hpp"
 
 namespace kfloc::sim {
 
-class UnderwaterVehicle {
+class UnderwaterVehicle : public TruthWorld {
  public:
   static constexpr double kDefaultStep = 0.01;  // s, the thesis' simulator step
 
   explicit UnderwaterVehicle(MissionSpec mission, double step = kDefaultStep);
 
-  const TruthState& state() const { return state_; }
-  void step();
+  const TruthState& state() const override { return state_; }
+  void step() override;
+  std::string vehicle() const override { return "underwater"; }
   double step_seconds() const { return step_; }
-  std::size_t waypoint_index() const { return waypoint_; }
+  std::size_t waypoint_index() const override { return waypoint_; }
   // Number of waypoints reached so far (counts repeats).
   std::size_t waypoints_reached() const { return reached_; }
 

@@ -1,0 +1,29 @@
+#pragma once
+// One measurement of a simulated sensor with what was injected into it: the value the
+// driver publishes (noise.measured) beside the noise-free value (clean) at its instant.
+// For the LRF the vectors hold (range, bearing) pairs, one per observation; for the
+// odometry (left, right) wheel travel over `interval`.
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <vector>
+
+#include "kfloc/common/clock.hpp"
+#include "kfloc/sensors/noise_channel.hpp"
+#include "kfloc/sensors/sensor_params.hpp"
+
+namespace kfloc::sensors {
+
+struct Measurement {
+  const SensorParams* params = nullptr;
+  std::int64_t seq = 0;     // index of the sample instant
+  Utime utime = 0;          // measurement time (the jittered instant), us
+  double latency = 0.0;     // s: constant + time of flight
+  Utime publish_utime = 0;  // utime + latency, us
+  Eigen::VectorXd clean;    // LRF: NaN pairs for false detections (there is no true value)
+  NoiseDraw noise;
+  std::vector<int> landmark_ids;  // LRF: per observation, -1 = unknown / false detection
+  double interval = 0.0;          // odometry: seconds covered by the wheel travel
+};
+
+}  // namespace kfloc::sensors
