@@ -6,6 +6,7 @@ add_library(kfloc_estimator
   src/estimator_node.cpp
   src/make_estimator.cpp
   src/underwater_estimator.cpp
+  src/indoor_estimator.cpp
   src/realtime.cpp
   src/sensor_kind.cpp)
 add_library(kfloc::estimator ALIAS kfloc_estimator)

@@ -11,5 +11,7 @@ namespace kfloc::estimator {
 std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
                                                          const Config& section,
                                                          const std::string& algorithm);
+std::unique_ptr<EstimatorCore> make_indoor_estimator(const Config& scenario, const Config& section,
+                                                     const std::string& algorithm);
 
 }  // namespace kfloc::estimator

@@ -1,0 +1,251 @@
+#pragma once
+// The indoor differential-drive robot as the fusion engine sees it (equations: docs/models.md,
+// "Indoor robot").
+//
+// Odometry is the motion INPUT. A wheel_odometry_t at utime t with interval dt says "the robot
+// moved by u = (ds, dth) over (t - dt, t]", u from the measured wheel travel and the nominal
+// track. The filter is at its own time t_f (the last measurement it processed):
+//   odometry (t, dt, u):  predict from t_f to t with  u (t - t_f) / dt,  i.e. the interval's
+//                         mean rate over the part the filter has not yet covered. Normally
+//                         t_f = t - dt (fraction 1); after a landmark update inside the
+//                         interval t_f > t - dt (the remainder); after a lost message
+//                         t_f < t - dt (the gap is bridged at this interval's rate).
+//   landmark at t_s:      predict from t_f to t_s at the latest odometry rate u_last / dt_last
+//                         (the rate of the interval ending at or before t_s), then update.
+// The extrapolated part is not corrected when the next odometry tells the true motion; the
+// error is (change of speed) x (time since the last odometry), at 100 Hz odometry well below
+// a millimetre. The alternative, holding landmark updates until the odometry that covers them
+// arrives, would need a second reordering stage inside the engine for a gain of that size.
+// Without odometry for `odometry_timeout` s the rate is taken as zero (robot at rest).
+//
+// Landmark updates: range-bearing to a landmark of the map (scenario world.landmarks), noise
+// policy fixed or distance-adaptive with a full 2 x 2 base, chi-square gate. Association: an
+// observation with an id >= 0 is matched by id (an id the map lacks is unassociable); an
+// observation with id -1 is matched by nearest neighbour in Mahalanobis distance with
+// `association: nearest`, and dropped with `association: id`. Unassociable observations are
+// counted (unassociated()); a nearest-neighbour search whose best candidate fails the gate
+// is reported as RejectedGate with that candidate's innovation (a gated false detection).
+//
+// Initialisation: the configured prior (x0, P0) at the time of the first measurement (for
+// odometry, the start of its interval).
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kfloc/estimator/fusion_records.hpp"
+#include "kfloc/filter/gating.hpp"
+#include "kfloc/filter/innovation.hpp"
+#include "kfloc/filter/measurement_noise.hpp"
+#include "kfloc/models/indoor.hpp"
+
+namespace kfloc::estimator {
+
+enum class AssociationMode { Id, Nearest };
+
+struct IndoorParams {
+  models::DiffDriveProcess process;
+  std::vector<models::RangeBearing> landmarks;
+  filter::MeasurementNoise<2> lrf_noise = filter::MeasurementNoise<2>::fixed(
+      (filter::Covariance<2>() << 0.01, 0.0, 0.0, 1e-4).finished());
+  double gate_probability = 0.999;
+  AssociationMode association = AssociationMode::Id;
+  filter::State<3> initial_state = filter::State<3>::Zero();
+  filter::Covariance<3> initial_covariance = filter::Covariance<3>::Identity();
+  double odometry_timeout = 0.5;  // s
+};
+
+template <class Filter>
+class IndoorFuser {
+ public:
+  using Process = models::DiffDriveProcess;
+  static constexpr int N = Process::N;
+
+  IndoorFuser(Filter prototype, IndoorParams params)
+      : prototype_(prototype),
+        filter_(prototype),
+        params_(std::move(params)),
+        gate_(params_.gate_probability) {}
+
+  static std::vector<std::string> state_names() { return {"x", "y", "theta"}; }
+
+  bool initialized() const { return initialized_; }
+  Utime time() const { return time_; }
+  std::int64_t resets() const { return resets_; }
+  const Filter& filter() const { return filter_; }
+  const IndoorParams& params() const { return params_; }
+  // Landmark observations that could not be associated (no or unknown id, or the nearest
+  // candidate outside the gate), and nearest-neighbour choices with several candidates inside.
+  std::int64_t unassociated() const { return unassociated_; }
+  std::int64_t ambiguous() const { return ambiguous_; }
+
+  void apply(const Measurement& m, UpdateRecord& out) {
+    out.sensor = m.sensor;
+    out.kind = m.kind;
+    out.id = m.id;
+    out.utime = m.utime;
+    switch (m.kind) {
+      case SensorKind::Odometry:
+        apply_odometry(m, out);
+        return;
+      case SensorKind::Landmark:
+        apply_landmark(m, out);
+        return;
+      default:
+        out.result = FuseResult::RejectedInvalid;
+    }
+  }
+
+  bool estimate_at(Utime t, Estimate& out) const {
+    if (!initialized_) return false;
+    Filter copy = filter_;
+    if (t > time_ && !predict(copy, extrapolation(time_, t), t - time_)) return false;
+    out.utime = t;
+    out.n = N;
+    out.x.setZero();
+    out.P.setZero();
+    out.x.template head<N>() = copy.state();
+    out.P.template topLeftCorner<N, N>() = copy.covariance();
+    // Planar robot: z is 0 and known exactly (variance 0), heading is not a position.
+    out.position = Eigen::Vector3d(copy.state()[0], copy.state()[1], 0.0);
+    out.position_covariance.setZero();
+    out.position_covariance.template topLeftCorner<2, 2>() =
+        copy.covariance().template topLeftCorner<2, 2>();
+    return true;
+  }
+
+  void reset() {
+    if (initialized_) ++resets_;
+    initialized_ = false;
+    filter_ = prototype_;
+    have_rate_ = false;
+  }
+
+ private:
+  void apply_odometry(const Measurement& m, UpdateRecord& out) {
+    const double dt = m.aux;
+    if (!(dt > 0.0)) {
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    const Utime start = m.utime - to_utime(dt);
+    if (!initialized_ && !initialize(start)) {
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    const models::OdometryIncrement u = params_.process.from_wheels(m.z[2], m.z[3]);
+    out.result = FuseResult::Input;
+    if (m.utime > time_) {
+      const double fraction = to_seconds(m.utime - time_) / dt;
+      if (!predict(filter_, {u.ds * fraction, u.dth * fraction}, m.utime - time_)) {
+        out.result = FuseResult::RejectedInvalid;
+      }
+      time_ = m.utime;  // the motion up to t is accounted for, whether or not P could take it
+    }
+    rate_ = {u.ds / dt, u.dth / dt};
+    rate_end_ = m.utime;
+    have_rate_ = true;
+  }
+
+  void apply_landmark(const Measurement& m, UpdateRecord& out) {
+    if (!initialized_ && !initialize(m.utime)) {
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    if (m.utime > time_) {
+      if (!predict(filter_, extrapolation(time_, m.utime), m.utime - time_)) {
+        out.result = FuseResult::RejectedInvalid;
+        return;
+      }
+      time_ = m.utime;
+    }
+    const filter::Vector<2> z(m.z[0], m.z[1]);
+    if (m.id >= 0) {
+      const models::RangeBearing* lm = landmark_by_id(m.id);
+      if (lm == nullptr) {
+        ++unassociated_;
+        out.result = FuseResult::RejectedInvalid;
+        return;
+      }
+      fuse(filter_.innovate(*lm, z, params_.lrf_noise.covariance_for(*lm, filter_.state()),
+                            gate_),
+           out);
+      return;
+    }
+    if (params_.association == AssociationMode::Id || params_.landmarks.empty()) {
+      ++unassociated_;
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    const auto a = models::nearest_landmark(filter_, params_.landmarks.data(),
+                                            params_.landmarks.size(), z, params_.lrf_noise, gate_);
+    if (a.best < 0) {
+      ++unassociated_;
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    if (a.in_gate > 1) ++ambiguous_;
+    out.id = params_.landmarks[static_cast<std::size_t>(a.best)].id();
+    if (a.index < 0) ++unassociated_;
+    fuse(a.innovation, out);
+  }
+
+  // The motion assumed over (from, to] without odometry for it: the latest rate, or rest.
+  models::OdometryIncrement extrapolation(Utime from, Utime to) const {
+    if (!have_rate_ || to_seconds(to - rate_end_) > params_.odometry_timeout) return {};
+    const double span = to_seconds(to - from);
+    return {rate_.ds * span, rate_.dth * span};
+  }
+
+  bool predict(Filter& f, const models::OdometryIncrement& u, Utime span) const {
+    return f.predict(params_.process, u, to_seconds(span)) == filter::PredictStatus::Ok;
+  }
+
+  void fuse(const filter::Innovation<N, 2>& inn, UpdateRecord& out) {
+    out.nz = 2;
+    if (!inn.valid()) {
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    out.innovation.template head<2>() = inn.nu;
+    out.innovation_covariance.template topLeftCorner<2, 2>() = inn.S;
+    out.nis = inn.nis;
+    out.gate = inn.gate;
+    if (!inn.passes_gate()) {
+      out.result = FuseResult::RejectedGate;
+      return;
+    }
+    out.result = filter_.correct(inn) == filter::UpdateStatus::Fused ? FuseResult::Fused
+                                                                     : FuseResult::RejectedInvalid;
+  }
+
+  const models::RangeBearing* landmark_by_id(int id) const {
+    for (const auto& lm : params_.landmarks) {
+      if (lm.id() == id) return &lm;
+    }
+    return nullptr;
+  }
+
+  bool initialize(Utime t) {
+    if (!filter_.initialize(params_.initial_state, params_.initial_covariance)) return false;
+    initialized_ = true;
+    time_ = t;
+    return true;
+  }
+
+  Filter prototype_;
+  Filter filter_;
+  IndoorParams params_;
+  filter::ChiSquareGate<2> gate_;
+  bool initialized_ = false;
+  Utime time_ = 0;
+  models::OdometryIncrement rate_;  // ds/dt, dth/dt of the latest odometry interval
+  Utime rate_end_ = 0;
+  bool have_rate_ = false;
+  std::int64_t resets_ = 0;
+  std::int64_t unassociated_ = 0;
+  std::int64_t ambiguous_ = 0;
+};
+
+}  // namespace kfloc::estimator
