@@ -10,3 +10,6 @@ target_compile_definitions(sensorsim_sampler_test PRIVATE
 kfloc_add_test(sensorsim_indoor_world_test SOURCES test_indoor_world.cpp LIBS kfloc_sensorsim)
 target_compile_definitions(sensorsim_indoor_world_test PRIVATE
   KFLOC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+kfloc_add_test(sensorsim_indoor_sensors_test SOURCES test_indoor_sensors.cpp LIBS kfloc_simio)
+target_compile_definitions(sensorsim_indoor_sensors_test PRIVATE
+  KFLOC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
