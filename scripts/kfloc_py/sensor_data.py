@@ -9,6 +9,8 @@ import numpy as np
 
 def measurement_values(msg, n: int) -> list:
     """The published value of a measurement message as a flat list of n channels."""
+    if hasattr(msg, "delta_left"):  # wheel_odometry_t
+        return [msg.delta_left, msg.delta_right]
     if hasattr(msg, "range"):
         return [msg.range]
     if hasattr(msg, "depth"):

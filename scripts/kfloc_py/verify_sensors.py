@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from . import logread, sensor_checks as sc, sensor_data, sensor_design
+from . import indoor_sensor_checks as ic, logread, sensor_checks as sc, sensor_data, sensor_design
 from .truth import Truth
 
 JOINT_SENSORS = ["range1", "range2", "range3", "range4", "depth"]
@@ -31,6 +31,15 @@ def verify(log, alpha: float = 0.01) -> dict:
     truth = Truth.from_messages(truth_ch.messages) if truth_ch and truth_ch.messages else None
     series, checks, missing = {}, [], []
     for name in sensor_data.sensor_names(log):
+        if name == "lrf" and name in designs:  # variable number of observations per scan
+            scans, s = ic.load_lrf(log)
+            if s is None or not len(s.utime):
+                continue
+            d = designs[name]
+            series[name] = s
+            checks += sc.timing_checks(s, d) + sc.dropout_checks(s, d) + sc.latency_checks(s, d, log.clock)
+            checks += ic.lrf_checks(scans, s, d, scenario, truth)
+            continue
         s = sensor_data.load_sensor(log, name)
         if s is None or len(s.utime) == 0:
             continue
@@ -39,6 +48,12 @@ def verify(log, alpha: float = 0.01) -> dict:
             checks.append(sc._info(name, "design", np.nan, note="sensor not in the scenario"))
             continue
         series[name] = s
+        if name == "odometry":
+            by_seq = {m.seq: m for m in log.channel("SENSOR_ODOMETRY").messages}
+            checks += sc.timing_checks(s, d) + sc.dropout_checks(s, d)
+            checks += sc.annotation_checks(s, False) + sc.latency_checks(s, d, log.clock)
+            checks += ic.odometry_checks(s, d, scenario, truth, by_seq)
+            continue
         checks += sc.timing_checks(s, d)
         checks += sc.dropout_checks(s, d)
         checks += sc.annotation_checks(s, name in ANGULAR_SENSORS)
