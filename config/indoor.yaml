@@ -154,5 +154,144 @@ sensors:
     bearing_resolution_deg: 0.0
 
 # ---- estimator sections (owned by the estimator) ----
+# The indoor model (docs/models.md, "Indoor robot"): state [x, y, theta]; wheel odometry is
+# the motion input with a full motion covariance; LRF range and bearing to world.landmarks.
+# The noise values are the drivers' designed parameters above; per_metre stands in for the
+# odometry's systematic errors (wheel radii, track) and slip, which the model does not have
+# (docs/models.md: how it was chosen). `estimator` is the recommended configuration (UKF or
+# EKF with adaptive R and full covariances); the other sections are the experiments of
+# config/launch/indoor.yaml and scripts/indoor-experiments, each one change away from it.
 estimator:
+  # recommended: distance-adaptive R, full motion and measurement covariances
   model: indoor
+  lag: 0.1                 # s: odometry 50 Hz, LRF 5 Hz, latencies 2 and 20 ms
+  gate_probability: 0.999  # chi-square gate (2 dof) of association and update
+  association: nearest     # by id where the LRF gives one, nearest neighbour for id -1
+  process:
+    track: 0.50            # m, nominal (robot.track)
+    wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
+    wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
+    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    diagonal: false          # full motion covariance
+  initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
+    position: [8.0, 20.0]
+    heading: 0.0
+    covariance: [0.1, 0.1, 0.02]
+  ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  sensors:
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    lrf:
+      channel: SENSOR_LRF
+      type: landmark
+      # sigma_r(d) = 0.02 + 0.01 d m, sigma_b = 0.5 deg, range-bearing correlation 0.3
+      # (the LRF's design, sensors.lrf.noise)
+      noise: {covariance: [[0.0004, 5.23599e-05], [5.23599e-05, 7.61544e-05]], form: linear, slope: [0.01, 0.0]}
+
+estimator_ekf_fixed:
+  # experiment: fixed R (run with --filter ekf)
+  model: indoor
+  lag: 0.1                 # s: odometry 50 Hz, LRF 5 Hz, latencies 2 and 20 ms
+  gate_probability: 0.999  # chi-square gate (2 dof) of association and update
+  association: nearest     # by id where the LRF gives one, nearest neighbour for id -1
+  process:
+    track: 0.50            # m, nominal (robot.track)
+    wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
+    wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
+    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    diagonal: false          # full motion covariance
+  initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
+    position: [8.0, 20.0]
+    heading: 0.0
+    covariance: [0.1, 0.1, 0.02]
+  ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  sensors:
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    lrf:
+      channel: SENSOR_LRF
+      type: landmark
+      # one range sigma for every distance: 0.18 m, the RMS of the adaptive
+      # 0.02 + 0.01 d over the ranges the LRF reports on this floor (scripts/indoor-experiments
+      # --fixed-sigma prints it); bearing sigma and correlation as in the adaptive sections
+      noise: {covariance: [[0.0324, 0.000471239], [0.000471239, 7.61544e-05]], form: fixed}
+
+estimator_ekf_adaptive:
+  # experiment: adaptive R (run with --filter ekf)
+  model: indoor
+  lag: 0.1                 # s: odometry 50 Hz, LRF 5 Hz, latencies 2 and 20 ms
+  gate_probability: 0.999  # chi-square gate (2 dof) of association and update
+  association: nearest     # by id where the LRF gives one, nearest neighbour for id -1
+  process:
+    track: 0.50            # m, nominal (robot.track)
+    wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
+    wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
+    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    diagonal: false          # full motion covariance
+  initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
+    position: [8.0, 20.0]
+    heading: 0.0
+    covariance: [0.1, 0.1, 0.02]
+  ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  sensors:
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    lrf:
+      channel: SENSOR_LRF
+      type: landmark
+      # sigma_r(d) = 0.02 + 0.01 d m, sigma_b = 0.5 deg, range-bearing correlation 0.3
+      # (the LRF's design, sensors.lrf.noise)
+      noise: {covariance: [[0.0004, 5.23599e-05], [5.23599e-05, 7.61544e-05]], form: linear, slope: [0.01, 0.0]}
+
+estimator_ukf_adaptive:
+  # experiment: adaptive R (run with --filter ukf)
+  model: indoor
+  lag: 0.1                 # s: odometry 50 Hz, LRF 5 Hz, latencies 2 and 20 ms
+  gate_probability: 0.999  # chi-square gate (2 dof) of association and update
+  association: nearest     # by id where the LRF gives one, nearest neighbour for id -1
+  process:
+    track: 0.50            # m, nominal (robot.track)
+    wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
+    wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
+    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    diagonal: false          # full motion covariance
+  initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
+    position: [8.0, 20.0]
+    heading: 0.0
+    covariance: [0.1, 0.1, 0.02]
+  ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  sensors:
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    lrf:
+      channel: SENSOR_LRF
+      type: landmark
+      # sigma_r(d) = 0.02 + 0.01 d m, sigma_b = 0.5 deg, range-bearing correlation 0.3
+      # (the LRF's design, sensors.lrf.noise)
+      noise: {covariance: [[0.0004, 5.23599e-05], [5.23599e-05, 7.61544e-05]], form: linear, slope: [0.01, 0.0]}
+
+estimator_ekf_adaptive_diagonal:
+  # experiment: adaptive R, diagonal-only motion and measurement covariances (--filter ekf)
+  model: indoor
+  lag: 0.1                 # s: odometry 50 Hz, LRF 5 Hz, latencies 2 and 20 ms
+  gate_probability: 0.999  # chi-square gate (2 dof) of association and update
+  association: nearest     # by id where the LRF gives one, nearest neighbour for id -1
+  process:
+    track: 0.50            # m, nominal (robot.track)
+    wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
+    wheel_correlation: 0.0    # diagonal variant: wheels independent too
+    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    diagonal: true           # drop the (ds, dth) cross term
+  initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
+    position: [8.0, 20.0]
+    heading: 0.0
+    covariance: [0.1, 0.1, 0.02]
+  ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  sensors:
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    lrf:
+      channel: SENSOR_LRF
+      type: landmark
+      # as adaptive, but diagonal R0 (no range-bearing correlation)
+      noise: {covariance: [0.02, 0.00872665], form: linear, slope: [0.01, 0.0]}

@@ -1,0 +1,291 @@
+"""scripts/indoor-experiments: the indoor experiments of issue 6 as a Monte Carlo over seeds.
+
+Per seed: kfloc-batch-generate on the indoor scenario, one kfloc-replay with the four
+experiment estimators side by side on that one sensor stream (sections of the scenario):
+
+    ekf_fixed      EKF, fixed R                                  estimator_ekf_fixed
+    ekf_adaptive   EKF, distance-adaptive R                      estimator_ekf_adaptive
+    ukf_adaptive   UKF, distance-adaptive R                      estimator_ukf_adaptive
+    ekf_diag       EKF, adaptive R, diagonal-only covariances    estimator_ekf_adaptive_diagonal
+
+then every run evaluated as scripts/evaluate does (kfloc_py.evaluate). Printed: per estimator
+the mean over runs of the thesis' statistics (E, sigma, Max, RMSE of the position error) with
+95 % t-intervals; the comparisons as PAIRED differences over seeds (same sensor data for
+both sides of a comparison, so the seed-to-seed variation cancels) with their 95 %
+t-intervals, and the relative RMSE improvement; consistency: full-state NEES (x, y, theta;
+3 dof) and planar position NEES (2 dof), pooled over runs, with the chi-square acceptance
+interval for the effective number of independent epochs (kfloc_py.montecarlo_stats)."""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures
+import json
+import os
+import pathlib
+import shutil
+import sys
+import tempfile
+import time
+
+import numpy as np
+import yaml
+
+from . import consistency, evaluate
+from . import montecarlo as mc
+from . import montecarlo_stats as mcs
+
+SCHEMA = "kfloc.indoor-experiments/1"
+
+# name -> (filter, section)
+INSTANCES = {
+    "ekf_fixed": ("ekf", "estimator_ekf_fixed"),
+    "ekf_adaptive": ("ekf", "estimator_ekf_adaptive"),
+    "ukf_adaptive": ("ukf", "estimator_ukf_adaptive"),
+    "ekf_diag": ("ekf", "estimator_ekf_adaptive_diagonal"),
+}
+
+# (label, baseline, candidate, target): difference = baseline - candidate (> 0: candidate better)
+COMPARISONS = (
+    ("adaptive vs fixed R (EKF), Table 3.2", "ekf_fixed", "ekf_adaptive",
+     "adaptive better by >= 15 % RMSE, 95 % interval of the difference excluding 0"),
+    ("UKF vs EKF (adaptive R), Table 3.4", "ekf_adaptive", "ukf_adaptive",
+     "UKF at least as good as the EKF"),
+    ("full vs diagonal-only covariances (EKF, adaptive R)", "ekf_diag", "ekf_adaptive",
+     "full covariances better, or an honest report"),
+)
+
+# The thesis' numbers (SEED_NOTES.md), position error in m.
+THESIS = {
+    "Table 3.2": {"fixed": {"mean": 0.2903, "std": 0.1934, "max": 0.8257, "rmse": 0.3489},
+                  "adaptive": {"mean": 0.2423, "std": 0.1501, "max": 0.7404, "rmse": 0.2850}},
+    "Table 3.4": {"ekf": {"mean": 0.2257, "std": 0.1285, "max": 0.4892, "rmse": 0.2597},
+                  "ukf": {"mean": 0.2177, "std": 0.1114, "max": 0.4767, "rmse": 0.2445}},
+}
+
+STATS = (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("RMSE", "rmse"))
+
+
+def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep: bool) -> dict:
+    """Generate, replay (four instances) and evaluate one seed."""
+    w = pathlib.Path(workdir)
+    raw, est = w / f"run_{seed:05d}_sensors.lcm", w / f"run_{seed:05d}.lcm"
+    t0 = time.monotonic()
+    gen = [mc._bin("kfloc-batch-generate"), "--config", scenario, "--seed", str(seed), "--out", str(raw),
+           "--log-level", "warn"]
+    if duration is not None:
+        gen += ["--duration", repr(duration)]
+    mc._check(gen, f"seed {seed}: kfloc-batch-generate")
+    rep = [mc._bin("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
+           "--log-level", "warn"]
+    for name, (filt, section) in INSTANCES.items():
+        rep += ["--filter", filt, "--section", section, "--name", name]
+    t1 = time.monotonic()
+    mc._check(rep, f"seed {seed}: kfloc-replay")
+    t2 = time.monotonic()
+    if not keep:
+        raw.unlink()
+    doc, series, _ = evaluate.evaluate_log(str(est), evaluate.Options(skip=skip, crlb=False))
+    if not keep:
+        est.unlink()
+    out = {}
+    for s in series:
+        r = doc["estimators"][s.name]
+        cov2 = s.est.position_cov[s.idx][:, :2, :2]
+        nees2 = consistency.nees(s.err[:, :2], cov2)
+        e = {k: r.get(k) for k in ("mean", "std", "max", "rmse", "n_evaluated")}
+        e["nees_pos2"] = _chi2_run(nees2, 2)
+        e["nees_full"] = _chi2_run(s.nees_full, 3) if s.nees_full is not None else None
+        e["nis"] = {k: {"average": v.get("average"), "n": v.get("n"), "n_eff": v.get("n_eff"),
+                        "dof": v.get("dof")} for k, v in (r.get("nis") or {}).items()}
+        e["gating"] = r.get("gating")
+        out[s.name] = e
+    return {"seed": seed, "estimators": out,
+            "wall": {"generate": t1 - t0, "replay": t2 - t1, "evaluate": time.monotonic() - t2}}
+
+
+def _chi2_run(values, dof: int) -> dict:
+    s = consistency.summary(values, dof)
+    return {"n": int(np.isfinite(values).sum()), "average": s.get("average"), "n_eff": s.get("n_eff"),
+            "dof": dof}
+
+
+def summarize(runs: list) -> dict:
+    names = [n for n in INSTANCES if all(n in r["estimators"] for r in runs)]
+    est = {}
+    for n in names:
+        rs = [r["estimators"][n] for r in runs]
+        e = {k: mcs.t_interval([x[k] for x in rs]) for _, k in STATS}
+        e["nees_pos2"] = mcs.pooled_chi2_average([x["nees_pos2"] for x in rs])
+        if all(x["nees_full"] for x in rs):
+            e["nees_full"] = mcs.pooled_chi2_average([x["nees_full"] for x in rs])
+        sensors = sorted({k for x in rs for k in x["nis"]})
+        e["nis"] = {k: mcs.pooled_chi2_average([x["nis"][k] for x in rs if k in x["nis"]]) for k in sensors}
+        est[n] = e
+    comps = []
+    for label, base, cand, target in COMPARISONS:
+        if base not in names or cand not in names:
+            continue
+        b = np.array([r["estimators"][base]["rmse"] for r in runs])
+        c = np.array([r["estimators"][cand]["rmse"] for r in runs])
+        diff = {k: mcs.t_interval([r["estimators"][base][k] - r["estimators"][cand][k] for r in runs])
+                for _, k in STATS}
+        rel = mcs.t_interval(1.0 - c / b)
+        ci = diff["rmse"]["ci"]
+        comps.append({"label": label, "baseline": base, "candidate": cand, "target": target,
+                      "difference": diff, "relative_rmse_improvement": rel,
+                      "ratio_of_mean_rmse": float(c.mean() / b.mean()),
+                      "candidate_better_in_runs": int((c < b).sum()), "runs": len(runs),
+                      "significant": bool(ci[0] is not None and (ci[0] > 0 or ci[1] < 0))})
+    return {"estimators": est, "comparisons": comps}
+
+
+def _ci(s: dict, d: int = 4, scale: float = 1.0) -> str:
+    if not s or s.get("mean") is None:
+        return "-"
+    lo, hi = s["ci"]
+    m = s["mean"] * scale
+    return f"{m:.{d}f}" + ("" if lo is None else f" [{lo * scale:.{d}f}, {hi * scale:.{d}f}]")
+
+
+def _iv(v, d=3):
+    return "-" if not v or v[0] is None else f"[{v[0]:.{d}f}, {v[1]:.{d}f}]"
+
+
+def print_summary(doc: dict, out=sys.stdout):
+    s = doc["summary"]
+    est = s["estimators"]
+    print(f"\n{doc['scenario']}: {doc['runs_ok']} runs (seeds {doc['seeds'][0]}..{doc['seeds'][-1]}), "
+          f"{doc['duration_s'] if doc['duration_s'] is not None else 'scenario'} s each, skip {doc['skip_s']} s, "
+          f"{doc['wall_time_s']:.0f} s wall", file=out)
+    print("\nPosition error (m), mean over runs [95% t-interval]:", file=out)
+    rows = [["statistic"] + list(est)]
+    for label, k in STATS:
+        rows.append([label] + [_ci(est[n][k]) for n in est])
+    print(evaluate._render(rows), file=out)
+
+    print("\nComparisons: paired difference baseline - candidate over seeds (> 0: candidate better), "
+          "mean [95% t-interval]:", file=out)
+    for c in s["comparisons"]:
+        print(f"\n  {c['label']}: {c['baseline']} -> {c['candidate']}   (target: {c['target']})", file=out)
+        rows = [["statistic", "difference (m)"]]
+        for label, k in STATS:
+            rows.append([label, _ci(c["difference"][k])])
+        rows.append(["RMSE improvement (%)", _ci(c["relative_rmse_improvement"], 1, 100.0)])
+        print("  " + evaluate._render(rows).replace("\n", "\n  "), file=out)
+        print(f"  candidate better in {c['candidate_better_in_runs']} of {c['runs']} runs; "
+              f"RMSE difference {'significant' if c['significant'] else 'NOT significant'} at 95 %", file=out)
+
+    print("\nThe thesis beside ours (RMSE etc. in m):", file=out)
+    pairs = (("Table 3.2", "fixed", "ekf_fixed"), ("Table 3.2", "adaptive", "ekf_adaptive"),
+             ("Table 3.4", "ekf", "ekf_adaptive"), ("Table 3.4", "ukf", "ukf_adaptive"))
+    rows = [["table", "column", "thesis E / sigma / Max / RMSE", "ours E / sigma / Max / RMSE"]]
+    for table, col, ours in pairs:
+        t = THESIS[table][col]
+        o = est.get(ours)
+        rows.append([table, f"{col} ({ours})", " / ".join(f"{t[k]:.4f}" for _, k in STATS),
+                     "-" if o is None else " / ".join(f"{o[k]['mean']:.4f}" for _, k in STATS)])
+    print(evaluate._render(rows), file=out)
+
+    print("\nConsistency, pooled over runs (95% chi-square interval for the effective number of "
+          "independent epochs):", file=out)
+    rows = [["estimator", "quantity", "dof", "average", "interval (N_eff)", "inside", "per-run mean [95% CI]"]]
+    for n, e in est.items():
+        items = [("NEES x,y,theta", e.get("nees_full")), ("NEES x,y", e["nees_pos2"])]
+        items += [(f"NIS {k}", v) for k, v in e["nis"].items()]
+        for label, v in items:
+            if not v or v.get("average") is None:
+                continue
+            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}", _iv(v["interval_n_eff"]),
+                         "yes" if v["inside_n_eff"] else "NO", f"{v['run_mean']:.3f} " + _iv(v["run_ci"])])
+    print(evaluate._render(rows), file=out)
+
+
+def fixed_sigma(scenario: pathlib.Path, seed: int, workdir: pathlib.Path) -> float:
+    """RMS over one generated run's true LRF observations of the adaptive sigma_r(d) =
+    range_sigma + range_slope d: the one constant a user would choose for a fixed R."""
+    from kfloc import lrf_scan_t, sensor_noise_t  # noqa: F401  (generated types)
+    import lcm
+    with open(scenario) as f:
+        doc = yaml.safe_load(f)
+    n = doc["sensors"]["lrf"]["noise"]
+    raw = workdir / "fixed_sigma.lcm"
+    mc._check([mc._bin("kfloc-batch-generate"), "--config", str(scenario), "--seed", str(seed), "--out", str(raw),
+               "--log-level", "warn"], "kfloc-batch-generate")
+    ranges = []
+    for ev in lcm.EventLog(str(raw), "r"):
+        if ev.channel == "SENSOR_LRF":
+            ranges += [o.range for o in lrf_scan_t.decode(ev.data).observations if o.landmark_id >= 0]
+    r = np.array(ranges)
+    return float(np.sqrt(np.mean((n["range_sigma"] + n["range_slope"] * r) ** 2)))
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="indoor-experiments", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--scenario", type=pathlib.Path, default=pathlib.Path(__file__).resolve().parents[2] / "config" / "indoor.yaml",
+                   help="indoor scenario with the four experiment sections (default: config/indoor.yaml)")
+    p.add_argument("--runs", type=int, default=20, metavar="N", help="number of seeds (default 20)")
+    p.add_argument("--seed0", type=int, default=1, metavar="K", help="seeds K..K+N-1 (default 1)")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="J", help="parallel runs")
+    p.add_argument("--duration", type=float, metavar="S", help="simulated seconds per run (default: the scenario's)")
+    p.add_argument("--skip", type=float, default=0.0, metavar="S", help="leave out each estimator's first S seconds")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario key in a temporary copy (repeatable), e.g. sensors.lrf.known_ids=false")
+    p.add_argument("--json", metavar="FILE", help="write every number as JSON")
+    p.add_argument("--keep", action="store_true", help="keep the temporary directory with the logs")
+    p.add_argument("--fixed-sigma", action="store_true",
+                   help="print the RMS adaptive range sigma over the LRF's observations of seed --seed0 and exit")
+    args = p.parse_args(argv)
+    if args.runs < 1 or args.jobs < 1:
+        p.error("--runs and --jobs must be >= 1")
+    if not args.scenario.is_file():
+        print(f"indoor-experiments: {args.scenario}: no such file", file=sys.stderr)
+        return 2
+    workdir = pathlib.Path(tempfile.mkdtemp(prefix="kfloc-indoor-"))
+    try:
+        derived = mc.derived_scenario(args.scenario, args.sets, workdir)
+        if args.fixed_sigma:
+            print(f"{fixed_sigma(derived, args.seed0, workdir):.4f}")
+            return 0
+        seeds = list(range(args.seed0, args.seed0 + args.runs))
+        runs, failed = [], []
+        t0 = time.monotonic()
+        bar = mc.Progress(len(seeds))
+        with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
+            futs = {pool.submit(run_one, s, str(derived), str(workdir), args.duration, args.skip, args.keep): s
+                    for s in seeds}
+            for f in concurrent.futures.as_completed(futs):
+                try:
+                    runs.append(f.result())
+                    bar.step()
+                except Exception as e:  # a failed run is reported, the others still count
+                    failed.append({"seed": futs[f], "error": str(e)})
+                    bar.step(f"seed {futs[f]} FAILED")
+        runs.sort(key=lambda r: r["seed"])
+        doc = {"schema": SCHEMA, "scenario": str(args.scenario), "overrides": args.sets, "seeds": seeds,
+               "runs_ok": len(runs), "duration_s": args.duration, "skip_s": args.skip,
+               "wall_time_s": time.monotonic() - t0, "failed": failed, "instances": INSTANCES,
+               "thesis": THESIS}
+        for f in failed:
+            print(f"indoor-experiments: {f['error']}", file=sys.stderr)
+        if runs:
+            doc["summary"] = summarize(runs)
+            doc["per_run"] = [{"seed": r["seed"], "estimators": {n: {k: e[k] for k in ("mean", "std", "max", "rmse")}
+                                                              for n, e in r["estimators"].items()}} for r in runs]
+            print_summary(doc)
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(evaluate._finite_or_null(doc), f, indent=1, allow_nan=False)
+        return 0 if runs and not failed else 1
+    except (OSError, ValueError, RuntimeError, yaml.YAMLError) as e:
+        print(f"indoor-experiments: {e}", file=sys.stderr)
+        return 2
+    finally:
+        if args.keep:
+            print(f"indoor-experiments: logs kept in {workdir}", file=sys.stderr)
+        else:
+            shutil.rmtree(workdir, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
