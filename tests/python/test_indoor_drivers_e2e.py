@@ -1,0 +1,184 @@
+"""The indoor simulation as separate processes, end to end: kfloc-simulator with
+config/indoor.yaml and the two indoor drivers (odometry, lrf).
+
+Inside a private network namespace (netns.wrap) this file runs itself as a listener: it
+starts the simulator at --speed 20 for 40 simulated seconds (2 s of wall time) and the
+two drivers, records their channels with the lcm Python module and prints what it heard
+as JSON. The tests check the truth's vehicle, each channel's rate and jitter, that the
+noise annotation pairs with every measurement, clean exits on SIGTERM, and that the live
+values equal the batch generator's for the same seed. The last test runs
+scripts/verify-sensors on a batch log of the whole scenario.
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import pathlib
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SPEED, DURATION = 20.0, 40.0
+SENSORS = {"odometry": ("SENSOR_ODOMETRY", "SIM_NOISE_ODOMETRY"),
+           "lrf": ("SENSOR_LRF", "SIM_NOISE_LRF")}
+
+
+def listen(bin_dir, config):
+    """Runs inside the namespace: processes + LCM listener; prints JSON on stdout."""
+    import lcm
+    from kfloc import lrf_scan_t, sensor_noise_t, truth_t, wheel_odometry_t
+
+    raw = []  # raw bytes while listening; decoding later keeps the socket drained
+    truth = {"count": 0, "vehicle": None}
+
+    def on_message(channel, data):
+        raw.append((channel, data, time.monotonic()))
+
+    def on_truth(channel, data):
+        truth["count"] += 1
+        if truth["vehicle"] is None:
+            truth["vehicle"] = truth_t.decode(data).vehicle
+
+    lc = lcm.LCM("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=16777216")
+    for meas, noise in SENSORS.values():
+        lc.subscribe(meas, on_message)
+        lc.subscribe(noise, on_message)
+    lc.subscribe("SIM_TRUTH", on_truth)
+    drivers = [subprocess.Popen([f"{bin_dir}/kfloc-driver", "--sensor", name, "--config",
+                                 config, "--log-level", "warn"]) for name in SENSORS]
+    time.sleep(0.3)  # drivers subscribed before t = 0
+    sim = subprocess.Popen([f"{bin_dir}/kfloc-simulator", "--config", config, "--speed",
+                            str(SPEED), "--duration", str(DURATION), "--start-delay", "0.2",
+                            "--log-level", "warn"])
+    deadline = time.monotonic() + 30
+    while sim.poll() is None and time.monotonic() < deadline:
+        lc.handle_timeout(50)
+    end = time.monotonic() + 0.5
+    while time.monotonic() < end:
+        lc.handle_timeout(50)
+    codes = {"simulator": sim.wait(timeout=5)}
+    heard = {name: {"meas": [], "noise": []} for name in SENSORS}
+    for channel, data, wall in raw:
+        if channel == "SENSOR_ODOMETRY":
+            m = wheel_odometry_t.decode(data)
+            heard["odometry"]["meas"].append([m.utime, m.seq, wall, m.delta_left, m.delta_right, m.dt])
+        elif channel == "SENSOR_LRF":
+            m = lrf_scan_t.decode(data)
+            heard["lrf"]["meas"].append([m.utime, m.seq, wall,
+                                         [[o.landmark_id, o.range, o.bearing] for o in m.observations]])
+        else:
+            n = sensor_noise_t.decode(data)
+            heard[n.sensor]["noise"].append([n.utime, n.seq, n.latency, n.n])
+    for name, d in zip(SENSORS, drivers):
+        d.send_signal(signal.SIGTERM)
+        codes[name] = d.wait(timeout=5)
+    print(json.dumps({"heard": heard, "truth": truth, "codes": codes}))
+
+
+@pytest.fixture(scope="module")
+def env(build_dir):
+    e = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{ROOT / 'scripts'}")
+    e.pop("LCM_DEFAULT_URL", None)
+    return e
+
+
+@pytest.fixture(scope="module")
+def run(build_dir, env, tmp_path_factory):
+    from kfloc_py import netns
+    if not netns.available() or subprocess.run(netns.wrap(["true"]),
+                                               capture_output=True).returncode != 0:
+        pytest.skip("no private network namespace (unshare --net) on this machine")
+    config = str(ROOT / "config" / "indoor.yaml")
+    result = subprocess.run(netns.wrap([sys.executable, __file__, str(build_dir / "bin"), config]),
+                            env=env, capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout.strip().splitlines()[-1])
+    log = tmp_path_factory.mktemp("batch") / "batch.lcmlog"
+    subprocess.run([str(build_dir / "bin" / "kfloc-batch-generate"), "--config", config,
+                    "--out", str(log), "--duration", str(DURATION)], check=True, env=env)
+    return data, log
+
+
+def test_processes_exit_cleanly_and_truth_is_the_indoor_robot(run):
+    data, _ = run
+    assert data["codes"] == {"simulator": 0, "odometry": 0, "lrf": 0}
+    assert data["truth"]["vehicle"] == "indoor"
+    assert data["truth"]["count"] >= 0.99 * (DURATION / 0.01)
+
+
+@pytest.mark.parametrize("name,period,jitter", [("odometry", 0.02, 0.0005), ("lrf", 0.2, 0.002)])
+def test_channel_rate_and_jitter(run, name, period, jitter):
+    data, _ = run
+    utime = np.array([m[0] for m in data["heard"][name]["meas"]]) * 1e-6
+    seq = np.array([m[1] for m in data["heard"][name]["meas"]])
+    wall = np.array([m[2] for m in data["heard"][name]["meas"]])
+    n = len(utime)
+    assert n >= 0.98 * DURATION / period
+    # Tolerances: 5 standard errors (mean sigma/sqrt(n), sd sigma/sqrt(2n)); whole-us
+    # utime adds 1/sqrt(6) us of rounding noise to each interval.
+    dt = np.diff(utime)[np.diff(seq) == 1]
+    sigma = np.sqrt(jitter ** 2 + (1e-6 / np.sqrt(6)) ** 2)
+    assert abs(dt.mean() - period) < 5 * jitter / np.sqrt(len(dt)) + 1e-6
+    assert abs(dt.std(ddof=1) - sigma) < 5 * sigma / np.sqrt(2 * len(dt))
+    assert (n - 1) / (wall[-1] - wall[0]) == pytest.approx(SPEED / period, rel=0.1)
+
+
+def test_noise_pairs_with_every_measurement(run):
+    data, _ = run
+    for name in SENSORS:
+        meas = {(int(m[0]), int(m[1])) for m in data["heard"][name]["meas"]}
+        noise = {(int(n[0]), int(n[1])) for n in data["heard"][name]["noise"]}
+        assert meas == noise
+    # One (range, bearing) pair per observation in the LRF annotation.
+    pairs = {int(n[1]): int(n[3]) for n in data["heard"]["lrf"]["noise"]}
+    for m in data["heard"]["lrf"]["meas"]:
+        assert pairs[int(m[1])] == 2 * len(m[3])
+    latency = np.array([n[2] for n in data["heard"]["lrf"]["noise"]])
+    assert np.allclose(latency, 0.02)
+
+
+def test_live_values_equal_the_batch_generator(run):
+    import lcm
+    from kfloc import lrf_scan_t, wheel_odometry_t
+    data, log = run
+    scans, odo = {}, {}
+    for event in lcm.EventLog(str(log), "r"):
+        if event.channel == "SENSOR_LRF":
+            m = lrf_scan_t.decode(event.data)
+            scans[m.seq] = (m.utime, [[o.landmark_id, o.range, o.bearing] for o in m.observations])
+        elif event.channel == "SENSOR_ODOMETRY":
+            m = wheel_odometry_t.decode(event.data)
+            odo[m.seq] = (m.utime, m.delta_left, m.delta_right)
+    live = data["heard"]["lrf"]["meas"]
+    common = [m for m in live if int(m[1]) in scans]
+    assert len(common) >= 0.98 * len(live)
+    # A lost SIM_TRUTH packet (UDP) makes a driver propagate from the sample before: the
+    # values move by micrometres, so most but not necessarily all scans are identical.
+    exact = sum(scans[int(m[1])] == (int(m[0]), m[3]) for m in common)
+    assert exact >= 0.95 * len(common)
+    live_odo = data["heard"]["odometry"]["meas"]
+    exact = sum(odo.get(int(m[1])) == (int(m[0]), m[3], m[4]) for m in live_odo)
+    assert exact >= 0.95 * len(live_odo)
+
+
+def test_verify_sensors_passes_on_an_indoor_batch_log(build_dir, env, tmp_path):
+    log = tmp_path / "indoor.lcmlog"
+    subprocess.run([str(build_dir / "bin" / "kfloc-batch-generate"), "--config",
+                    str(ROOT / "config" / "indoor.yaml"), "--out", str(log), "--seed", "5"],
+                   check=True, env=env)
+    out = tmp_path / "verify.json"
+    result = subprocess.run([sys.executable, "-m", "kfloc_py.verify_sensors", str(log), "--json", str(out)],
+                            env=env, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stdout + result.stderr
+    checks = {(c["sensor"], c["parameter"]) for c in json.loads(out.read_text())["checks"]}
+    for p in [("odometry", "wheel noise correlation"), ("odometry", "slip rate"),
+              ("odometry", "wheel scale left"), ("lrf", "miss rate"), ("lrf", "false detections per scan"),
+              ("lrf", "range-bearing correlation"), ("lrf", "jitter sigma"), ("odometry", "jitter sigma")]:
+        assert p in checks
+
+
+if __name__ == "__main__":
+    listen(sys.argv[1], sys.argv[2])
