@@ -8,7 +8,7 @@
 scenario:
   name: indoor-floor
   seed: 1
-  duration: 420.0          # s: one pass of the route (about 400 s) and a little more
+  duration: 420.0          # s: one pass of the route (back at the start after 413 s)
 
 # Floor plan: the outer walls, an east-west corridor (y 18..22) along the whole floor,
 # rooms south and north of it with 2 m doorways, and a hall (x 60..100, y 22..40) with
