@@ -108,14 +108,15 @@ std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
   options.lag = to_utime(section.get_nonnegative("lag", 0.3));
   options.capacity = static_cast<std::size_t>(section.get<int>("queue_capacity", 4096));
 
-  if (algorithm == "ekf") {
-    return build(filter::Ekf<Process>(), std::move(params), std::move(specs), options, algorithm);
-  }
+  // The ukf settings are read (and so validated) whichever filter runs.
   filter::UnscentedParams ut;
   if (const auto u = section.optional_child("ukf")) {
     ut.alpha = u->get_positive("alpha", ut.alpha);
     ut.beta = u->get_nonnegative("beta", ut.beta);
     ut.kappa = u->get<double>("kappa", ut.kappa);
+  }
+  if (algorithm == "ekf") {
+    return build(filter::Ekf<Process>(), std::move(params), std::move(specs), options, algorithm);
   }
   return build(filter::Ukf<Process>(ut), std::move(params), std::move(specs), options, algorithm);
 }
