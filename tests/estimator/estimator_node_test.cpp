@@ -162,3 +162,31 @@ TEST(EstimatorNode, SameInputsGiveIdenticalOutputs) {
 
 }  // namespace
 }  // namespace kfloc::estimator
+
+namespace kfloc::estimator {
+namespace {
+
+// Every key of the estimator section is read whichever filter runs: an EKF-only process
+// must not reject the UKF settings as unknown, and a misspelt key must still be caught.
+TEST(EstimatorConfig, EitherFilterAcceptsTheWholeSectionAndRejectsTypos) {
+  for (const std::string algorithm : {"ekf", "ukf"}) {
+    const auto scenario = Config::parse(testing::kScenario, "test-scenario");
+    auto core = make_estimator(scenario, algorithm);
+    read_node_options(scenario.child("estimator"), algorithm);
+    EXPECT_NO_THROW(scenario.child("estimator").finish()) << algorithm;
+  }
+  std::string typo = testing::kScenario;
+  typo.replace(typo.find("lag: 0.3"), 8, "lagg: 0.3");
+  const auto scenario = Config::parse(typo, "typo.yaml");
+  auto core = make_estimator(scenario, "ekf");
+  try {
+    scenario.child("estimator").finish();
+    FAIL() << "unknown key not reported";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("typo.yaml:"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("unknown key 'estimator.lagg'"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace kfloc::estimator
