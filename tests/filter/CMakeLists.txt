@@ -7,3 +7,7 @@ kfloc_add_test(kfloc_filter_test
 kfloc_add_test(kfloc_filter_alloc_test
   SOURCES test_no_allocation.cpp
   LIBS kfloc_filter)
+# Indoor models: motion and LRF Jacobians, motion covariance, association.
+kfloc_add_test(kfloc_filter_indoor_test
+  SOURCES test_indoor_models.cpp
+  LIBS kfloc_filter)
