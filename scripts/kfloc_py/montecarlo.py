@@ -93,7 +93,7 @@ def _check(cmd: list, what: str):
 
 
 def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip: float,
-            keep: bool) -> dict:
+            keep: bool, with_crlb: bool = True) -> dict:
     """Generate, replay and evaluate one seed. Returns the evaluation document, the
     per-epoch NEES on the common grid and the wall time of each stage."""
     w = pathlib.Path(workdir)
@@ -109,7 +109,7 @@ def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip
     t2 = time.monotonic()
     if not keep:
         raw.unlink()  # the replayed log holds the inputs too
-    doc, series, truth = evaluate.evaluate_log(str(est), evaluate.Options(skip=skip))
+    doc, series, truth = evaluate.evaluate_log(str(est), evaluate.Options(skip=skip, crlb=with_crlb))
     t3 = time.monotonic()
     grid = np.arange(0.0, truth.t[-1] - truth.t[0] + 1e-9, NEES_GRID_S)
     nees = {}
@@ -303,14 +303,14 @@ class Progress:
 
 
 def run(scenario: pathlib.Path, runs: int, jobs: int, seed0: int, duration, sets: list, skip: float,
-        keep: bool, workdir: pathlib.Path, progress=True) -> dict:
+        keep: bool, workdir: pathlib.Path, progress=True, with_crlb=True) -> dict:
     derived = derived_scenario(scenario, sets, workdir)
     seeds = list(range(seed0, seed0 + runs))
     results, failed = [], []
     t0 = time.monotonic()
     bar = Progress(runs) if progress else None
     with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
-        futs = {pool.submit(run_one, s, str(derived), str(workdir), duration, skip, keep): s for s in seeds}
+        futs = {pool.submit(run_one, s, str(derived), str(workdir), duration, skip, keep, with_crlb): s for s in seeds}
         for f in concurrent.futures.as_completed(futs):
             try:
                 results.append(f.result())
@@ -351,6 +351,7 @@ def main(argv=None) -> int:
     p.add_argument("--skip", type=float, default=0.0, metavar="S",
                    help="leave out each estimator's first S seconds (as scripts/evaluate --skip)")
     p.add_argument("--keep", action="store_true", help="keep the temporary directory with the logs")
+    p.add_argument("--no-crlb", action="store_true", help="skip the Cramer-Rao bound (a quarter of the evaluation time)")
     p.add_argument("--no-progress", action="store_true")
     args = p.parse_args(argv)
     if args.runs < 1 or args.jobs < 1:
@@ -363,7 +364,8 @@ def main(argv=None) -> int:
     workdir = pathlib.Path(tempfile.mkdtemp(prefix="kfloc-montecarlo-"))
     try:
         doc = run(args.scenario, args.runs, args.jobs, args.seed0, args.duration, args.sets, args.skip,
-                  args.keep, workdir, progress=not args.no_progress)
+                  args.keep, workdir, progress=not args.no_progress,
+                  with_crlb=not args.no_crlb)
     except (OSError, ValueError, yaml.YAMLError) as e:
         print(f"montecarlo: {e}", file=sys.stderr)
         shutil.rmtree(workdir, ignore_errors=True)
