@@ -171,7 +171,7 @@ estimator:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -189,7 +189,7 @@ estimator:
       noise: {covariance: [[0.0004, 5.23599e-05], [5.23599e-05, 7.61544e-05]], form: linear, slope: [0.01, 0.0]}
 
 estimator_ekf_fixed:
-  # experiment: fixed R (run with --filter ekf)
+  # experiment: fixed R at the nominal sigma (run with --filter ekf)
   model: indoor
   lag: 0.1                 # s: odometry 50 Hz, LRF 5 Hz, latencies 2 and 20 ms
   gate_probability: 0.999  # chi-square gate (2 dof) of association and update
@@ -198,7 +198,7 @@ estimator_ekf_fixed:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -211,9 +211,36 @@ estimator_ekf_fixed:
     lrf:
       channel: SENSOR_LRF
       type: landmark
-      # one range sigma for every distance: 0.18 m, the RMS of the adaptive
-      # 0.02 + 0.01 d over the ranges the LRF reports on this floor (scripts/indoor-experiments
-      # --fixed-sigma prints it); bearing sigma and correlation as in the adaptive sections
+      # one range sigma for every distance: the LRF's nominal 0.02 m (its sigma at short
+      # range, what a data sheet gives); bearing sigma and correlation as in the adaptive ones
+      noise: {covariance: [[0.0004, 5.23599e-05], [5.23599e-05, 7.61544e-05]], form: fixed}
+
+estimator_ekf_fixed_rms:
+  # experiment: fixed R at the RMS sigma (run with --filter ekf)
+  model: indoor
+  lag: 0.1                 # s: odometry 50 Hz, LRF 5 Hz, latencies 2 and 20 ms
+  gate_probability: 0.999  # chi-square gate (2 dof) of association and update
+  association: nearest     # by id where the LRF gives one, nearest neighbour for id -1
+  process:
+    track: 0.50            # m, nominal (robot.track)
+    wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
+    wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
+    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    diagonal: false          # full motion covariance
+  initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
+    position: [8.0, 20.0]
+    heading: 0.0
+    covariance: [0.1, 0.1, 0.02]
+  ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  sensors:
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    lrf:
+      channel: SENSOR_LRF
+      type: landmark
+      # one range sigma for every distance, the best constant: 0.18 m, the RMS of the
+      # adaptive 0.02 + 0.01 d over the ranges the LRF reports on this floor
+      # (scripts/indoor-experiments --fixed-sigma prints it); bearing as in the adaptive ones
       noise: {covariance: [[0.0324, 0.000471239], [0.000471239, 7.61544e-05]], form: fixed}
 
 estimator_ekf_adaptive:
@@ -226,7 +253,7 @@ estimator_ekf_adaptive:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -253,7 +280,7 @@ estimator_ukf_adaptive:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -280,7 +307,7 @@ estimator_ekf_adaptive_diagonal:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.0    # diagonal variant: wheels independent too
-    per_metre: [0.003, 0.01]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
     diagonal: true           # drop the (ds, dth) cross term
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]

@@ -122,14 +122,16 @@ std::unique_ptr<EstimatorCore> make_indoor_estimator(const Config& scenario,
   options.lag = to_utime(section.get_nonnegative("lag", 0.1));
   options.capacity = static_cast<std::size_t>(section.get<int>("queue_capacity", 4096));
 
-  if (algorithm == "ekf") {
-    return build(filter::Ekf<Process>(), std::move(params), std::move(specs), options, algorithm);
-  }
+  // The UKF's parameters are read (and checked) whichever filter runs, so that one section
+  // serves both and a typo there is caught by an EKF run too.
   filter::UnscentedParams ut;
   if (const auto u = section.optional_child("ukf")) {
     ut.alpha = u->get_positive("alpha", ut.alpha);
     ut.beta = u->get_nonnegative("beta", ut.beta);
     ut.kappa = u->get<double>("kappa", ut.kappa);
+  }
+  if (algorithm == "ekf") {
+    return build(filter::Ekf<Process>(), std::move(params), std::move(specs), options, algorithm);
   }
   return build(filter::Ukf<Process>(ut), std::move(params), std::move(specs), options, algorithm);
 }

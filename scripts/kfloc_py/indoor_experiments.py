@@ -1,9 +1,10 @@
 """scripts/indoor-experiments: the indoor experiments of issue 6 as a Monte Carlo over seeds.
 
-Per seed: kfloc-batch-generate on the indoor scenario, one kfloc-replay with the four
+Per seed: kfloc-batch-generate on the indoor scenario, one kfloc-replay with the five
 experiment estimators side by side on that one sensor stream (sections of the scenario):
 
-    ekf_fixed      EKF, fixed R                                  estimator_ekf_fixed
+    ekf_fixed      EKF, fixed R: the LRF's nominal sigma         estimator_ekf_fixed
+    ekf_fixed_rms  EKF, fixed R: RMS of the adaptive sigma       estimator_ekf_fixed_rms
     ekf_adaptive   EKF, distance-adaptive R                      estimator_ekf_adaptive
     ukf_adaptive   UKF, distance-adaptive R                      estimator_ukf_adaptive
     ekf_diag       EKF, adaptive R, diagonal-only covariances    estimator_ekf_adaptive_diagonal
@@ -39,6 +40,7 @@ SCHEMA = "kfloc.indoor-experiments/1"
 # name -> (filter, section)
 INSTANCES = {
     "ekf_fixed": ("ekf", "estimator_ekf_fixed"),
+    "ekf_fixed_rms": ("ekf", "estimator_ekf_fixed_rms"),
     "ekf_adaptive": ("ekf", "estimator_ekf_adaptive"),
     "ukf_adaptive": ("ukf", "estimator_ukf_adaptive"),
     "ekf_diag": ("ekf", "estimator_ekf_adaptive_diagonal"),
@@ -46,7 +48,9 @@ INSTANCES = {
 
 # (label, baseline, candidate, target): difference = baseline - candidate (> 0: candidate better)
 COMPARISONS = (
-    ("adaptive vs fixed R (EKF), Table 3.2", "ekf_fixed", "ekf_adaptive",
+    ("adaptive vs fixed R at the nominal sigma (EKF), Table 3.2", "ekf_fixed", "ekf_adaptive",
+     "adaptive better by >= 15 % RMSE, 95 % interval of the difference excluding 0"),
+    ("adaptive vs fixed R at the RMS sigma, the best constant (EKF)", "ekf_fixed_rms", "ekf_adaptive",
      "adaptive better by >= 15 % RMSE, 95 % interval of the difference excluding 0"),
     ("UKF vs EKF (adaptive R), Table 3.4", "ekf_adaptive", "ukf_adaptive",
      "UKF at least as good as the EKF"),
@@ -66,7 +70,7 @@ STATS = (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("RMSE",
 
 
 def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep: bool) -> dict:
-    """Generate, replay (four instances) and evaluate one seed."""
+    """Generate, replay (all INSTANCES side by side) and evaluate one seed."""
     w = pathlib.Path(workdir)
     raw, est = w / f"run_{seed:05d}_sensors.lcm", w / f"run_{seed:05d}.lcm"
     t0 = time.monotonic()
@@ -98,7 +102,7 @@ def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep:
         e["nis"] = {k: {"average": v.get("average"), "n": v.get("n"), "n_eff": v.get("n_eff"),
                         "dof": v.get("dof")} for k, v in (r.get("nis") or {}).items()}
         e["gating"] = r.get("gating")
-        out[s.name] = e
+        out[s.name.lower()] = e  # channels are EST_<NAME IN CAPITALS>
     return {"seed": seed, "estimators": out,
             "wall": {"generate": t1 - t0, "replay": t2 - t1, "evaluate": time.monotonic() - t2}}
 
@@ -223,7 +227,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="indoor-experiments", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--scenario", type=pathlib.Path, default=pathlib.Path(__file__).resolve().parents[2] / "config" / "indoor.yaml",
-                   help="indoor scenario with the four experiment sections (default: config/indoor.yaml)")
+                   help="indoor scenario with the experiment sections (default: config/indoor.yaml)")
     p.add_argument("--runs", type=int, default=20, metavar="N", help="number of seeds (default 20)")
     p.add_argument("--seed0", type=int, default=1, metavar="K", help="seeds K..K+N-1 (default 1)")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="J", help="parallel runs")
