@@ -138,7 +138,7 @@ def sweep_table(docs: dict) -> str:
 def header(doc) -> str:
     return (f"`{doc['scenario']}`{' --set ' + ' '.join(doc['overrides']) if doc['overrides'] else ''}: "
             f"{doc['runs_ok']} runs, seeds {doc['seeds'][0]}..{doc['seeds'][-1]}, "
-            f"{doc['duration_s'] or 'scenario'} s each; wall {doc['wall_time_s']:.0f} s with {doc['jobs']} jobs")
+            f"{str(doc['duration_s']) + ' s' if doc['duration_s'] else 'the scenario duration'} each; wall {doc['wall_time_s']:.0f} s with {doc['jobs']} jobs")
 
 
 def main(argv=None) -> int:
