@@ -54,8 +54,9 @@ estimator:
   max_consecutive_range_rejections: 40   # then the filter re-initialises
   process:
     # sqrt of the body-frame acceleration spectral density, m/s^(3/2) per axis
-    # (or a full 3x3 spectral density matrix in m^2/s^3)
-    acceleration_noise: [0.03, 0.03, 0.03]
+    # (or a full 3x3 spectral density matrix in m^2/s^3). 0.01 from a sweep over
+    # 0.005..0.03 with the widened sigmas below (docs/results.md, Tuning).
+    acceleration_noise: [0.01, 0.01, 0.01]
     max_step: 0.05         # s: longer predictions are split
   ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
   initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
