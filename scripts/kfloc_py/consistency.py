@@ -40,6 +40,17 @@ def nees(err: np.ndarray, cov: np.ndarray):
     return out
 
 
+def position_nees(err: np.ndarray, cov: np.ndarray):
+    """Position NEES and its degrees of freedom. A planar estimator (the indoor robot) knows
+    z exactly and publishes a zero z variance: its NEES is then taken over the x-y block
+    (2 dof) instead of being NaN for every epoch."""
+    err = np.asarray(err, dtype=float)
+    cov = np.asarray(cov, dtype=float)
+    if len(cov) and np.all(cov[:, 2, 2] == 0.0) and np.all(cov[:, 2, :2] == 0.0):
+        return nees(err[:, :2], cov[:, :2, :2]), 2
+    return nees(err, cov), 3
+
+
 def summary(values: np.ndarray, dof, alpha: float = 0.05) -> dict:
     """Average of chi2 values with its nominal and autocorrelation-aware intervals,
     and the fraction of single values inside the per-sample interval."""

@@ -68,9 +68,9 @@ def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
            "t_start": float(t[idx[0]]), "t_end": float(t[idx[-1]])}
     res.update(stats.error_statistics(err))
 
-    nees_pos = consistency.nees(err, est.position_cov[idx])
-    s = consistency.summary(nees_pos, 3)
-    res["anees"], res["anees_dof"] = s.get("average"), 3
+    nees_pos, pos_dof = consistency.position_nees(err, est.position_cov[idx])
+    s = consistency.summary(nees_pos, pos_dof)
+    res["anees"], res["anees_dof"] = s.get("average"), pos_dof
     res["anees_interval"], res["anees_n_eff"] = s.get("interval"), s.get("n_eff")
     res["anees_interval_n_eff"], res["nees_fraction_inside"] = s.get("interval_n_eff"), s.get("fraction_inside")
     res["nees_invalid"] = s.get("invalid")
@@ -184,7 +184,8 @@ def combine(docs: list) -> dict:
         an = [r["anees"] for r in rs if r.get("anees") is not None]
         if an:
             out[n]["anees_over_runs"] = float(np.mean(an))
-            out[n]["anees_over_runs_interval"] = stats.chi2_average_interval(len(an), 3)
+            dof = rs[0].get("anees_dof", 3)
+            out[n]["anees_over_runs_interval"] = stats.chi2_average_interval(len(an), dof)
     return out
 
 

@@ -142,8 +142,10 @@ def summarize(runs: list) -> dict:
              "thesis": thesis.reference_for(res[0].get("model"), res[0].get("algorithm")),
              "statistics": mcs.aggregate(flat[n])}
         e["nees"] = mcs.pooled_chi2_average(
-            [{"n": x.get("n"), "average": x.get("anees"), "n_eff": x.get("anees_n_eff"), "dof": 3} for x in res])
-        ep = mcs.epochwise_average([r["nees_grid"][n] for r in rs if n in r["nees_grid"]], 3)
+            [{"n": x.get("n"), "average": x.get("anees"), "n_eff": x.get("anees_n_eff"),
+              "dof": x.get("anees_dof", 3)} for x in res])
+        ep = mcs.epochwise_average([r["nees_grid"][n] for r in rs if n in r["nees_grid"]],
+                                   res[0].get("anees_dof", 3))
         e["nees_epochwise"] = {k: v for k, v in ep.items() if not isinstance(v, np.ndarray)}
         e["nees_epochwise"]["grid_s"] = NEES_GRID_S
         full = [x["anees_full"] for x in res if x.get("anees_full", {}).get("average") is not None]

@@ -177,3 +177,23 @@ def test_crlb_depth_only_variance_and_process_noise_growth():
     P = crlb.bound(tr, [], np.array([0.0, 10.0]), accel_psd=q, P0=np.diag([0.0] * 3 + [0.0] * 3), t0=0.0)
     assert P[1, 0, 0] == pytest.approx(q ** 2 * 10.0 ** 3 / 3, rel=1e-9)
     assert P[1, 3, 3] == pytest.approx(q ** 2 * 10.0, rel=1e-9)
+
+
+def test_position_nees_of_a_planar_estimator_uses_the_xy_block():
+    """The indoor estimator publishes z variance 0 (z = 0 is known): the NEES is then taken
+    over x-y with 2 dof instead of being NaN; a 3-D covariance keeps 3 dof."""
+    from kfloc_py import consistency
+    rng = np.random.default_rng(4)
+    n = 4000
+    cov = np.zeros((n, 3, 3))
+    cov[:, 0, 0], cov[:, 1, 1], cov[:, 0, 1], cov[:, 1, 0] = 0.04, 0.01, 0.006, 0.006
+    err = np.zeros((n, 3))
+    err[:, :2] = rng.multivariate_normal([0, 0], cov[0, :2, :2], size=n)
+    values, dof = consistency.position_nees(err, cov)
+    assert dof == 2 and np.all(np.isfinite(values))
+    # mean of chi2(2) over n samples: sd 2/sqrt(n); 4 sd tolerance
+    assert abs(values.mean() - 2.0) < 4 * 2.0 / np.sqrt(n)
+    cov[:, 2, 2] = 0.09
+    err[:, 2] = rng.normal(0, 0.3, size=n)
+    values, dof = consistency.position_nees(err, cov)
+    assert dof == 3 and abs(values.mean() - 3.0) < 4 * np.sqrt(6.0 / n)
