@@ -10,8 +10,7 @@ lcm_wrap_types(
 
 lcm_add_library(kfloc_lcmtypes CPP ${kfloc_cpp_headers})
 add_library(kfloc::lcmtypes ALIAS kfloc_lcmtypes)
-# SYSTEM: warnings inside the generated headers are LCM's, not ours.
-target_include_directories(kfloc_lcmtypes SYSTEM INTERFACE
+target_include_directories(kfloc_lcmtypes INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/lcmtypes>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kfloc_lcmtypes INTERFACE lcm)
