@@ -21,12 +21,10 @@
 #include <memory>
 #include <set>
 
-#include "kfloc/estimator/engine_core.hpp"
 #include "kfloc/estimator/indoor_fuser.hpp"
 #include "kfloc/estimator/model_registry.hpp"
 #include "kfloc/estimator/noise_config.hpp"
-#include "kfloc/filter/ekf.hpp"
-#include "kfloc/filter/ukf.hpp"
+#include "kfloc/estimator/section_config.hpp"
 
 namespace kfloc::estimator {
 namespace {
@@ -66,15 +64,6 @@ void read_initial(const Config& initial, IndoorParams& params) {
   const Eigen::VectorXd p = initial.get_vector("position", 2);
   params.initial_state = filter::State<3>(p[0], p[1], initial.get<double>("heading"));
   params.initial_covariance = initial.get_covariance("covariance", 3);
-}
-
-template <class Filter>
-std::unique_ptr<EstimatorCore> build(Filter prototype, IndoorParams params,
-                                     std::vector<SensorSpec> specs, EngineOptions options,
-                                     const std::string& algorithm) {
-  using Fuser = IndoorFuser<Filter>;
-  return std::make_unique<EngineCore<Fuser>>(Fuser(prototype, std::move(params)), options,
-                                             std::move(specs), "indoor", algorithm);
 }
 
 }  // namespace
@@ -118,22 +107,9 @@ std::unique_ptr<EstimatorCore> make_indoor_estimator(const Config& scenario,
   }
   if (!have_odometry) section.fail("sensors", "needs a sensor of type odometry (the motion input)");
 
-  EngineOptions options;
-  options.lag = to_utime(section.get_nonnegative("lag", 0.1));
-  options.capacity = static_cast<std::size_t>(section.get<int>("queue_capacity", 4096));
-
-  // The UKF's parameters are read (and checked) whichever filter runs, so that one section
-  // serves both and a typo there is caught by an EKF run too.
-  filter::UnscentedParams ut;
-  if (const auto u = section.optional_child("ukf")) {
-    ut.alpha = u->get_positive("alpha", ut.alpha);
-    ut.beta = u->get_nonnegative("beta", ut.beta);
-    ut.kappa = u->get<double>("kappa", ut.kappa);
-  }
-  if (algorithm == "ekf") {
-    return build(filter::Ekf<Process>(), std::move(params), std::move(specs), options, algorithm);
-  }
-  return build(filter::Ukf<Process>(ut), std::move(params), std::move(specs), options, algorithm);
+  return make_engine_core<IndoorFuser, Process>(
+      algorithm, read_unscented_params(section), std::move(params), std::move(specs),
+      read_engine_options(section, 0.1), "indoor");
 }
 
 }  // namespace kfloc::estimator

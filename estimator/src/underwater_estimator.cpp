@@ -1,12 +1,10 @@
 // Builds the underwater estimator from the scenario (estimator section + beacon positions).
 #include <memory>
 
-#include "kfloc/estimator/engine_core.hpp"
 #include "kfloc/estimator/model_registry.hpp"
 #include "kfloc/estimator/noise_config.hpp"
+#include "kfloc/estimator/section_config.hpp"
 #include "kfloc/estimator/underwater_fuser.hpp"
-#include "kfloc/filter/ekf.hpp"
-#include "kfloc/filter/ukf.hpp"
 
 namespace kfloc::estimator {
 namespace {
@@ -30,16 +28,6 @@ Eigen::Vector3d beacon_position(const Config& scenario, int id, const Config& se
     }
   }
   sensor.fail("beacon", "names beacon " + std::to_string(id) + ", which `beacons` does not list");
-}
-
-template <class Filter>
-std::unique_ptr<EstimatorCore> build(Filter prototype, UnderwaterParams params,
-                                     std::vector<SensorSpec> specs,
-                                     EngineOptions options,
-                                     const std::string& algorithm) {
-  using Fuser = UnderwaterFuser<Filter>;
-  return std::make_unique<EngineCore<Fuser>>(Fuser(prototype, std::move(params)), options,
-                                             std::move(specs), "underwater", algorithm);
 }
 
 }  // namespace
@@ -104,21 +92,9 @@ std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
     specs.push_back(spec);
   }
 
-  EngineOptions options;
-  options.lag = to_utime(section.get_nonnegative("lag", 0.3));
-  options.capacity = static_cast<std::size_t>(section.get<int>("queue_capacity", 4096));
-
-  // The ukf settings are read (and so validated) whichever filter runs.
-  filter::UnscentedParams ut;
-  if (const auto u = section.optional_child("ukf")) {
-    ut.alpha = u->get_positive("alpha", ut.alpha);
-    ut.beta = u->get_nonnegative("beta", ut.beta);
-    ut.kappa = u->get<double>("kappa", ut.kappa);
-  }
-  if (algorithm == "ekf") {
-    return build(filter::Ekf<Process>(), std::move(params), std::move(specs), options, algorithm);
-  }
-  return build(filter::Ukf<Process>(ut), std::move(params), std::move(specs), options, algorithm);
+  return make_engine_core<UnderwaterFuser, Process>(
+      algorithm, read_unscented_params(section), std::move(params), std::move(specs),
+      read_engine_options(section, 0.3), "underwater");
 }
 
 }  // namespace kfloc::estimator

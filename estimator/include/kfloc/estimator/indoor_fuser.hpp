@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "kfloc/estimator/fuse_innovation.hpp"
 #include "kfloc/estimator/fusion_records.hpp"
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
@@ -168,9 +169,8 @@ class IndoorFuser {
         out.result = FuseResult::RejectedInvalid;
         return;
       }
-      fuse(filter_.innovate(*lm, z, params_.lrf_noise.covariance_for(*lm, filter_.state()),
-                            gate_),
-           out);
+      const auto R = params_.lrf_noise.covariance_for(*lm, filter_.state());
+      fuse_innovation(filter_, filter_.innovate(*lm, z, R, gate_), out);
       return;
     }
     if (params_.association == AssociationMode::Id || params_.landmarks.empty()) {
@@ -188,7 +188,7 @@ class IndoorFuser {
     if (a.in_gate > 1) ++ambiguous_;
     out.id = params_.landmarks[static_cast<std::size_t>(a.best)].id();
     if (a.index < 0) ++unassociated_;
-    fuse(a.innovation, out);
+    fuse_innovation(filter_, a.innovation, out);
   }
 
   // The motion assumed over (from, to] without odometry for it: the latest rate, or rest.
@@ -200,24 +200,6 @@ class IndoorFuser {
 
   bool predict(Filter& f, const models::OdometryIncrement& u, Utime span) const {
     return f.predict(params_.process, u, to_seconds(span)) == filter::PredictStatus::Ok;
-  }
-
-  void fuse(const filter::Innovation<N, 2>& inn, UpdateRecord& out) {
-    out.nz = 2;
-    if (!inn.valid()) {
-      out.result = FuseResult::RejectedInvalid;
-      return;
-    }
-    out.innovation.template head<2>() = inn.nu;
-    out.innovation_covariance.template topLeftCorner<2, 2>() = inn.S;
-    out.nis = inn.nis;
-    out.gate = inn.gate;
-    if (!inn.passes_gate()) {
-      out.result = FuseResult::RejectedGate;
-      return;
-    }
-    out.result = filter_.correct(inn) == filter::UpdateStatus::Fused ? FuseResult::Fused
-                                                                     : FuseResult::RejectedInvalid;
   }
 
   const models::RangeBearing* landmark_by_id(int id) const {

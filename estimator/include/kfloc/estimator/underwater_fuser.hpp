@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "kfloc/estimator/fuse_innovation.hpp"
 #include "kfloc/estimator/fusion_records.hpp"
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
@@ -168,22 +169,7 @@ class UnderwaterFuser {
   template <class Meas, int M>
   void fuse(const Meas& meas, const filter::Vector<M>& z, const filter::Covariance<M>& R,
             const filter::ChiSquareGate<M>& gate, UpdateRecord& out) {
-    const auto inn = filter_.innovate(meas, z, R, gate);
-    out.nz = M;
-    if (!inn.valid()) {
-      out.result = FuseResult::RejectedInvalid;
-      return;
-    }
-    out.innovation.template head<M>() = inn.nu;
-    out.innovation_covariance.template topLeftCorner<M, M>() = inn.S;
-    out.nis = inn.nis;
-    out.gate = inn.gate;
-    if (!inn.passes_gate()) {
-      out.result = FuseResult::RejectedGate;
-      return;
-    }
-    out.result = filter_.correct(inn) == filter::UpdateStatus::Fused ? FuseResult::Fused
-                                                                     : FuseResult::RejectedInvalid;
+    fuse_innovation(filter_, filter_.innovate(meas, z, R, gate), out);
   }
 
   // Predicts `f` from time `from` to `to` in steps of at most max_predict_step.
