@@ -8,15 +8,14 @@ that the noise annotation pairs with every measurement, that both drivers exit 0
 SIGTERM, and that the live values equal the batch generator's for the same seed.
 """
 import json
-import os
 import pathlib
-import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
+
+import sim_capture
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SPEED, DURATION = 20.0, 40.0
@@ -26,38 +25,9 @@ SENSORS = {"range1": ("SENSOR_RANGE1", "SIM_NOISE_RANGE1"),
 
 def listen(bin_dir, config):
     """Runs inside the namespace: processes + LCM listener; prints JSON on stdout."""
-    import lcm
     from kfloc import ahrs_t, range_t, sensor_noise_t
 
-    # Raw bytes only while listening: decoding ~6000 messages per wall second in Python
-    # would overflow the socket buffer and lose packets.
-    raw = []
-    truth_count = [0]
-
-    def on_message(channel, data):
-        raw.append((channel, data, time.monotonic()))
-
-    def on_truth(channel, data):
-        truth_count[0] += 1
-
-    lc = lcm.LCM("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=16777216")
-    for meas, noise in SENSORS.values():
-        lc.subscribe(meas, on_message)
-        lc.subscribe(noise, on_message)
-    lc.subscribe("SIM_TRUTH", on_truth)
-    drivers = [subprocess.Popen([f"{bin_dir}/kfloc-driver", "--sensor", name, "--config",
-                                 config, "--log-level", "warn"]) for name in SENSORS]
-    time.sleep(0.3)  # drivers subscribed before t = 0
-    sim = subprocess.Popen([f"{bin_dir}/kfloc-simulator", "--config", config, "--speed",
-                            str(SPEED), "--duration", str(DURATION), "--start-delay", "0.2",
-                            "--log-level", "warn"])
-    deadline = time.monotonic() + 30
-    while sim.poll() is None and time.monotonic() < deadline:
-        lc.handle_timeout(50)
-    end = time.monotonic() + 0.5
-    while time.monotonic() < end:
-        lc.handle_timeout(50)
-    codes = {"simulator": sim.wait(timeout=5)}
+    raw, truth_count, _, codes = sim_capture.capture(bin_dir, config, SENSORS, SPEED, DURATION)
     heard = {name: {"meas": [], "noise": []} for name in SENSORS}
     decoders = {"SENSOR_RANGE1": range_t, "SENSOR_AHRS": ahrs_t}
     for channel, data, wall in raw:
@@ -69,25 +39,14 @@ def listen(bin_dir, config):
             elif channel == noise:
                 n = sensor_noise_t.decode(data)
                 heard[name]["noise"].append([n.utime, n.seq, n.latency])
-    for name, d in zip(SENSORS, drivers):
-        d.send_signal(signal.SIGTERM)
-        codes[name] = d.wait(timeout=5)
-    print(json.dumps({"heard": heard, "truth": truth_count[0], "codes": codes}))
+    print(json.dumps({"heard": heard, "truth": truth_count, "codes": codes}))
 
 
 @pytest.fixture(scope="module")
 def run(build_dir, tmp_path_factory):
-    from kfloc_py import netns
-    if not netns.available() or subprocess.run(netns.wrap(["true"]),
-                                               capture_output=True).returncode != 0:
-        pytest.skip("no private network namespace (unshare --net) on this machine")
-    env = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{ROOT / 'scripts'}")
-    env.pop("LCM_DEFAULT_URL", None)
     config = str(ROOT / "config" / "underwater.yaml")
-    result = subprocess.run(netns.wrap([sys.executable, __file__, str(build_dir / "bin"), config]),
-                            env=env, capture_output=True, text=True, timeout=60)
-    assert result.returncode == 0, result.stderr
-    data = json.loads(result.stdout.strip().splitlines()[-1])
+    data = sim_capture.run_in_netns(__file__, build_dir, config)
+    env = sim_capture.listener_env(build_dir)
     log = tmp_path_factory.mktemp("batch") / "batch.lcmlog"
     subprocess.run([str(build_dir / "bin" / "kfloc-batch-generate"), "--config", config,
                     "--out", str(log), "--duration", str(DURATION)], check=True, env=env)

@@ -10,15 +10,14 @@ values equal the batch generator's for the same seed. The last test runs
 scripts/verify-sensors on a batch log of the whole scenario.
 """
 import json
-import os
-import signal
 import subprocess
 import sys
-import time
 import pathlib
 
 import numpy as np
 import pytest
+
+import sim_capture
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SPEED, DURATION = 20.0, 40.0
@@ -28,38 +27,12 @@ SENSORS = {"odometry": ("SENSOR_ODOMETRY", "SIM_NOISE_ODOMETRY"),
 
 def listen(bin_dir, config):
     """Runs inside the namespace: processes + LCM listener; prints JSON on stdout."""
-    import lcm
     from kfloc import lrf_scan_t, sensor_noise_t, truth_t, wheel_odometry_t
 
-    raw = []  # raw bytes while listening; decoding later keeps the socket drained
-    truth = {"count": 0, "vehicle": None}
-
-    def on_message(channel, data):
-        raw.append((channel, data, time.monotonic()))
-
-    def on_truth(channel, data):
-        truth["count"] += 1
-        if truth["vehicle"] is None:
-            truth["vehicle"] = truth_t.decode(data).vehicle
-
-    lc = lcm.LCM("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=16777216")
-    for meas, noise in SENSORS.values():
-        lc.subscribe(meas, on_message)
-        lc.subscribe(noise, on_message)
-    lc.subscribe("SIM_TRUTH", on_truth)
-    drivers = [subprocess.Popen([f"{bin_dir}/kfloc-driver", "--sensor", name, "--config",
-                                 config, "--log-level", "warn"]) for name in SENSORS]
-    time.sleep(0.3)  # drivers subscribed before t = 0
-    sim = subprocess.Popen([f"{bin_dir}/kfloc-simulator", "--config", config, "--speed",
-                            str(SPEED), "--duration", str(DURATION), "--start-delay", "0.2",
-                            "--log-level", "warn"])
-    deadline = time.monotonic() + 30
-    while sim.poll() is None and time.monotonic() < deadline:
-        lc.handle_timeout(50)
-    end = time.monotonic() + 0.5
-    while time.monotonic() < end:
-        lc.handle_timeout(50)
-    codes = {"simulator": sim.wait(timeout=5)}
+    raw, truth_count, first_truth, codes = sim_capture.capture(bin_dir, config, SENSORS, SPEED,
+                                                               DURATION)
+    truth = {"count": truth_count,
+             "vehicle": truth_t.decode(first_truth).vehicle if first_truth else None}
     heard = {name: {"meas": [], "noise": []} for name in SENSORS}
     for channel, data, wall in raw:
         if channel == "SENSOR_ODOMETRY":
@@ -72,30 +45,18 @@ def listen(bin_dir, config):
         else:
             n = sensor_noise_t.decode(data)
             heard[n.sensor]["noise"].append([n.utime, n.seq, n.latency, n.n])
-    for name, d in zip(SENSORS, drivers):
-        d.send_signal(signal.SIGTERM)
-        codes[name] = d.wait(timeout=5)
     print(json.dumps({"heard": heard, "truth": truth, "codes": codes}))
 
 
 @pytest.fixture(scope="module")
 def env(build_dir):
-    e = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{ROOT / 'scripts'}")
-    e.pop("LCM_DEFAULT_URL", None)
-    return e
+    return sim_capture.listener_env(build_dir)
 
 
 @pytest.fixture(scope="module")
 def run(build_dir, env, tmp_path_factory):
-    from kfloc_py import netns
-    if not netns.available() or subprocess.run(netns.wrap(["true"]),
-                                               capture_output=True).returncode != 0:
-        pytest.skip("no private network namespace (unshare --net) on this machine")
     config = str(ROOT / "config" / "indoor.yaml")
-    result = subprocess.run(netns.wrap([sys.executable, __file__, str(build_dir / "bin"), config]),
-                            env=env, capture_output=True, text=True, timeout=60)
-    assert result.returncode == 0, result.stderr
-    data = json.loads(result.stdout.strip().splitlines()[-1])
+    data = sim_capture.run_in_netns(__file__, build_dir, config)
     log = tmp_path_factory.mktemp("batch") / "batch.lcmlog"
     subprocess.run([str(build_dir / "bin" / "kfloc-batch-generate"), "--config", config,
                     "--out", str(log), "--duration", str(DURATION)], check=True, env=env)
