@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <gtest/gtest.h>
 
 #include "kfloc/filter/filter.hpp"
 
@@ -127,5 +128,15 @@ class Gaussian {
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };
+
+// Analytic against numeric Jacobian: central differences with step 1e-6 on functions of
+// magnitude <= 100 are exact to about 1e-8, far below any modelling mistake (a wrong sign
+// or factor is O(0.01..1)).
+template <class A, class B>
+void expect_close(const A& analytic, const B& numeric, double tol = 1e-6) {
+  EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), tol) << "analytic\n"
+                                                             << analytic << "\nnumeric\n"
+                                                             << numeric;
+}
 
 }  // namespace kfloc::filter::test

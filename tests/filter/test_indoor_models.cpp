@@ -21,16 +21,9 @@ using filter::Noise;
 using filter::State;
 using filter::Vector;
 using filter::test::Gaussian;
+using filter::test::expect_close;
 using filter::test::numeric_jacobian;
 
-// Central differences with step 1e-6 on functions of magnitude <= 100 are exact to ~1e-8;
-// 1e-6 is far below any modelling mistake (a wrong sign or factor is O(0.01..1)).
-template <class A, class B>
-void expect_close(const A& analytic, const B& numeric, double tol = 1e-6) {
-  EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), tol) << "analytic\n"
-                                                             << analytic << "\nnumeric\n"
-                                                             << numeric;
-}
 
 OdometryNoise full_noise() {
   OdometryNoise n;

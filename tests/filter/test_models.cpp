@@ -17,16 +17,9 @@ using filter::Jacobian;
 using filter::State;
 using filter::Vector;
 using filter::test::Gaussian;
+using filter::test::expect_close;
 using filter::test::numeric_jacobian;
 
-// Analytic and numeric Jacobians agree to within the central difference's rounding error
-// (|x| ~ 50, step 1e-6: about 1e-8), far below any modelling mistake.
-template <class A, class B>
-void expect_close(const A& analytic, const B& numeric, double tol = 1e-6) {
-  EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), tol) << "analytic\n"
-                                                             << analytic << "\nnumeric\n"
-                                                             << numeric;
-}
 
 State<6> random_state(Gaussian& g) {
   State<6> x;
