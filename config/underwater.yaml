@@ -54,38 +54,42 @@ estimator:
   max_consecutive_range_rejections: 40   # then the filter re-initialises
   process:
     # sqrt of the body-frame acceleration spectral density, m/s^(3/2) per axis
-    # (or a full 3x3 spectral density matrix in m^2/s^3). 0.01 from a sweep over
-    # 0.005..0.03 with the widened sigmas below (docs/results.md, Tuning).
-    acceleration_noise: [0.01, 0.01, 0.01]
+    # (or a full 3x3 spectral density matrix in m^2/s^3). 0.008 from a sweep over
+    # 0.003..0.01 on seeds 1..6 (docs/results.md, Tuning).
+    acceleration_noise: [0.008, 0.008, 0.008]
     max_step: 0.05         # s: longer predictions are split
   ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
   initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
-  # Measurement noise: the white sigma of Table 3.6 widened for the correlated (t_gap) term
-  # the drivers add (sensors.correlated: true). The filter treats every sample as
-  # independent, but a correlated error sigma_c shared by the n = t_gap / period samples of
-  # one block carries the information of one sample only; giving each sample the variance
-  # sigma_w^2 + n sigma_c^2 keeps the filter's confidence honest (docs/results.md, Tuning):
-  #   dvl   0.1 m/s, 0.02 over 1 s at 5 Hz  (n = 5):  sqrt(0.01 + 5 * 0.0004)   = 0.11
-  #   depth 0.2 m,   0.05 over 1 s at 50 Hz (n = 50): sqrt(0.04 + 50 * 0.0025)  = 0.41
-  #   range 0.1 m,   0.02 over 1 s at 10 Hz (n = 10): sqrt(0.01 + 10 * 0.0004)  = 0.118
-  # With sensors.correlated: false, the white values (0.1, 0.2, 0.1) are the right ones.
+  # The drivers' correlated (t_gap) errors as Gauss-Markov states (docs/models.md): the
+  # 11-state model [n, e, d, u, v, w, dvl_error_u/v/w, depth_error, range_error]. sigma is
+  # the stationary standard deviation of each error (docs/sensors.md: the preset's
+  # `correlated.sigma`); tau its correlation time. A term redrawn every t_gap seconds has
+  # the triangular autocorrelation sigma^2 (1 - |s| / t_gap), whose integral a Gauss-Markov
+  # process with tau = t_gap / 2 matches. The range error is one state shared by every
+  # beacon, as the drivers' term is (`shared: true`). Without this section the filter runs
+  # the 6-state model, which treats these errors as white.
+  sensor_errors:
+    dvl: {sigma: [0.02, 0.02, 0.02], tau: 0.5}   # m/s per body axis
+    depth: {sigma: 0.05, tau: 0.5}               # m
+    range: {sigma: 0.02, tau: 0.5}               # m, common to every beacon
+  # Measurement noise: the white part of Table 3.6 (the correlated part is a state above).
   sensors:                 # names match the drivers' (gating is evaluated per name)
     ahrs: {channel: SENSOR_AHRS, type: attitude}
     dvl:
       channel: SENSOR_DVL
       type: velocity
-      noise: {covariance: [0.11, 0.11, 0.11]}       # m/s
+      noise: {covariance: [0.1, 0.1, 0.1]}         # m/s
     depth:
       channel: SENSOR_DEPTH
       type: depth
-      noise: {covariance: [0.41]}                   # m
+      noise: {covariance: [0.2]}                   # m
     # Ranges, m: sigma(d) = sigma0 + k d (form linear; slope k = 0 is the fixed case)
     range1: {channel: SENSOR_RANGE1, type: range, beacon: 1,
-             noise: {covariance: [0.118], form: linear, slope: [0.0]}}
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
     range2: {channel: SENSOR_RANGE2, type: range, beacon: 2,
-             noise: {covariance: [0.118], form: linear, slope: [0.0]}}
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
     range3: {channel: SENSOR_RANGE3, type: range, beacon: 3,
-             noise: {covariance: [0.118], form: linear, slope: [0.0]}}
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
     range4: {channel: SENSOR_RANGE4, type: range, beacon: 4,
-             noise: {covariance: [0.118], form: linear, slope: [0.0]}}
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}

@@ -9,8 +9,6 @@
 namespace kfloc::estimator {
 namespace {
 
-using Process = models::UnderwaterProcess;
-
 SensorKind read_kind(const Config& sensor) {
   const std::string type =
       sensor.get_choice("type", {"attitude", "velocity", "depth", "range"});
@@ -30,15 +28,42 @@ Eigen::Vector3d beacon_position(const Config& scenario, int id, const Config& se
   sensor.fail("beacon", "names beacon " + std::to_string(id) + ", which `beacons` does not list");
 }
 
-}  // namespace
+// One Gauss-Markov term: {sigma, tau} (sigma a list of n values for a vector sensor).
+std::vector<models::GaussMarkov> read_gauss_markov(const Config& errors, const std::string& key,
+                                                   int n) {
+  const Config term = errors.child(key);
+  const double tau = term.get_positive("tau");
+  std::vector<models::GaussMarkov> out;
+  const Eigen::VectorXd sigma =
+      n == 1 ? Eigen::VectorXd::Constant(1, term.get_positive("sigma")) : term.get_vector("sigma", n);
+  for (int i = 0; i < n; ++i) {
+    if (!(sigma[i] > 0.0)) term.fail("sigma", "must be > 0 (omit `sensor_errors` for none)");
+    out.push_back({sigma[i], tau});
+  }
+  return out;
+}
 
-std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
-                                                         const Config& section,
-                                                         const std::string& algorithm) {
-  UnderwaterParams params;
+// `sensor_errors` (docs/models.md): the DVL, depth and common range errors as states.
+models::SensorErrors read_sensor_errors(const Config& errors) {
+  models::SensorErrors e;
+  const auto dvl = read_gauss_markov(errors, "dvl", 3);
+  for (int axis = 0; axis < 3; ++axis) e.dvl(axis) = dvl[static_cast<std::size_t>(axis)];
+  e.depth() = read_gauss_markov(errors, "depth", 1)[0];
+  e.range() = read_gauss_markov(errors, "range", 1)[0];
+  return e;
+}
+
+// N = 6 (vehicle) or 11 (vehicle and sensor errors): the rest of the section is the same.
+template <int N>
+std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Config& section,
+                                               const std::string& algorithm) {
+  using Process = models::UnderwaterProcessT<N>;
+  UnderwaterParamsT<N> params;
   const Config process = section.child("process");
   const Eigen::MatrixXd accel = process.get_covariance("acceleration_noise", 3);
-  params.process = Process(accel, false);
+  models::SensorErrors errors;
+  if constexpr (Process::kHasSensorErrors) errors = read_sensor_errors(section.child("sensor_errors"));
+  params.process = Process(accel, false, errors);
   params.max_predict_step = process.get_positive("max_step", params.max_predict_step);
   params.gate_probability = section.get<double>("gate_probability", params.gate_probability);
   if (!(params.gate_probability > 0.0 && params.gate_probability <= 1.0)) {
@@ -74,14 +99,14 @@ std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
         break;
       case SensorKind::Range: {
         spec.id = s.get<int>("beacon");
-        if (params.beacons.size() >= UnderwaterParams::kMaxBeacons) {
-          s.fail("beacon", "more than " + std::to_string(UnderwaterParams::kMaxBeacons) +
+        if (params.beacons.size() >= UnderwaterParamsT<N>::kMaxBeacons) {
+          s.fail("beacon", "more than " + std::to_string(UnderwaterParamsT<N>::kMaxBeacons) +
                                " beacons are not supported");
         }
-        UnderwaterParams::Beacon b;
+        typename UnderwaterParamsT<N>::Beacon b;
         b.sensor = index;
         b.id = spec.id;
-        b.model = models::RangeToBeacon(beacon_position(scenario, spec.id, s));
+        b.model = models::RangeToBeaconT<N>(beacon_position(scenario, spec.id, s));
         b.noise = read_noise<1>(s.child("noise"));
         params.beacons.push_back(b);
         break;
@@ -95,6 +120,17 @@ std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
   return make_engine_core<UnderwaterFuser, Process>(
       algorithm, read_unscented_params(section), std::move(params), std::move(specs),
       read_engine_options(section, 0.3), "underwater");
+}
+
+}  // namespace
+
+std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
+                                                         const Config& section,
+                                                         const std::string& algorithm) {
+  if (section.has("sensor_errors")) {
+    return make_underwater<models::uw::kSensorErrorStateDim>(scenario, section, algorithm);
+  }
+  return make_underwater<models::uw::kStateDim>(scenario, section, algorithm);
 }
 
 }  // namespace kfloc::estimator

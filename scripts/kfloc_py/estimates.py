@@ -86,13 +86,18 @@ def state_meaning(names):
 
 
 def state_error(est: EstimateSeries, idx: np.ndarray, truth_at: Truth):
-    """Full-state error (estimate - truth) at the rows `idx`, or None when the state's
-    meaning is not known from its names."""
-    meaning = state_meaning(est.state_names)
-    if meaning is None or est.state is None:
+    """(error, columns): estimate - truth at the rows `idx` of the states whose names have a
+    truth counterpart, and their column indices in the state; None when there are none.
+    States without one (the underwater sensor-error states) are left out, so a NEES over
+    `columns` uses their marginal covariance."""
+    if est.state is None:
         return None
-    err = np.empty((len(idx), len(meaning)))
-    for j, (field, k, angle) in enumerate(meaning):
+    known = [(j, STATE_MEANING.get(n.strip().lower())) for j, n in enumerate(est.state_names)]
+    known = [(j, m) for j, m in known if m is not None]
+    if not known:
+        return None
+    err = np.empty((len(idx), len(known)))
+    for col, (j, (field, k, angle)) in enumerate(known):
         e = est.state[idx, j] - getattr(truth_at, field)[:, k]
-        err[:, j] = wrap_angle(e) if angle else e
-    return err
+        err[:, col] = wrap_angle(e) if angle else e
+    return err, [j for j, _ in known]

@@ -75,12 +75,14 @@ def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
     res["anees_interval_n_eff"], res["nees_fraction_inside"] = s.get("interval_n_eff"), s.get("fraction_inside")
     res["nees_invalid"] = s.get("invalid")
 
-    full_err = estimates.state_error(est, idx, tr)
+    full = estimates.state_error(est, idx, tr)
     nees_full = None
-    if full_err is not None:
-        nees_full = consistency.nees(full_err, est.cov[idx])
-        f = consistency.summary(nees_full, len(est.state_names))
-        res["anees_full"] = {"state_names": est.state_names, "dof": len(est.state_names),
+    if full is not None:
+        full_err, cols = full
+        names = [est.state_names[j] for j in cols]
+        nees_full = consistency.nees(full_err, est.cov[idx][:, cols][:, :, cols])
+        f = consistency.summary(nees_full, len(cols))
+        res["anees_full"] = {"state_names": names, "dof": len(cols),
                              "average": f.get("average"), "interval": f.get("interval"),
                              "n_eff": f.get("n_eff"), "interval_n_eff": f.get("interval_n_eff"),
                              "fraction_inside": f.get("fraction_inside")}

@@ -194,13 +194,15 @@ def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, 
 
 def estimator_channels(name="ekf", algorithm="ekf", sigma=(0.1, 0.2, 0.3), offset=(0.0, 0.0, 0.0),
                        rate=10.0, seed=7, cov_scale=1.0, innovations_of=("range1",), gate=9.0,
-                       model="underwater"):
+                       model="underwater", extra_states=()):
     """An `extra` for write_sensor_log: EST_<name> at `rate` Hz whose position error is
     offset + N(0, diag(sigma^2)) and whose reported covariance is cov_scale times the
     true one (cov_scale 1: consistent, NEES ~ chi2); body velocity with the same
     model (sd 0.05); and INNOV_<name> for the listed sensors at their sample times with
     a unit-variance innovation (NIS ~ chi2(1)) that is fused when NIS < gate and the
-    sample is no injected outlier (outliers get a large innovation)."""
+    sample is no injected outlier (outliers get a large innovation). `extra_states`: names
+    of further states without a truth counterpart (as the underwater sensor errors), value 0,
+    variance 0.01, correlated with the body velocity."""
     def extra(w, truth, samples):
         rng = np.random.default_rng(seed)
         t_truth, pos, att, vw, vb, rate_ = truth
@@ -208,6 +210,13 @@ def estimator_channels(name="ekf", algorithm="ekf", sigma=(0.1, 0.2, 0.3), offse
         sig = np.asarray(sigma, dtype=float)
         sv = 0.05
         P = np.diag(np.concatenate([sig ** 2, np.full(3, sv ** 2)])) * cov_scale
+        if extra_states:
+            ne = len(extra_states)
+            full = np.zeros((6 + ne, 6 + ne))
+            full[:6, :6] = P
+            full[6:, 6:] = np.eye(ne) * 0.01
+            full[3, 6:] = full[6:, 3] = 0.5 * np.sqrt(P[3, 3] * 0.01)  # rho 0.5 with u
+            P = full
         for k, i in enumerate(range(step, len(t_truth), step)):
             m = kfloc.estimate_t()
             m.utime, m.seq, m.filter, m.algorithm, m.model = int(round(t_truth[i] * 1e6)), k, name, algorithm, model
@@ -216,8 +225,10 @@ def estimator_channels(name="ekf", algorithm="ekf", sigma=(0.1, 0.2, 0.3), offse
             v = vb[i] + rng.normal(0, sv, 3)
             m.position = list(p)
             m.position_covariance = P[:3, :3].tolist()
-            m.n, m.state_names = 6, ["n", "e", "d", "u", "v", "w"]
-            m.state, m.covariance = list(np.concatenate([p, v])), P.tolist()
+            m.state_names = ["n", "e", "d", "u", "v", "w"] + list(extra_states)
+            m.n = len(m.state_names)
+            m.state = list(np.concatenate([p, v, np.zeros(len(extra_states))]))
+            m.covariance = P.tolist()
             w.add(m.utime + 2000, "EST_" + name, m)
         for sensor in innovations_of:
             s = samples[sensor]

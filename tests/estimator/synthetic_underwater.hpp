@@ -1,11 +1,13 @@
 #pragma once
 // A small seeded underwater data set for the estimator tests: a vehicle at 1 m/s on a
 // circle at constant depth, four beacons, and the measurements the drivers would send
-// (AHRS 100 Hz, DVL 5 Hz, depth 50 Hz, ranges 10 Hz each), exact times, Gaussian noise.
+// (AHRS 100 Hz, DVL 5 Hz, depth 50 Hz, ranges 10 Hz each), exact times, Gaussian noise,
+// optionally outliers and an error common to every range (a sound-speed error).
 // Not the sensor simulation (drivers/): only enough to exercise the fusion.
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "kfloc/common/config.hpp"
@@ -45,10 +47,25 @@ estimator:
     range4: {channel: SENSOR_RANGE4, type: range, beacon: 4, noise: {covariance: [0.1]}}
 )";
 
+// kScenario with the 11-state model: a slowly varying range error common to every beacon
+// (sigma 0.5 m, tau 100 s), small DVL and depth errors.
+inline std::string scenario_with_sensor_errors() {
+  std::string s = kScenario;
+  const std::string before = "  sensors:\n";
+  s.replace(s.find(before), before.size(),
+            "  sensor_errors:\n"
+            "    dvl: {sigma: [0.01, 0.01, 0.01], tau: 1.0}\n"
+            "    depth: {sigma: 0.02, tau: 1.0}\n"
+            "    range: {sigma: 0.5, tau: 100.0}\n" +
+                before);
+  return s;
+}
+
 // Sensor indices follow the order of `estimator.sensors` above.
 enum : int { kAhrs = 0, kDvl = 1, kDepth = 2, kRange1 = 3 };
 
-inline Dataset make_dataset(double duration_s, unsigned seed, double outlier_probability = 0.0) {
+inline Dataset make_dataset(double duration_s, unsigned seed, double outlier_probability = 0.0,
+                            double common_range_error = 0.0) {
   const Eigen::Vector3d beacons[4] = {{-60, -60, 30}, {60, -60, 32}, {60, 60, 28}, {-60, 60, 35}};
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> unit(0.0, 1.0);
@@ -97,7 +114,7 @@ inline Dataset make_dataset(double duration_s, unsigned seed, double outlier_pro
         m.kind = SensorKind::Range;
         m.id = k + 1;
         m.dim = 1;
-        m.z[0] = (position(ts) - beacons[k]).norm() + 0.1 * unit(rng);
+        m.z[0] = (position(ts) - beacons[k]).norm() + common_range_error + 0.1 * unit(rng);
         if (uniform(rng) < outlier_probability) m.z[0] += 5.0 + 20.0 * uniform(rng);
         d.measurements.push_back(m);
       }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "kfloc/estimator/estimator_core.hpp"
+#include "kfloc/models/underwater_process.hpp"
 #include "synthetic_underwater.hpp"
 
 namespace kfloc::estimator {
@@ -14,6 +15,7 @@ struct RunResult {
   int samples = 0;
   int fused = 0, rejected = 0;
   std::int64_t resets = 0;
+  Estimate last;  // the last fused posterior
 };
 
 // Runs a filter over a synthetic data set; error statistics over the fused posteriors
@@ -25,6 +27,7 @@ class Scorer final : public RecordSink {
     if (r.result == FuseResult::Fused) ++result.fused;
     if (r.result == FuseResult::RejectedGate) ++result.rejected;
     if (post == nullptr || post->utime < 20000000) return;
+    result.last = *post;
     const Eigen::Vector3d e = post->position - testing::truth_at(data_, post->utime);
     sum_sq_ += e.squaredNorm();
     nees_ += e.dot(post->position_covariance.ldlt().solve(e));
@@ -43,8 +46,9 @@ class Scorer final : public RecordSink {
   double sum_sq_ = 0.0, nees_ = 0.0;
 };
 
-RunResult run(const std::string& algorithm, const testing::Dataset& data) {
-  auto core = make_estimator(Config::parse(testing::kScenario, "test-scenario"), algorithm);
+RunResult run(const std::string& algorithm, const testing::Dataset& data,
+              const std::string& scenario = testing::kScenario) {
+  auto core = make_estimator(Config::parse(scenario, "test-scenario"), algorithm);
   Scorer scorer(data);
   for (const auto& m : data.measurements) {
     core->push(m);
@@ -81,6 +85,50 @@ TEST_P(UnderwaterFuserTest, GatingKeepsOutliersOut) {
   EXPECT_LT(rd.rejected, 330);
   EXPECT_LT(rd.rmse, 1.2 * rc.rmse + 0.005) << "clean " << rc.rmse << " dirty " << rd.rmse;
   EXPECT_EQ(rd.resets, 0);
+}
+
+// A range error common to every beacon (0.4 m, e.g. a sound-speed error): the 6-state
+// model takes it for position, the 11-state model estimates it as its range_error state
+// (separable because the four beacons surround the vehicle) and keeps the position.
+TEST_P(UnderwaterFuserTest, EstimatesACommonRangeError) {
+  const double error = 0.4;
+  const auto biased = testing::make_dataset(200.0, 23, 0.0, error);
+  const auto unbiased = testing::make_dataset(200.0, 23);
+  const RunResult plain = run(GetParam(), biased);
+  const RunResult modelled = run(GetParam(), biased, testing::scenario_with_sensor_errors());
+  const RunResult reference = run(GetParam(), unbiased, testing::scenario_with_sensor_errors());
+  ASSERT_EQ(modelled.last.n, 11);
+  EXPECT_EQ(plain.last.n, 6);
+  const double estimated = modelled.last.x[models::uw::kBr];
+  const double sigma = std::sqrt(modelled.last.P(models::uw::kBr, models::uw::kBr));
+  EXPECT_NEAR(estimated, error, 3.0 * sigma) << "sigma " << sigma;
+  EXPECT_LT(sigma, 0.1);
+  EXPECT_NEAR(reference.last.x[models::uw::kBr], 0.0, 3.0 * sigma);
+  EXPECT_LT(modelled.rmse, 0.2 * plain.rmse) << "6-state " << plain.rmse;
+  EXPECT_LT(modelled.rmse, 1.1 * reference.rmse) << "no error " << reference.rmse;
+  EXPECT_GT(modelled.mean_nees, 1.0);
+  EXPECT_LT(modelled.mean_nees, 6.0);
+  EXPECT_EQ(modelled.resets, 0);
+}
+
+TEST(UnderwaterFuserConfig, SensorErrorsNeedEveryTermWithPositiveSigma) {
+  const auto with = [](const std::string& from, const std::string& to) {
+    std::string s = testing::scenario_with_sensor_errors();
+    s.replace(s.find(from), from.size(), to);
+    return Config::parse(s, "test-scenario");
+  };
+  EXPECT_NO_THROW(make_estimator(with("depth:", "depth:"), "ukf"));
+  try {
+    make_estimator(with("range: {sigma: 0.5", "range: {sigma: 0.0"), "ekf");
+    FAIL() << "a zero sigma was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor_errors.range.sigma"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(make_estimator(with("    depth: {sigma: 0.02, tau: 1.0}\n", ""), "ekf"), ConfigError);
+  EXPECT_THROW(make_estimator(with("tau: 100.0", "tau: -1.0"), "ekf"), ConfigError);
+  const Config typo = with("tau: 100.0", "tau: 100.0, rho: 1");  // as the processes check it
+  make_estimator(typo, "ekf");
+  EXPECT_THROW(typo.child("estimator").finish(), ConfigError);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothFilters, UnderwaterFuserTest, ::testing::Values("ekf", "ukf"));

@@ -156,6 +156,86 @@ TEST(UnderwaterMeasurements, JacobiansMatchNumeric) {
   EXPECT_TRUE(range.H(at).isZero());
 }
 
+SensorErrors test_sensor_errors() {
+  SensorErrors e;
+  e.dvl(0) = {0.02, 0.5};
+  e.dvl(1) = {0.03, 1.0};
+  e.dvl(2) = {0.01, 2.0};
+  e.depth() = {0.05, 0.5};
+  e.range() = {0.2, 10.0};
+  return e;
+}
+
+State<11> random_state_with_errors(Gaussian& g) {
+  State<11> x;
+  x.head<6>() = random_state(g);
+  for (int i = 6; i < 11; ++i) x[i] = 0.1 * g.normal();
+  return x;
+}
+
+TEST(UnderwaterSensorErrors, JacobiansMatchNumeric) {
+  Gaussian g(5);
+  const UnderwaterSensorErrorProcess process(Eigen::Matrix3d::Identity() * 0.01, true,
+                                             test_sensor_errors());
+  const DvlT<11> dvl;
+  const DepthT<11> depth;
+  const RangeToBeaconT<11> range(Eigen::Vector3d(10.0, -20.0, 2.0));
+  for (int k = 0; k < 20; ++k) {
+    const State<11> x = random_state_with_errors(g);
+    const Attitude a = random_attitude(g);
+    const double dt = 0.2 * g.uniform();
+    const auto fn = [&](const Vector<11>& s) -> Vector<11> { return process.f(s, a, dt); };
+    expect_close(process.F(x, a, dt), numeric_jacobian<11, 11>(fn, x));
+    expect_close(dvl.H(x),
+                 numeric_jacobian<3, 11>([&](const Vector<11>& s) { return dvl.h(s); }, x));
+    expect_close(depth.H(x),
+                 numeric_jacobian<1, 11>([&](const Vector<11>& s) { return depth.h(s); }, x));
+    expect_close(range.H(x),
+                 numeric_jacobian<1, 11>([&](const Vector<11>& s) { return range.h(s); }, x));
+    // The sensor errors add to what the sensors see; the vehicle part is the 6-state model's.
+    EXPECT_NEAR(range.h(x)[0], range.distance(x) + x[uw::kBr], 1e-12);
+    EXPECT_NEAR(depth.h(x)[0], x[uw::kD] + x[uw::kBd], 1e-15);
+    EXPECT_TRUE(dvl.h(x).isApprox(x.segment<3>(uw::kU) + x.segment<3>(uw::kBu)));
+    const UnderwaterProcess vehicle(Eigen::Matrix3d::Identity() * 0.01, true);
+    const State<6> x6 = x.head<6>();
+    EXPECT_TRUE(process.f(x, a, dt).head<6>().isApprox(vehicle.f(x6, a, dt)));
+    const Covariance<11> Q = process.Q(x, a, dt);
+    EXPECT_TRUE(Q.topLeftCorner(6, 6).isApprox(vehicle.Q(x6, a, dt)));
+    EXPECT_TRUE(Q.bottomLeftCorner(5, 6).isZero());
+  }
+}
+
+// A Gauss-Markov error started at its stationary variance keeps it over any sequence of
+// steps (exact discretisation), and its autocovariance after s seconds is sigma^2 e^(-s/tau).
+TEST(UnderwaterSensorErrors, GaussMarkovStaysStationaryAndDecorrelatesWithTau) {
+  const SensorErrors errors = test_sensor_errors();
+  const UnderwaterSensorErrorProcess process(Eigen::Matrix3d::Identity() * 0.01, false, errors);
+  const Attitude a;
+  const State<11> x = State<11>::Zero();
+  Covariance<11> P = Covariance<11>::Zero();
+  for (int i = 0; i < 5; ++i) {
+    P(6 + i, 6 + i) = std::pow(errors.terms[static_cast<std::size_t>(i)].sigma, 2);
+  }
+  // Cross-covariance of the errors now with the errors after the steps: Phi P.
+  Jacobian<11, 11> Phi = Jacobian<11, 11>::Identity();
+  const double steps[] = {0.01, 0.2, 0.05, 1.3, 0.004};
+  double elapsed = 0.0;
+  for (const double dt : steps) {
+    const Jacobian<11, 11> F = process.F(x, a, dt);
+    P = F * P * F.transpose() + process.Q(x, a, dt);
+    Phi = F * Phi;
+    elapsed += dt;
+  }
+  for (int i = 0; i < 5; ++i) {
+    const GaussMarkov& t = errors.terms[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(P(6 + i, 6 + i), t.sigma * t.sigma, 1e-15) << i;
+    EXPECT_NEAR(Phi(6 + i, 6 + i), std::exp(-elapsed / t.tau), 1e-14) << i;
+  }
+  EXPECT_TRUE(errors.valid());
+  SensorErrors none;
+  EXPECT_FALSE(none.valid());  // zero sigma: a state without variance
+}
+
 TEST(UnderwaterMeasurements, NonAdditiveTestModelJacobiansMatchNumeric) {
   const filter::test::LinearCvNoiseInput m;
   const State<4> x(1, 2, 3, 4);

@@ -1,6 +1,7 @@
-// No heap allocation per predict/update step, for Ekf and Ukf on the underwater model (additive
-// noise) and on a model with non-additive noise (augmented UKF). The global operator new is
-// replaced in this binary and counts every allocation; the count must not move while steps run.
+// No heap allocation per predict/update step, for Ekf and Ukf on the underwater models (additive
+// noise; 6 states, and 11 with the sensor errors) and on a model with non-additive noise
+// (augmented UKF). The global operator new is replaced in this binary and counts every
+// allocation; the count must not move while steps run.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -51,23 +52,29 @@ TEST(AllocationCounter, SeesAllocations) {
 
 template <class F>
 class NoAllocation : public ::testing::Test {};
-using Filters = ::testing::Types<Ekf<models::UnderwaterProcess>, Ukf<models::UnderwaterProcess>>;
+// The 6-state vehicle model and the 11-state model with sensor-error states.
+using Filters = ::testing::Types<Ekf<models::UnderwaterProcess>, Ukf<models::UnderwaterProcess>,
+                                 Ekf<models::UnderwaterSensorErrorProcess>,
+                                 Ukf<models::UnderwaterSensorErrorProcess>>;
 TYPED_TEST_SUITE(NoAllocation, Filters);
 
 TYPED_TEST(NoAllocation, UnderwaterStepsDoNotAllocate) {
   using namespace models;
   // Configuration may allocate (gates call boost once); the steps may not.
-  const UnderwaterProcess process(Eigen::Matrix3d::Identity() * 0.01, true);
-  const RangeToBeacon beacon({0, 0, 0});
-  const Dvl dvl;
-  const Depth depth;
+  constexpr int N = TypeParam::N;
+  SensorErrors errors;
+  for (auto& term : errors.terms) term = {0.05, 0.5};
+  const typename TypeParam::ProcessModel process(Eigen::Matrix3d::Identity() * 0.01, true, errors);
+  const RangeToBeaconT<N> beacon({0, 0, 0});
+  const DvlT<N> dvl;
+  const DepthT<N> depth;
   const ChiSquareGate<1> gate1(0.997);
   const ChiSquareGate<3> gate3(0.997);
   const auto range_noise = MeasurementNoise<1>::linear(Covariance<1>(0.01), Vector<1>(0.001));
   TypeParam f;
-  State<6> x;
-  x << 50, 60, 10, 1, 0, 0;
-  ASSERT_TRUE(f.initialize(x, Covariance<6>::Identity()));
+  State<N> x = State<N>::Zero();
+  x.template head<6>() << 50, 60, 10, 1, 0, 0;
+  ASSERT_TRUE(f.initialize(x, Covariance<N>::Identity()));
   Attitude att;
   att.covariance = Eigen::Matrix3d::Identity() * 1e-6;
   int fused = 0;

@@ -17,7 +17,10 @@ OFFSET = (0.5, 0.0, 0.0)
 def log_path(tmp_path_factory):
     path = tmp_path_factory.mktemp("eval") / "synthetic.lcmlog"
     extra = synthetic_log.combine_extras(
-        synthetic_log.estimator_channels("ekf", "ekf", sigma=SIGMA, seed=11),
+        # Two states without a truth (as the underwater sensor errors): left out of the full
+        # NEES, which then uses the marginal covariance of the six vehicle states.
+        synthetic_log.estimator_channels("ekf", "ekf", sigma=SIGMA, seed=11,
+                                         extra_states=("dvl_error_u", "range_error")),
         synthetic_log.estimator_channels("biased", "ukf", sigma=(0.01, 0.01, 0.01), offset=OFFSET,
                                          cov_scale=1.0, seed=12, innovations_of=()))
     synthetic_log.write_sensor_log(path, duration=60.0, seed=5, extra=extra)

@@ -9,7 +9,7 @@
 
 namespace kfloc::estimator {
 
-constexpr int kMaxState = 9;
+constexpr int kMaxState = 11;
 
 enum class FuseResult : std::uint8_t {
   Fused,

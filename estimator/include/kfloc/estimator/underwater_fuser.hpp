@@ -3,7 +3,8 @@
 // AHRS attitude is the process model's input (held between AHRS samples); DVL, depth and
 // ranges are measurement updates, each with its noise policy and chi-square gate.
 // Initialisation: trilateration from the latest range of at least three beacons (within
-// `init_window`) and the latest depth, velocity from the latest DVL sample.
+// `init_window`) and the latest depth, velocity from the latest DVL sample; sensor-error
+// states (N = 11) start at zero with their stationary variance.
 // A filter that keeps rejecting every range (it lost track) or fails numerically is reset
 // and initialised again; resets() counts it.
 
@@ -25,9 +26,11 @@
 
 namespace kfloc::estimator {
 
-struct UnderwaterParams {
+// N: the state dimension of models::UnderwaterProcessT (6, or 11 with sensor errors).
+template <int N>
+struct UnderwaterParamsT {
   static constexpr int kMaxBeacons = 8;
-  models::UnderwaterProcess process;
+  models::UnderwaterProcessT<N> process;
   filter::MeasurementNoise<3> dvl_noise = filter::MeasurementNoise<3>::fixed(
       filter::Covariance<3>::Identity() * 0.01);
   filter::MeasurementNoise<1> depth_noise =
@@ -37,7 +40,7 @@ struct UnderwaterParams {
   struct Beacon {
     int sensor = -1;
     int id = 0;
-    models::RangeToBeacon model;
+    models::RangeToBeaconT<N> model;
     filter::MeasurementNoise<1> noise =
         filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.01);
   };
@@ -48,14 +51,16 @@ struct UnderwaterParams {
   double init_position_sigma_floor = 0.2;  // m, added to the trilateration covariance
   int max_consecutive_range_rejections = 40;  // then the filter is reset
 };
+using UnderwaterParams = UnderwaterParamsT<models::uw::kStateDim>;
 
 template <class Filter>
 class UnderwaterFuser {
  public:
-  using Process = models::UnderwaterProcess;
+  using Process = typename Filter::ProcessModel;
   static constexpr int N = Process::N;
+  using Params = UnderwaterParamsT<N>;
 
-  UnderwaterFuser(Filter prototype, UnderwaterParams params)
+  UnderwaterFuser(Filter prototype, Params params)
       : prototype_(prototype),
         filter_(prototype),
         params_(std::move(params)),
@@ -64,7 +69,14 @@ class UnderwaterFuser {
     latest_range_.fill(Sample{});
   }
 
-  static std::vector<std::string> state_names() { return {"n", "e", "d", "u", "v", "w"}; }
+  static std::vector<std::string> state_names() {
+    std::vector<std::string> names = {"n", "e", "d", "u", "v", "w"};
+    if constexpr (Process::kHasSensorErrors) {
+      names.insert(names.end(), {"dvl_error_u", "dvl_error_v", "dvl_error_w", "depth_error",
+                                 "range_error"});
+    }
+    return names;
+  }
 
   bool initialized() const { return initialized_; }
   Utime time() const { return time_; }
@@ -159,7 +171,7 @@ class UnderwaterFuser {
     std::array<double, 3> z{};
   };
 
-  const UnderwaterParams::Beacon* beacon_for(int sensor) const {
+  const typename Params::Beacon* beacon_for(int sensor) const {
     for (const auto& b : params_.beacons) {
       if (b.sensor == sensor) return &b;
     }
@@ -216,14 +228,21 @@ class UnderwaterFuser {
     filter::State<N> x0 = filter::State<N>::Zero();
     filter::Covariance<N> P0 = filter::Covariance<N>::Zero();
     x0.template head<3>() = fix.position;
+    if constexpr (Process::kHasSensorErrors) {
+      for (int i = 0; i < 5; ++i) {
+        const double sigma = params_.process.sensor_errors().terms[static_cast<std::size_t>(i)].sigma;
+        P0(models::uw::kBu + i, models::uw::kBu + i) = sigma * sigma;
+      }
+    }
     P0.template topLeftCorner<3, 3>() =
         fix.covariance + Eigen::Matrix3d::Identity() * (params_.init_position_sigma_floor *
                                                         params_.init_position_sigma_floor);
     if (latest_dvl_.valid && now - latest_dvl_.utime <= params_.init_window) {
-      x0.template tail<3>() = Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
-      P0.template bottomRightCorner<3, 3>() = params_.dvl_noise.base();
+      x0.template segment<3>(models::uw::kU) =
+          Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
+      P0.template block<3, 3>(models::uw::kU, models::uw::kU) = params_.dvl_noise.base();
     } else {
-      P0.template bottomRightCorner<3, 3>() =
+      P0.template block<3, 3>(models::uw::kU, models::uw::kU) =
           Eigen::Matrix3d::Identity() * (params_.init_velocity_sigma * params_.init_velocity_sigma);
     }
     if (filter_.initialize(x0, P0)) {
@@ -234,9 +253,9 @@ class UnderwaterFuser {
 
   Filter prototype_;
   Filter filter_;
-  UnderwaterParams params_;
-  models::Dvl dvl_;
-  models::Depth depth_;
+  Params params_;
+  models::DvlT<N> dvl_;
+  models::DepthT<N> depth_;
   filter::ChiSquareGate<3> dvl_gate_;
   filter::ChiSquareGate<1> scalar_gate_;
   models::Attitude input_;
@@ -246,7 +265,7 @@ class UnderwaterFuser {
   std::int64_t resets_ = 0;
   int consecutive_range_rejections_ = 0;
   Sample latest_dvl_, latest_depth_;
-  std::array<Sample, UnderwaterParams::kMaxBeacons> latest_range_;
+  std::array<Sample, Params::kMaxBeacons> latest_range_;
 };
 
 }  // namespace kfloc::estimator

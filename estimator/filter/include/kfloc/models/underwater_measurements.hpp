@@ -1,9 +1,10 @@
 #pragma once
-// Underwater measurement models over the state [n, e, d, u, v, w] (underwater_process.hpp).
-//   Dvl            z = [u, v, w]  body velocity (bottom lock), M = 3, H = [0 I]
-//   Depth          z = d          pressure depth, M = 1, H = [0 0 1 0 0 0]
-//   RangeToBeacon  z = |p - b|    slant range to a beacon at b (NED), M = 1,
-//                  H = [(p - b)' / |p - b|, 0 0 0];  distance(x) = predicted range, which a
+// Underwater measurement models over the state of underwater_process.hpp, N = 6
+// [n, e, d, u, v, w] or N = 11 (with the sensor errors [bu, bv, bw, bd, br] appended):
+//   Dvl            z = [u, v, w] (+ [bu, bv, bw])   body velocity (bottom lock), M = 3
+//   Depth          z = d (+ bd)                     pressure depth, M = 1
+//   RangeToBeacon  z = |p - b| (+ br)               slant range to a beacon at b (NED), M = 1,
+//                  H = [(p - b)' / |p - b|, 0 ..., (1)];  distance(x) = |p - b|, which a
 //                  distance-adaptive MeasurementNoise scales R with.
 // Noise covariances are not part of the models: pass R (e.g. from filter::MeasurementNoise).
 #include <cmath>
@@ -15,51 +16,97 @@
 
 namespace kfloc::models {
 
-class Dvl : public filter::MeasurementModelBase<uw::kStateDim, 3> {
+namespace uw {
+template <int N>
+inline constexpr bool kHasSensorErrors = N == kSensorErrorStateDim;
+}  // namespace uw
+
+template <int N_>
+class DvlT : public filter::MeasurementModelBase<N_, 3> {
+  using Base = filter::MeasurementModelBase<N_, 3>;
+
  public:
-  filter::Vector<M> h(const StateType& x) const { return x.tail<3>(); }
+  using Base::M;
+  using Base::N;
+  using typename Base::StateType;
+
+  filter::Vector<M> h(const StateType& x) const {
+    filter::Vector<M> z = x.template segment<3>(uw::kU);
+    if constexpr (uw::kHasSensorErrors<N>) z += x.template segment<3>(uw::kBu);
+    return z;
+  }
   filter::Jacobian<M, N> H(const StateType& /*x*/) const {
     filter::Jacobian<M, N> J = filter::Jacobian<M, N>::Zero();
-    J.rightCols<3>().setIdentity();
+    J.template block<3, 3>(0, uw::kU).setIdentity();
+    if constexpr (uw::kHasSensorErrors<N>) J.template block<3, 3>(0, uw::kBu).setIdentity();
     return J;
   }
 };
 
-class Depth : public filter::MeasurementModelBase<uw::kStateDim, 1> {
+template <int N_>
+class DepthT : public filter::MeasurementModelBase<N_, 1> {
+  using Base = filter::MeasurementModelBase<N_, 1>;
+
  public:
-  filter::Vector<M> h(const StateType& x) const { return filter::Vector<M>(x[uw::kD]); }
+  using Base::M;
+  using Base::N;
+  using typename Base::StateType;
+
+  filter::Vector<M> h(const StateType& x) const {
+    double z = x[uw::kD];
+    if constexpr (uw::kHasSensorErrors<N>) z += x[uw::kBd];
+    return filter::Vector<M>(z);
+  }
   filter::Jacobian<M, N> H(const StateType& /*x*/) const {
     filter::Jacobian<M, N> J = filter::Jacobian<M, N>::Zero();
     J(0, uw::kD) = 1.0;
+    if constexpr (uw::kHasSensorErrors<N>) J(0, uw::kBd) = 1.0;
     return J;
   }
 };
 
-class RangeToBeacon : public filter::MeasurementModelBase<uw::kStateDim, 1> {
+template <int N_>
+class RangeToBeaconT : public filter::MeasurementModelBase<N_, 1> {
+  using Base = filter::MeasurementModelBase<N_, 1>;
+
  public:
-  // Below this range (m) the direction to the beacon is undefined and H is set to zero: the
-  // measurement then carries no positional information.
+  using Base::M;
+  using Base::N;
+  using typename Base::StateType;
+
+  // Below this range (m) the direction to the beacon is undefined and its row of H is set to
+  // zero: the measurement then carries no positional information.
   static constexpr double kMinRange = 1e-6;
 
-  explicit RangeToBeacon(const Eigen::Vector3d& beacon = Eigen::Vector3d::Zero())
+  explicit RangeToBeaconT(const Eigen::Vector3d& beacon = Eigen::Vector3d::Zero())
       : beacon_(beacon) {}
 
   const Eigen::Vector3d& beacon() const { return beacon_; }
 
-  filter::Vector<M> h(const StateType& x) const { return filter::Vector<M>(distance(x)); }
+  filter::Vector<M> h(const StateType& x) const {
+    double z = distance(x);
+    if constexpr (uw::kHasSensorErrors<N>) z += x[uw::kBr];
+    return filter::Vector<M>(z);
+  }
 
   filter::Jacobian<M, N> H(const StateType& x) const {
     filter::Jacobian<M, N> J = filter::Jacobian<M, N>::Zero();
-    const Eigen::Vector3d delta = x.head<3>() - beacon_;
+    const Eigen::Vector3d delta = x.template head<3>() - beacon_;
     const double r = delta.norm();
-    if (r > kMinRange) J.leftCols<3>() = delta.transpose() / r;
+    if (r > kMinRange) J.template leftCols<3>() = delta.transpose() / r;
+    if constexpr (uw::kHasSensorErrors<N>) J(0, uw::kBr) = 1.0;
     return J;
   }
 
-  double distance(const StateType& x) const { return (x.head<3>() - beacon_).norm(); }
+  // The geometric range: the distance an adaptive noise grows with (not the range error).
+  double distance(const StateType& x) const { return (x.template head<3>() - beacon_).norm(); }
 
  private:
   Eigen::Vector3d beacon_;
 };
+
+using Dvl = DvlT<uw::kStateDim>;
+using Depth = DepthT<uw::kStateDim>;
+using RangeToBeacon = RangeToBeaconT<uw::kStateDim>;
 
 }  // namespace kfloc::models

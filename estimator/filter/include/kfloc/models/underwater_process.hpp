@@ -13,6 +13,17 @@
 // The last term carries the AHRS error (covariance Satt) through p <- p + R(att + e) v dt
 // to first order; it grows with speed. It treats the attitude error as independent between
 // steps, which understates a slowly varying AHRS bias; the default is therefore off.
+//
+// The sensor-error variant (N = 11) appends the time-correlated errors of the sensors as
+// first-order Gauss-Markov states, x = [n, e, d, u, v, w, bu, bv, bw, bd, br]: the DVL error
+// per body axis, the depth error and one range error common to every beacon (sound speed,
+// clock). Each obeys b_dot = -b / tau + white noise with stationary standard deviation sigma:
+//   b_k+1 = phi b_k,  phi = exp(-dt / tau),  Q_b = sigma^2 (1 - phi^2)   (exact)
+// so the filter separates a slowly varying error from the vehicle's motion instead of
+// treating every sample as independent.
+#include <array>
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "kfloc/filter/model_base.hpp"
@@ -22,9 +33,37 @@ namespace kfloc::models {
 
 namespace uw {
 // Indices into the underwater state.
-enum Index : int { kN = 0, kE = 1, kD = 2, kU = 3, kV = 4, kW = 5 };
+enum Index : int {
+  kN = 0, kE = 1, kD = 2, kU = 3, kV = 4, kW = 5,        // vehicle
+  kBu = 6, kBv = 7, kBw = 8, kBd = 9, kBr = 10,          // sensor errors (N = 11 only)
+};
 inline constexpr int kStateDim = 6;
+inline constexpr int kSensorErrorStateDim = 11;
 }  // namespace uw
+
+// A first-order Gauss-Markov error: stationary standard deviation sigma, correlation time tau.
+struct GaussMarkov {
+  double sigma = 0.0;
+  double tau = 1.0;  // s
+};
+
+// The Gauss-Markov errors of the N = 11 state, in state order (bu, bv, bw, bd, br).
+struct SensorErrors {
+  std::array<GaussMarkov, 5> terms{};
+
+  GaussMarkov& dvl(int axis) { return terms[static_cast<std::size_t>(axis)]; }
+  GaussMarkov& depth() { return terms[3]; }
+  GaussMarkov& range() { return terms[4]; }
+  // Each sigma > 0 and tau > 0 (a zero sigma would leave a state with no variance).
+  bool valid() const {
+    for (const auto& t : terms) {
+      if (!(t.sigma > 0.0 && t.tau > 0.0 && std::isfinite(t.sigma) && std::isfinite(t.tau))) {
+        return false;
+      }
+    }
+    return true;
+  }
+};
 
 struct Attitude {
   double roll = 0.0;
@@ -52,50 +91,82 @@ struct Attitude {
   mutable double cached_[3] = {0.0, 0.0, 0.0};  // R_ above is R_nb(0, 0, 0)
 };
 
-class UnderwaterProcess : public filter::ProcessModelBase<uw::kStateDim> {
+template <int N_>
+class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
+  static_assert(N_ == uw::kStateDim || N_ == uw::kSensorErrorStateDim,
+                "the underwater state has 6 (vehicle) or 11 (vehicle and sensor errors) states");
+
  public:
+  static constexpr int N = N_;
+  static constexpr bool kHasSensorErrors = N_ == uw::kSensorErrorStateDim;
   using Input = Attitude;
   using StateT = filter::State<N>;
 
-  // accel_psd: Sa, body-frame spectral density of the acceleration (m^2/s^3).
-  explicit UnderwaterProcess(const Eigen::Matrix3d& accel_psd = Eigen::Matrix3d::Identity() * 0.01,
-                             bool use_attitude_covariance = false)
-      : Sa_(accel_psd), use_attitude_covariance_(use_attitude_covariance) {}
+  // accel_psd: Sa, body-frame spectral density of the acceleration (m^2/s^3). errors: the
+  // Gauss-Markov terms of the N = 11 state (ignored for N = 6).
+  explicit UnderwaterProcessT(
+      const Eigen::Matrix3d& accel_psd = Eigen::Matrix3d::Identity() * 0.01,
+      bool use_attitude_covariance = false, const SensorErrors& errors = SensorErrors{})
+      : Sa_(accel_psd), use_attitude_covariance_(use_attitude_covariance), errors_(errors) {}
 
   const Eigen::Matrix3d& accel_psd() const { return Sa_; }
   bool uses_attitude_covariance() const { return use_attitude_covariance_; }
+  const SensorErrors& sensor_errors() const { return errors_; }
 
   StateT f(const StateT& x, const Input& u, double dt) const {
     const Eigen::Matrix3d& R = u.rotation();
     StateT out = x;
-    out.head<3>() += R * x.tail<3>() * dt;
+    out.template head<3>() += R * x.template segment<3>(uw::kU) * dt;
+    if constexpr (kHasSensorErrors) {
+      for (int i = 0; i < 5; ++i) out[uw::kBu + i] *= decay(i, dt);
+    }
     return out;
   }
 
   filter::Jacobian<N, N> F(const StateT& /*x*/, const Input& u, double dt) const {
     filter::Jacobian<N, N> J = filter::Jacobian<N, N>::Identity();
-    J.topRightCorner<3, 3>() = u.rotation() * dt;
+    J.template block<3, 3>(uw::kN, uw::kU) = u.rotation() * dt;
+    if constexpr (kHasSensorErrors) {
+      for (int i = 0; i < 5; ++i) J(uw::kBu + i, uw::kBu + i) = decay(i, dt);
+    }
     return J;
   }
 
   filter::Covariance<N> Q(const StateT& x, const Input& u, double dt) const {
     const Eigen::Matrix3d& R = u.rotation();
     const double dt2 = dt * dt;
-    filter::Covariance<N> q;
-    q.topLeftCorner<3, 3>() = R * Sa_ * R.transpose() * (dt2 * dt / 3.0);
-    q.topRightCorner<3, 3>() = R * Sa_ * (dt2 / 2.0);
-    q.bottomLeftCorner<3, 3>() = Sa_ * R.transpose() * (dt2 / 2.0);
-    q.bottomRightCorner<3, 3>() = Sa_ * dt;
+    filter::Covariance<N> q = filter::Covariance<N>::Zero();
+    q.template block<3, 3>(uw::kN, uw::kN) = R * Sa_ * R.transpose() * (dt2 * dt / 3.0);
+    q.template block<3, 3>(uw::kN, uw::kU) = R * Sa_ * (dt2 / 2.0);
+    q.template block<3, 3>(uw::kU, uw::kN) = Sa_ * R.transpose() * (dt2 / 2.0);
+    q.template block<3, 3>(uw::kU, uw::kU) = Sa_ * dt;
     if (use_attitude_covariance_) {
-      const Eigen::Matrix3d J = rotate_jacobian(u.roll, u.pitch, u.yaw, x.tail<3>());
-      q.topLeftCorner<3, 3>() += J * u.covariance * J.transpose() * dt2;
+      const Eigen::Matrix3d J =
+          rotate_jacobian(u.roll, u.pitch, u.yaw, x.template segment<3>(uw::kU));
+      q.template block<3, 3>(uw::kN, uw::kN) += J * u.covariance * J.transpose() * dt2;
+    }
+    if constexpr (kHasSensorErrors) {
+      for (int i = 0; i < 5; ++i) {
+        const double phi = decay(i, dt);
+        const double sigma = errors_.terms[static_cast<std::size_t>(i)].sigma;
+        q(uw::kBu + i, uw::kBu + i) = sigma * sigma * (1.0 - phi * phi);
+      }
     }
     return q;
   }
 
  private:
+  double decay(int term, double dt) const {
+    return std::exp(-dt / errors_.terms[static_cast<std::size_t>(term)].tau);
+  }
+
   Eigen::Matrix3d Sa_;
   bool use_attitude_covariance_;
+  SensorErrors errors_;
 };
+
+// The vehicle alone, and the vehicle with its sensors' correlated errors.
+using UnderwaterProcess = UnderwaterProcessT<uw::kStateDim>;
+using UnderwaterSensorErrorProcess = UnderwaterProcessT<uw::kSensorErrorStateDim>;
 
 }  // namespace kfloc::models
