@@ -1,4 +1,5 @@
-// EKF vs UKF step times on the underwater model (6 states, attitude input):
+// EKF vs UKF step times on the underwater models (attitude input): 6 states (the vehicle) and
+// 11 (with the sensor-error states of the deployed configuration):
 //   Predict      one prediction, dt = 0.01 s (the AHRS rate of Table 2.4)
 //   RangeUpdate  one range-to-beacon update (M = 1, distance-adaptive R, chi-square gate)
 //   DvlUpdate    one DVL update (M = 3, full R)
@@ -19,12 +20,20 @@ using filter::Covariance;
 using filter::State;
 using filter::Vector;
 
+models::SensorErrors sensor_errors() {
+  models::SensorErrors e;
+  for (auto& term : e.terms) term = {0.02, 0.5};
+  return e;
+}
+
+template <int N>
 struct Scenario {
-  models::UnderwaterProcess process{Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(), true};
-  std::array<models::RangeToBeacon, 4> beacons{
-      models::RangeToBeacon({0, 0, 0}), models::RangeToBeacon({200, 0, 0}),
-      models::RangeToBeacon({0, 200, 0}), models::RangeToBeacon({200, 200, 0})};
-  models::Dvl dvl;
+  models::UnderwaterProcessT<N> process{Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(), true,
+                                        sensor_errors()};
+  std::array<models::RangeToBeaconT<N>, 4> beacons{
+      models::RangeToBeaconT<N>({0, 0, 0}), models::RangeToBeaconT<N>({200, 0, 0}),
+      models::RangeToBeaconT<N>({0, 200, 0}), models::RangeToBeaconT<N>({200, 200, 0})};
+  models::DvlT<N> dvl;
   filter::MeasurementNoise<1> range_noise =
       filter::MeasurementNoise<1>::linear(Covariance<1>(0.01), Vector<1>(0.001));
   filter::ChiSquareGate<1> gate1{0.997};
@@ -35,9 +44,9 @@ struct Scenario {
   template <class Filter>
   Filter make_filter() const {
     Filter f;
-    State<6> x;
-    x << 80, 120, 20, 1.0, 0.0, 0.0;
-    f.initialize(x, Covariance<6>::Identity());
+    State<N> x = State<N>::Zero();
+    x.template head<6>() << 80, 120, 20, 1.0, 0.0, 0.0;
+    f.initialize(x, Covariance<N>::Identity());
     return f;
   }
 
@@ -51,8 +60,8 @@ struct Scenario {
 
 template <class Filter>
 void Predict(benchmark::State& st) {
-  const Scenario s;
-  Filter f = s.make_filter<Filter>();
+  const Scenario<Filter::N> s;
+  Filter f = s.template make_filter<Filter>();
   const Filter start = f;
   std::size_t k = 0;
   for (auto _ : st) {
@@ -63,16 +72,16 @@ void Predict(benchmark::State& st) {
 
 template <class Filter>
 void RangeUpdate(benchmark::State& st) {
-  const Scenario s;
-  Filter f = s.make_filter<Filter>();
+  const Scenario<Filter::N> s;
+  Filter f = s.template make_filter<Filter>();
   std::size_t k = 0;
   for (auto _ : st) s.range_update(f, k++);
 }
 
 template <class Filter>
 void DvlUpdate(benchmark::State& st) {
-  const Scenario s;
-  Filter f = s.make_filter<Filter>();
+  const Scenario<Filter::N> s;
+  Filter f = s.template make_filter<Filter>();
   for (auto _ : st) {
     benchmark::DoNotOptimize(
         f.update(s.dvl, s.dvl.h(f.state()) + Vector<3>(0.01, 0.0, 0.0), s.Rv, s.gate3));
@@ -81,8 +90,8 @@ void DvlUpdate(benchmark::State& st) {
 
 template <class Filter>
 void Step(benchmark::State& st) {
-  const Scenario s;
-  Filter f = s.make_filter<Filter>();
+  const Scenario<Filter::N> s;
+  Filter f = s.template make_filter<Filter>();
   std::size_t k = 0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(f.predict(s.process, s.att, 0.01));
@@ -92,15 +101,18 @@ void Step(benchmark::State& st) {
 
 using Ekf = filter::Ekf<models::UnderwaterProcess>;
 using Ukf = filter::Ukf<models::UnderwaterProcess>;
+using Ekf11 = filter::Ekf<models::UnderwaterSensorErrorProcess>;
+using Ukf11 = filter::Ukf<models::UnderwaterSensorErrorProcess>;
 
-BENCHMARK_TEMPLATE(Predict, Ekf);
-BENCHMARK_TEMPLATE(Predict, Ukf);
-BENCHMARK_TEMPLATE(RangeUpdate, Ekf);
-BENCHMARK_TEMPLATE(RangeUpdate, Ukf);
-BENCHMARK_TEMPLATE(DvlUpdate, Ekf);
-BENCHMARK_TEMPLATE(DvlUpdate, Ukf);
-BENCHMARK_TEMPLATE(Step, Ekf);
-BENCHMARK_TEMPLATE(Step, Ukf);
+#define KFLOC_BENCH_ALL(F)   \
+  BENCHMARK_TEMPLATE(F, Ekf);   \
+  BENCHMARK_TEMPLATE(F, Ukf);   \
+  BENCHMARK_TEMPLATE(F, Ekf11); \
+  BENCHMARK_TEMPLATE(F, Ukf11)
+KFLOC_BENCH_ALL(Predict);
+KFLOC_BENCH_ALL(RangeUpdate);
+KFLOC_BENCH_ALL(DvlUpdate);
+KFLOC_BENCH_ALL(Step);
 
 }  // namespace
 
