@@ -62,6 +62,7 @@ EstimatorNode::EstimatorNode(std::unique_ptr<EstimatorCore> core, NodeOptions op
                              std::vector<double>(static_cast<std::size_t>(est_msg_.n), 0.0));
   innov_msg_.filter = options_.name;
   innov_msg_.innovation.reserve(Measurement::kMaxDim);
+  innov_msg_.measurement.reserve(Measurement::kMaxDim);
   buffer_.reserve(4096);
 }
 
@@ -234,9 +235,11 @@ void EstimatorNode::on_record(const UpdateRecord& record, const Estimate* after_
     innov_msg_.sensor = core_->sensors()[static_cast<std::size_t>(record.sensor)].name;
     innov_msg_.nz = record.nz;
     innov_msg_.innovation.resize(static_cast<std::size_t>(record.nz));
+    innov_msg_.measurement.resize(static_cast<std::size_t>(record.nz));
     innov_msg_.innovation_covariance.resize(static_cast<std::size_t>(record.nz));
     for (int i = 0; i < record.nz; ++i) {
       innov_msg_.innovation[static_cast<std::size_t>(i)] = record.innovation[i];
+      innov_msg_.measurement[static_cast<std::size_t>(i)] = record.measurement[i];
       auto& row = innov_msg_.innovation_covariance[static_cast<std::size_t>(i)];
       row.resize(static_cast<std::size_t>(record.nz));
       for (int j = 0; j < record.nz; ++j)

@@ -1,5 +1,6 @@
 """Innovations of one filter (INNOV_<name>): NIS per sensor, and gating quality judged
-against what the generator injected (SIM_NOISE_<SENSOR>, joined on sensor and utime)."""
+against what the generator injected (SIM_NOISE_<SENSOR>, joined on sensor and utime; for a
+message with several observations, such as an LRF scan, on the measured value too)."""
 from __future__ import annotations
 
 import collections
@@ -14,6 +15,7 @@ class SensorInnovations:
     def __init__(self, sensor):
         self.sensor = sensor
         self.utime, self.nis, self.nz, self.gate, self.fused = [], [], [], [], []
+        self.measurement = []  # z of each update (empty tuple in logs from before the field)
         self.normalized = []  # innovation / sqrt(diag S), per component, for histograms
 
     def arrays(self):
@@ -37,25 +39,59 @@ def load_innovations(ch) -> tuple[dict, int]:
         s.nz.append(m.nz)
         s.gate.append(m.gate)
         s.fused.append(m.fused)
+        s.measurement.append(tuple(getattr(m, "measurement", ())))
         d = np.diag(S)
         with np.errstate(divide="ignore", invalid="ignore"):
             s.normalized.append(np.asarray(m.innovation) / np.sqrt(d))
     return out, invalid
 
 
-def outlier_flags(log, sensor: str) -> dict:
-    """utime -> injected-outlier flag of the sensor's SIM_NOISE channel."""
-    ch = log.channel("SIM_NOISE_" + sensor.upper())
-    return {} if ch is None else {m.utime: bool(m.outlier) for m in ch.messages}
+def injected(log, s: SensorInnovations) -> tuple[np.ndarray, np.ndarray, int] | None:
+    """(known, outlier, injected count) per update of `s` from SIM_NOISE_<SENSOR>, or None
+    when the log has no such channel. A message with one observation is judged as a whole
+    (its `outlier` flag). A message with several observations of nz values each (an LRF
+    scan: the flag says "some observation is false") is judged per observation: the update
+    is matched to the observation with its measured value, and that observation is an
+    outlier when it has no clean value (a false detection). An update that matches nothing
+    is not known."""
+    ch = log.channel("SIM_NOISE_" + s.sensor.upper())
+    if ch is None:
+        return None
+    by_utime = {m.utime: m for m in ch.messages}
+    known = np.zeros(len(s.utime), dtype=bool)
+    outl = np.zeros(len(s.utime), dtype=bool)
+    multi = False
+    for i, (u, nz, z) in enumerate(zip(s.utime, s.nz, s.measurement)):
+        m = by_utime.get(u)
+        if m is None:
+            continue
+        if m.n <= nz:
+            known[i], outl[i] = True, bool(m.outlier)
+            continue
+        multi = True
+        measured = np.asarray(m.measured, dtype=float).reshape(-1, nz)
+        clean = np.asarray(m.clean, dtype=float).reshape(-1, nz)
+        if len(z) != nz:
+            continue
+        j = np.flatnonzero(np.all(measured == np.asarray(z), axis=1))
+        if len(j):
+            known[i], outl[i] = True, not np.all(np.isfinite(clean[j[0]]))
+    if multi:
+        nz = int(s.nz[0])
+        count = sum(int((~np.all(np.isfinite(np.asarray(m.clean, dtype=float).reshape(-1, nz)),
+                                 axis=1)).sum()) for m in ch.messages if m.n % nz == 0)
+    else:
+        count = sum(bool(m.outlier) for m in ch.messages)
+    return known, outl, count
 
 
 def nis_and_gating(log, innov: dict) -> tuple[dict, dict]:
     nis_out, gate_out = {}, {}
     for sensor, s in innov.items():
         utime, nis, nz, gate, fused = s.arrays()
-        flags = outlier_flags(log, sensor)
-        known = np.array([u in flags for u in utime], dtype=bool)
-        outl = np.array([flags.get(u, False) for u in utime], dtype=bool)
+        truth = injected(log, s)
+        known, outl, n_injected = truth if truth is not None else (
+            np.zeros(len(utime), dtype=bool), np.zeros(len(utime), dtype=bool), 0)
         # NIS of the measurements the model describes: without injected outliers
         # (all of them when the log has no SIM_NOISE to tell).
         model = ~outl
@@ -63,8 +99,7 @@ def nis_and_gating(log, innov: dict) -> tuple[dict, dict]:
         nis_out[sensor]["updates"] = int(len(nis))
         nis_out[sensor]["fused"] = int(fused.sum())
         nis_out[sensor]["gate"] = float(np.median(gate)) if len(gate) else None
-        if flags:
-            n_injected = sum(flags.values())
+        if truth is not None:
             good = known & ~outl
             rejected = ~fused
             gate_out[sensor] = {

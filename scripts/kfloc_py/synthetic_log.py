@@ -237,6 +237,7 @@ def estimator_channels(name="ekf", algorithm="ekf", sigma=(0.1, 0.2, 0.3), offse
                 m.utime, m.filter, m.sensor, m.nz = int(round(s["times"][seq] * 1e6)), name, sensor, 1
                 y = rng.normal(0, 1) if not s["outlier"][seq] else 20.0
                 m.innovation, m.innovation_covariance = [y * 0.1], [[0.01]]
+                m.measurement = [float(np.ravel(s["measured"][seq])[0])]
                 m.nis, m.gate = y * y, gate
                 m.fused = bool(m.nis < gate)
                 w.add(m.utime + 1000, "INNOV_" + name, m)

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <vector>
 
@@ -7,6 +8,7 @@
 #include "kfloc/depth_t.hpp"
 #include "kfloc/dvl_t.hpp"
 #include "kfloc/estimator/estimator_node.hpp"
+#include "kfloc/innovation_t.hpp"
 #include "kfloc/range_t.hpp"
 #include "synthetic_underwater.hpp"
 
@@ -113,6 +115,26 @@ TEST(EstimatorNode, PublishesEstimatesInnovationsAndStatus) {
   EXPECT_EQ(est.n, 6);
   EXPECT_EQ(est.state_names[3], "u");
   EXPECT_NEAR(est.covariance[0][1], est.covariance[1][0], 1e-15);
+  // Every innovation carries the measured value it is of: each range update's is one of
+  // the ranges sent at its time.
+  int ranges = 0;
+  for (const auto& m : pub.messages) {
+    if (m.channel != "INNOV_UKF") continue;
+    innovation_t inn;
+    ASSERT_EQ(inn.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())),
+              static_cast<int>(m.bytes.size()));
+    ASSERT_EQ(inn.measurement.size(), static_cast<std::size_t>(inn.nz));
+    if (inn.sensor.rfind("range", 0) != 0) continue;
+    const auto sent = std::find_if(input.begin(), input.end(), [&](const Message& in) {
+      range_t r;
+      return in.channel == "SENSOR_RANGE" + inn.sensor.substr(5) &&
+             r.decode(in.bytes.data(), 0, static_cast<int>(in.bytes.size())) > 0 &&
+             r.utime == inn.utime && r.range == inn.measurement[0];
+    });
+    EXPECT_NE(sent, input.end()) << inn.sensor << " at " << inn.utime;
+    ++ranges;
+  }
+  EXPECT_GT(ranges, 1000);
   const auto status = node->status();
   EXPECT_EQ(+status.health, +estimator_status_t::HEALTH_OK) << status.message;
   EXPECT_EQ(status.num_sensors, 7);

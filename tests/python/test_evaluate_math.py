@@ -197,3 +197,39 @@ def test_position_nees_of_a_planar_estimator_uses_the_xy_block():
     err[:, 2] = rng.normal(0, 0.3, size=n)
     values, dof = consistency.position_nees(err, cov)
     assert dof == 3 and abs(values.mean() - 3.0) < 4 * np.sqrt(6.0 / n)
+
+
+def test_scan_outliers_are_judged_per_observation():
+    """An LRF scan's SIM_NOISE flags the whole scan when one observation is false; gating is
+    judged per observation, matched by the measured value (innovations.injected)."""
+    import kfloc
+    from kfloc_py import innovations
+
+    def noise(utime, clean, measured):
+        m = kfloc.sensor_noise_t()
+        m.utime, m.sensor, m.n = utime, "lrf", len(clean)
+        m.clean, m.measured = clean, measured
+        m.error = m.gaussian = m.correlated = m.bias = [0.0] * len(clean)
+        m.outlier = bool(np.any(np.isnan(clean)))
+        return m
+
+    nan = float("nan")
+    scans = [noise(100, [5.0, 0.1, nan, nan, 7.0, -0.2], [5.01, 0.11, 3.3, 0.5, 7.02, -0.21]),
+             noise(200, [6.0, 0.3], [6.02, 0.29])]
+
+    class Log:
+        def channel(self, name):
+            return type("Ch", (), {"messages": scans})() if name == "SIM_NOISE_LRF" else None
+
+    s = innovations.SensorInnovations("lrf")
+    for u, z, fused in [(100, (5.01, 0.11), True), (100, (3.3, 0.5), False), (100, (7.02, -0.21), True),
+                        (200, (6.02, 0.29), False), (300, (1.0, 0.0), True), (100, (9.9, 0.0), True)]:
+        s.utime.append(u), s.nz.append(2), s.measurement.append(z), s.fused.append(fused)
+    known, outl, count = innovations.injected(Log(), s)
+    assert known.tolist() == [True, True, True, True, False, False]  # no scan / no match
+    assert outl.tolist() == [False, True, False, False, False, False]
+    assert count == 1  # one false detection in the log
+    # An old log without the measured value: nothing can be matched inside a scan.
+    s.measurement = [()] * len(s.utime)
+    known, _, _ = innovations.injected(Log(), s)
+    assert known.tolist() == [False, False, False, True, False, False]

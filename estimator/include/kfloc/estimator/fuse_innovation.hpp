@@ -10,6 +10,7 @@ namespace kfloc::estimator {
 template <class Filter, int N, int M>
 void fuse_innovation(Filter& filter, const filter::Innovation<N, M>& inn, UpdateRecord& out) {
   out.nz = M;
+  out.measurement.template head<M>() = inn.z;
   if (!inn.valid()) {
     out.result = FuseResult::RejectedInvalid;
     return;

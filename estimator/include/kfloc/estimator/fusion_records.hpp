@@ -28,6 +28,8 @@ struct UpdateRecord {
   Utime utime = 0;
   FuseResult result = FuseResult::Input;
   int nz = 0;
+  Eigen::Matrix<double, Measurement::kMaxDim, 1> measurement =
+      Eigen::Matrix<double, Measurement::kMaxDim, 1>::Zero();  // z of the update
   Eigen::Matrix<double, Measurement::kMaxDim, 1> innovation =
       Eigen::Matrix<double, Measurement::kMaxDim, 1>::Zero();
   Eigen::Matrix<double, Measurement::kMaxDim, Measurement::kMaxDim> innovation_covariance =
