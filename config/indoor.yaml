@@ -172,6 +172,10 @@ estimator:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    # sd of the accelerations while no odometry covers the motion (the published estimate
+    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
+    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -199,6 +203,10 @@ estimator_ekf_fixed:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    # sd of the accelerations while no odometry covers the motion (the published estimate
+    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
+    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -226,6 +234,10 @@ estimator_ekf_fixed_rms:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    # sd of the accelerations while no odometry covers the motion (the published estimate
+    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
+    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -254,6 +266,10 @@ estimator_ekf_adaptive:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    # sd of the accelerations while no odometry covers the motion (the published estimate
+    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
+    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -281,6 +297,10 @@ estimator_ukf_adaptive:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    # sd of the accelerations while no odometry covers the motion (the published estimate
+    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
+    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -308,6 +328,10 @@ estimator_ekf_adaptive_diagonal:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.0    # diagonal variant: wheels independent too
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    # sd of the accelerations while no odometry covers the motion (the published estimate
+    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
+    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
     diagonal: true           # drop the (ds, dth) cross term
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]

@@ -13,6 +13,8 @@
 //       per_second: [0.0, 0.0]    # extra covariance of (ds, dth) per second
 //       diagonal: false           # drop the off-diagonal term of the motion covariance
 //       odometry_timeout: 0.5     # s without odometry: the robot is taken to be at rest
+//       extrapolation: {acceleration: 0.1, angular_acceleration: 0.3}   # m/s^2, rad/s^2:
+//                                 # sd of how fast the motion changes while no odometry covers it
 //     initial: {position: [x, y], heading: th, covariance: [sx, sy, sth]}   # sds or 3x3
 //     ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
 //     sensors:
@@ -56,6 +58,10 @@ Process read_process(const Config& process, double& odometry_timeout) {
   if (process.has("per_metre")) noise.per_metre = process.get_covariance("per_metre", 2, false);
   if (process.has("per_second")) noise.per_second = process.get_covariance("per_second", 2, false);
   noise.diagonal = process.get<bool>("diagonal", noise.diagonal);
+  if (const auto e = process.optional_child("extrapolation")) {
+    noise.extrapolation_acceleration = e->get_nonnegative("acceleration");
+    noise.extrapolation_angular_acceleration = e->get_nonnegative("angular_acceleration");
+  }
   odometry_timeout = process.get_positive("odometry_timeout", odometry_timeout);
   return Process(track, noise);
 }

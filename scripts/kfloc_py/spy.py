@@ -83,16 +83,21 @@ def run_until_stopped(argv, env):
     the JVM itself answers SIGINT with code 1, and a launcher (scripts/launch) would
     count that as a failure."""
     import signal
-    child = subprocess.Popen(argv, env=env)
-    stopping = []
+    stopping, children = [], []
 
     def forward(signum, frame):
         stopping.append(signum)
-        child.send_signal(signum)
+        for c in children:
+            c.send_signal(signum)
 
+    # Before the child starts: a stop that comes while it starts is still a stop (the
+    # handlers are not inherited across exec).
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, forward)
-    code = child.wait()
+    children.append(subprocess.Popen(argv, env=env))
+    if stopping:
+        children[0].send_signal(stopping[0])
+    code = children[0].wait()
     return 0 if stopping else code
 
 

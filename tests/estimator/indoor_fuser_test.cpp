@@ -54,9 +54,9 @@ class Scorer final : public RecordSink {
 };
 
 RunResult run(const std::string& algorithm, const std::string& association,
-              const testing::IndoorDataset& data) {
-  auto core = make_estimator(
-      Config::parse(testing::indoor_scenario(association), "indoor-test-scenario"), algorithm);
+              const testing::IndoorDataset& data, std::string scenario = "") {
+  if (scenario.empty()) scenario = testing::indoor_scenario(association);
+  auto core = make_estimator(Config::parse(scenario, "indoor-test-scenario"), algorithm);
   EXPECT_EQ(core->model(), "indoor");
   EXPECT_EQ(core->state_names(), (std::vector<std::string>{"x", "y", "theta"}));
   Scorer scorer(data);
@@ -150,6 +150,34 @@ TEST_P(IndoorFuserTest, NoiseFreeDataIsTrackedExactlyAcrossLandmarkUpdatesAndLos
   const RunResult r = run(GetParam(), "id", data);
   RecordProperty("rmse", std::to_string(r.rmse));
   EXPECT_LT(r.rmse, 2e-4) << GetParam();
+}
+
+// Odometry stops for 3 s while the robot turns (a stalled driver). The filter extrapolates
+// at the last rate; the turn rate changed meanwhile, so the heading is off by a tenth of a
+// radian or more when the LRF sees the landmarks again (over ten bearing sigmas). Without extrapolation noise the
+// filter is sure of the wrong heading and rejects the landmarks that would correct it; with
+// the robot's acceleration limits the uncertainty grows over the outage and it recovers.
+TEST_P(IndoorFuserTest, AnOdometryOutageGrowsTheUncertaintyInsteadOfLosingTheTrack) {
+  testing::IndoorOptions opt;
+  opt.outage_from = 30.0;
+  opt.outage_to = 33.0;
+  const auto data = testing::make_indoor_dataset(60.0, 35, opt);
+  std::string with = testing::indoor_scenario("id");
+  const std::string process = "wheel_correlation: 0.3}";
+  with.replace(with.find(process), process.size(),
+               "wheel_correlation: 0.3,\n            extrapolation: {acceleration: 0.5, "
+               "angular_acceleration: 0.5}}");
+  const RunResult plain = run(GetParam(), "id", data);
+  const RunResult honest = run(GetParam(), "id", data, with);
+  EXPECT_GT(plain.mean_nees, 10.0) << "the outage should hurt an over-confident filter";
+  EXPECT_LT(honest.mean_nees, 6.0);
+  EXPECT_LT(honest.rejected_gate, plain.rejected_gate / 4) << plain.rejected_gate;
+  EXPECT_LT(honest.max_error, 0.5 * plain.max_error);
+  RecordProperty("plain", std::to_string(plain.mean_nees) + " " + std::to_string(plain.max_error) +
+                              " " + std::to_string(plain.rejected_gate));
+  RecordProperty("honest", std::to_string(honest.mean_nees) + " " +
+                               std::to_string(honest.max_error) + " " +
+                               std::to_string(honest.rejected_gate));
 }
 
 INSTANTIATE_TEST_SUITE_P(BothFilters, IndoorFuserTest, ::testing::Values("ekf", "ukf"));

@@ -21,6 +21,8 @@ struct IndoorOptions {
   bool known_ids = true;            // observations carry the landmark id (else -1)
   double false_rate = 0.0;          // false detections per scan (Poisson), id -1
   double odometry_drop = 0.0;       // probability that an odometry message is lost
+  double outage_from = -1.0;        // s: no odometry message in [outage_from, outage_to)
+  double outage_to = -1.0;
   bool noise = true;                // false: noise-free odometry and LRF
 };
 
@@ -122,7 +124,8 @@ inline IndoorDataset make_indoor_dataset(double duration_s, unsigned seed,
       const double ml = dl + nl, mr = dr + nr;
       m.z = {(ml + mr) / (2 * dt), (mr - ml) / (track * dt), ml, mr, 0.0, 0.0};
       m.aux = dt;
-      if (uniform(rng) >= opt.odometry_drop) {
+      const bool outage = to_seconds(t) >= opt.outage_from && to_seconds(t) < opt.outage_to;
+      if (uniform(rng) >= opt.odometry_drop && !outage) {
         d.measurements.push_back(m);
       }
       // A lost message loses its travel (what an estimator sees from a dropping driver).

@@ -29,6 +29,7 @@
 // Initialisation: the configured prior (x0, P0) at the time of the first measurement (for
 // odometry, the start of its interval).
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -139,7 +140,12 @@ class IndoorFuser {
     out.result = FuseResult::Input;
     if (m.utime > time_) {
       const double fraction = to_seconds(m.utime - time_) / dt;
-      if (!predict(filter_, {u.ds * fraction, u.dth * fraction}, m.utime - time_)) {
+      models::OdometryIncrement step{u.ds * fraction, u.dth * fraction};
+      if (start > time_) {  // a gap before this interval, bridged at its rate: not observed
+        step.extrapolated_from = std::max(0.0, to_seconds(time_ - rate_end_));
+        step.extrapolated_to = std::max(0.0, to_seconds(start - rate_end_));
+      }
+      if (!predict(filter_, step, m.utime - time_)) {
         out.result = FuseResult::RejectedInvalid;
       }
       time_ = m.utime;  // the motion up to t is accounted for, whether or not P could take it
@@ -191,11 +197,18 @@ class IndoorFuser {
     fuse_innovation(filter_, a.innovation, out);
   }
 
-  // The motion assumed over (from, to] without odometry for it: the latest rate, or rest.
+  // The motion assumed over (from, to] without odometry for it: the latest rate, or rest;
+  // marked as extrapolated since the end of the latest odometry (or the initialisation).
   models::OdometryIncrement extrapolation(Utime from, Utime to) const {
-    if (!have_rate_ || to_seconds(to - rate_end_) > params_.odometry_timeout) return {};
-    const double span = to_seconds(to - from);
-    return {rate_.ds * span, rate_.dth * span};
+    models::OdometryIncrement u;
+    if (have_rate_ && to_seconds(to - rate_end_) <= params_.odometry_timeout) {
+      const double span = to_seconds(to - from);
+      u.ds = rate_.ds * span;
+      u.dth = rate_.dth * span;
+    }
+    u.extrapolated_from = std::max(0.0, to_seconds(from - rate_end_));
+    u.extrapolated_to = std::max(0.0, to_seconds(to - rate_end_));
+    return u;
   }
 
   bool predict(Filter& f, const models::OdometryIncrement& u, Utime span) const {
@@ -213,6 +226,7 @@ class IndoorFuser {
     if (!filter_.initialize(params_.initial_state, params_.initial_covariance)) return false;
     initialized_ = true;
     time_ = t;
+    rate_end_ = t;  // no odometry yet: what follows is extrapolated (at rest)
     return true;
   }
 

@@ -29,6 +29,15 @@
 // term of Sigma_w is dropped: the "diagonal-only motion covariance" of the experiments.
 // Even with rho = 0 and A diagonal, Sigma_w has an off-diagonal term whenever |dl| != |dr|
 // (turning): kw^2 (|dr| - |dl|) / (2 b).
+// Extrapolated motion: a step that no odometry covers (the engine predicts at the latest
+// rate) carries the error of a speed and turn rate that may have changed since. With a_v, a_w
+// the standard deviations of the robot's (linear, angular) acceleration, that error grows as
+// a T^2 / 2 with the time T since the last odometry, so a step extrapolated over (T1, T2]
+// adds
+//   Sigma_w += diag(a_v^2, a_w^2) (T2^4 - T1^4) / 4
+// (increments of the variance at T2: consecutive extrapolated steps add up to the variance
+// of one step over the whole span). Small for the estimate published ahead of the fused data
+// (T about the fusion lag), it keeps the filter honest when odometry stalls.
 #include <cmath>
 
 #include <Eigen/Core>
@@ -46,6 +55,10 @@ inline constexpr int kStateDim = 3;
 struct OdometryIncrement {
   double ds = 0.0;   // m
   double dth = 0.0;  // rad
+  // Extrapolated part of the step: (from, to] in s since the end of the latest odometry
+  // interval (both 0 when odometry covers the step).
+  double extrapolated_from = 0.0;
+  double extrapolated_to = 0.0;
 };
 
 struct OdometryNoise {
@@ -54,6 +67,8 @@ struct OdometryNoise {
   Eigen::Matrix2d per_metre = Eigen::Matrix2d::Zero();   // A, of (ds [m], dth [rad]) per m
   Eigen::Matrix2d per_second = Eigen::Matrix2d::Zero();  // C, per s
   bool diagonal = false;            // drop the off-diagonal term of Sigma_w
+  double extrapolation_acceleration = 0.0;          // a_v, m/s^2 (standard deviation)
+  double extrapolation_angular_acceleration = 0.0;  // a_w, rad/s^2 (standard deviation)
 };
 
 class DiffDriveProcess : public filter::ProcessModelBase<indoor::kStateDim, indoor::kTheta> {
@@ -126,6 +141,13 @@ class DiffDriveProcess : public filter::ProcessModelBase<indoor::kStateDim, indo
     J << 0.5, 0.5, -1.0 / track_, 1.0 / track_;
     filter::Covariance<W> Q = J * wheels * J.transpose();
     Q += std::abs(u.ds) * noise_.per_metre + std::abs(dt) * noise_.per_second;
+    if (u.extrapolated_to > u.extrapolated_from) {
+      const auto pow4 = [](double t) { return t * t * t * t; };
+      const double growth = 0.25 * (pow4(u.extrapolated_to) - pow4(u.extrapolated_from));
+      Q(0, 0) += noise_.extrapolation_acceleration * noise_.extrapolation_acceleration * growth;
+      Q(1, 1) += noise_.extrapolation_angular_acceleration *
+                 noise_.extrapolation_angular_acceleration * growth;
+    }
     Q += kFloor * filter::Covariance<W>::Identity();
     Q(0, 1) = Q(1, 0) = noise_.diagonal ? 0.0 : 0.5 * (Q(0, 1) + Q(1, 0));  // exactly symmetric
     return Q;
