@@ -172,10 +172,12 @@ estimator:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
-    # sd of the accelerations while no odometry covers the motion (the published estimate
-    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
-    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
-    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
+    # While no odometry covers the motion (the estimate published ahead of the fused data,
+    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
+    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
+    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
+                    max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -203,10 +205,12 @@ estimator_ekf_fixed:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
-    # sd of the accelerations while no odometry covers the motion (the published estimate
-    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
-    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
-    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
+    # While no odometry covers the motion (the estimate published ahead of the fused data,
+    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
+    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
+    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
+                    max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -234,10 +238,12 @@ estimator_ekf_fixed_rms:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
-    # sd of the accelerations while no odometry covers the motion (the published estimate
-    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
-    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
-    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
+    # While no odometry covers the motion (the estimate published ahead of the fused data,
+    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
+    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
+    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
+                    max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -266,10 +272,12 @@ estimator_ekf_adaptive:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
-    # sd of the accelerations while no odometry covers the motion (the published estimate
-    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
-    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
-    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
+    # While no odometry covers the motion (the estimate published ahead of the fused data,
+    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
+    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
+    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
+                    max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -297,10 +305,12 @@ estimator_ukf_adaptive:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
-    # sd of the accelerations while no odometry covers the motion (the published estimate
-    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
-    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
-    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
+    # While no odometry covers the motion (the estimate published ahead of the fused data,
+    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
+    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
+    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
+                    max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]
@@ -328,10 +338,12 @@ estimator_ekf_adaptive_diagonal:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.0    # diagonal variant: wheels independent too
     per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
-    # sd of the accelerations while no odometry covers the motion (the published estimate
-    # ahead of the fused data, a stalled driver): m/s^2, rad/s^2, a tenth of the robot's
-    # limits robot.max_accel and max_turn_accel_deg (docs/models.md)
-    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15}
+    # While no odometry covers the motion (the estimate published ahead of the fused data,
+    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
+    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
+    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
+                    max_turn_rate: 0.79}
     diagonal: true           # drop the (ds, dth) cross term
   initial:                 # route.start, with a prior uncertainty (sds: m, m, rad)
     position: [8.0, 20.0]

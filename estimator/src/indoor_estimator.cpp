@@ -13,8 +13,11 @@
 //       per_second: [0.0, 0.0]    # extra covariance of (ds, dth) per second
 //       diagonal: false           # drop the off-diagonal term of the motion covariance
 //       odometry_timeout: 0.5     # s without odometry: the robot is taken to be at rest
-//       extrapolation: {acceleration: 0.1, angular_acceleration: 0.3}   # m/s^2, rad/s^2:
-//                                 # sd of how fast the motion changes while no odometry covers it
+//       extrapolation:            # while no odometry covers the motion (docs/models.md):
+//         acceleration: 0.05      #   sd of the accelerations, m/s^2 and rad/s^2
+//         angular_acceleration: 0.15
+//         max_speed: 1.0          #   after odometry_timeout: at rest, but maybe moving at up
+//         max_turn_rate: 0.8      #   to these, m/s and rad/s (default 0)
 //     initial: {position: [x, y], heading: th, covariance: [sx, sy, sth]}   # sds or 3x3
 //     ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
 //     sensors:
@@ -61,8 +64,11 @@ Process read_process(const Config& process, double& odometry_timeout) {
   if (const auto e = process.optional_child("extrapolation")) {
     noise.extrapolation_acceleration = e->get_nonnegative("acceleration");
     noise.extrapolation_angular_acceleration = e->get_nonnegative("angular_acceleration");
+    noise.stale_speed = e->get_nonnegative("max_speed", 0.0);
+    noise.stale_turn_rate = e->get_nonnegative("max_turn_rate", 0.0);
   }
   odometry_timeout = process.get_positive("odometry_timeout", odometry_timeout);
+  noise.stale_after = odometry_timeout;
   return Process(track, noise);
 }
 

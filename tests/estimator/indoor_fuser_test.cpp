@@ -156,7 +156,9 @@ TEST_P(IndoorFuserTest, NoiseFreeDataIsTrackedExactlyAcrossLandmarkUpdatesAndLos
 // at the last rate; the turn rate changed meanwhile, so the heading is off by a tenth of a
 // radian or more when the LRF sees the landmarks again (over ten bearing sigmas). Without extrapolation noise the
 // filter is sure of the wrong heading and rejects the landmarks that would correct it; with
-// the robot's acceleration limits the uncertainty grows over the outage and it recovers.
+// the extrapolation noise (small accelerations, then after odometry_timeout = 0.5 s a robot
+// taken at rest that may still move at its top speed) the uncertainty grows over the outage
+// and it recovers.
 TEST_P(IndoorFuserTest, AnOdometryOutageGrowsTheUncertaintyInsteadOfLosingTheTrack) {
   testing::IndoorOptions opt;
   opt.outage_from = 30.0;
@@ -165,8 +167,8 @@ TEST_P(IndoorFuserTest, AnOdometryOutageGrowsTheUncertaintyInsteadOfLosingTheTra
   std::string with = testing::indoor_scenario("id");
   const std::string process = "wheel_correlation: 0.3}";
   with.replace(with.find(process), process.size(),
-               "wheel_correlation: 0.3,\n            extrapolation: {acceleration: 0.5, "
-               "angular_acceleration: 0.5}}");
+               "wheel_correlation: 0.3,\n            extrapolation: {acceleration: 0.05, "
+               "angular_acceleration: 0.15, max_speed: 0.8, max_turn_rate: 0.8}}");
   const RunResult plain = run(GetParam(), "id", data);
   const RunResult honest = run(GetParam(), "id", data, with);
   EXPECT_GT(plain.mean_nees, 10.0) << "the outage should hurt an over-confident filter";

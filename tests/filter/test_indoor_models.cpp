@@ -171,6 +171,34 @@ TEST(DiffDriveProcess, AtRestTheCovarianceStaysPositiveDefinite) {
   EXPECT_LT((ukf.state() - State<3>(1, 2, 0.3)).norm(), 1e-12);
 }
 
+// Extrapolated steps add the unknown-acceleration term a^2 (T2^4 - T1^4) / 4 and, beyond
+// stale_after, the unknown-speed term v^2 ((T2 - T0)^2 - (T1 - T0)^2); steps split anywhere
+// add up to the same total, and a covered step (T1 = T2 = 0) adds nothing.
+TEST(DiffDriveProcess, ExtrapolatedMotionGrowsTheNoiseWithTheTimeSinceOdometry) {
+  OdometryNoise n;
+  n.extrapolation_acceleration = 0.2;
+  n.extrapolation_angular_acceleration = 0.5;
+  n.stale_after = 0.5;
+  n.stale_speed = 0.8;
+  n.stale_turn_rate = 0.7;
+  const DiffDriveProcess p(0.5, n);
+  const State<3> x = State<3>::Zero();
+  const OdometryIncrement covered{0.1, 0.02};
+  const Covariance<2> base = p.noise_covariance(x, covered, 0.1);
+  const auto extra = [&](double t1, double t2) {
+    OdometryIncrement u = covered;
+    u.extrapolated_from = t1;
+    u.extrapolated_to = t2;
+    return Covariance<2>(p.noise_covariance(x, u, 0.1) - base);
+  };
+  const Covariance<2> whole = extra(0.0, 1.5);
+  EXPECT_NEAR(whole(0, 0), 0.04 * std::pow(1.5, 4) / 4 + 0.64 * 1.0, 1e-12);
+  EXPECT_NEAR(whole(1, 1), 0.25 * std::pow(1.5, 4) / 4 + 0.49 * 1.0, 1e-12);
+  EXPECT_EQ(whole(0, 1), 0.0);
+  expect_close(Covariance<2>(extra(0.0, 0.3) + extra(0.3, 0.9) + extra(0.9, 1.5)), whole, 1e-12);
+  EXPECT_NEAR(extra(0.0, 0.4)(0, 0), 0.04 * std::pow(0.4, 4) / 4, 1e-15);  // before stale
+}
+
 TEST(DiffDriveProcess, UkfAndEkfAgreeOnShortSteps) {
   // Over one 20 ms step the motion is nearly linear: the augmented UKF and the EKF's
   // F P F' + G Q G' agree to second order.

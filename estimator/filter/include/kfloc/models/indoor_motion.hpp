@@ -37,7 +37,11 @@
 //   Sigma_w += diag(a_v^2, a_w^2) (T2^4 - T1^4) / 4
 // (increments of the variance at T2: consecutive extrapolated steps add up to the variance
 // of one step over the whole span). Small for the estimate published ahead of the fused data
-// (T about the fusion lag), it keeps the filter honest when odometry stalls.
+// (T about the fusion lag), it keeps the filter honest when odometry stalls. Beyond
+// `stale_after` s without odometry the engine takes the robot to be at rest, but it may be
+// moving at up to v_max, w_max: the error then grows as v_max (T - T0), T0 = stale_after,
+//   Sigma_w += diag(v_max^2, w_max^2) ((T2 - T0)+^2 - (T1 - T0)+^2).
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -69,6 +73,9 @@ struct OdometryNoise {
   bool diagonal = false;            // drop the off-diagonal term of Sigma_w
   double extrapolation_acceleration = 0.0;          // a_v, m/s^2 (standard deviation)
   double extrapolation_angular_acceleration = 0.0;  // a_w, rad/s^2 (standard deviation)
+  double stale_after = 0.5;                         // T0, s: then taken at rest, and
+  double stale_speed = 0.0;                         // v_max, m/s
+  double stale_turn_rate = 0.0;                     // w_max, rad/s
 };
 
 class DiffDriveProcess : public filter::ProcessModelBase<indoor::kStateDim, indoor::kTheta> {
@@ -147,6 +154,13 @@ class DiffDriveProcess : public filter::ProcessModelBase<indoor::kStateDim, indo
       Q(0, 0) += noise_.extrapolation_acceleration * noise_.extrapolation_acceleration * growth;
       Q(1, 1) += noise_.extrapolation_angular_acceleration *
                  noise_.extrapolation_angular_acceleration * growth;
+      const auto stale = [&](double t) {
+        const double beyond = std::max(0.0, t - noise_.stale_after);
+        return beyond * beyond;
+      };
+      const double unknown = stale(u.extrapolated_to) - stale(u.extrapolated_from);
+      Q(0, 0) += noise_.stale_speed * noise_.stale_speed * unknown;
+      Q(1, 1) += noise_.stale_turn_rate * noise_.stale_turn_rate * unknown;
     }
     Q += kFloor * filter::Covariance<W>::Identity();
     Q(0, 1) = Q(1, 0) = noise_.diagonal ? 0.0 : 0.5 * (Q(0, 1) + Q(1, 0));  // exactly symmetric
