@@ -17,6 +17,9 @@
 // a millimetre. The alternative, holding landmark updates until the odometry that covers them
 // arrives, would need a second reordering stage inside the engine for a gain of that size.
 // Without odometry for `odometry_timeout` s the rate is taken as zero (robot at rest).
+// Every extrapolated step is marked with its span since the latest odometry, and the motion
+// model widens its noise for it (unknown acceleration, and after the timeout unknown speed:
+// indoor_motion.hpp), so a stalled odometry driver costs accuracy, not the track.
 //
 // Landmark updates: range-bearing to a landmark of the map (scenario world.landmarks), noise
 // policy fixed or distance-adaptive with a full 2 x 2 base, chi-square gate. Association: an
