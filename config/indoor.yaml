@@ -156,9 +156,10 @@ sensors:
 # ---- estimator sections (owned by the estimator) ----
 # The indoor model (docs/models.md, "Indoor robot"): state [x, y, theta]; wheel odometry is
 # the motion input with a full motion covariance; LRF range and bearing to world.landmarks.
-# The noise values are the drivers' designed parameters above; per_metre stands in for the
-# odometry's systematic errors (wheel radii, track) and slip, which the model does not have
-# (docs/models.md: how it was chosen). `estimator` is the recommended configuration (UKF or
+# The noise values are the drivers' designed parameters above. The odometry's systematic
+# errors (wheel radii, track) and slip are not modelled; per_metre could stand in for them,
+# and with the published estimate following the queued odometry none is needed (docs/models.md,
+# "Choosing A"). `estimator` is the recommended configuration (UKF or
 # EKF with adaptive R and full covariances); the other sections are the experiments of
 # config/launch/indoor.yaml and scripts/indoor-experiments, each one change away from it.
 estimator:
@@ -171,7 +172,7 @@ estimator:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
     # While no odometry covers the motion (the estimate published ahead of the fused data,
     # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
     # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
@@ -204,7 +205,7 @@ estimator_ekf_fixed:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
     # While no odometry covers the motion (the estimate published ahead of the fused data,
     # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
     # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
@@ -237,7 +238,7 @@ estimator_ekf_fixed_rms:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
     # While no odometry covers the motion (the estimate published ahead of the fused data,
     # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
     # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
@@ -271,7 +272,7 @@ estimator_ekf_adaptive:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
     # While no odometry covers the motion (the estimate published ahead of the fused data,
     # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
     # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
@@ -304,7 +305,7 @@ estimator_ukf_adaptive:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
-    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
     # While no odometry covers the motion (the estimate published ahead of the fused data,
     # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
     # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
@@ -337,7 +338,7 @@ estimator_ekf_adaptive_diagonal:
     track: 0.50            # m, nominal (robot.track)
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.0    # diagonal variant: wheels independent too
-    per_metre: [0.003, 0.045]   # sd of (ds [m], dth [rad]) per sqrt(m): radius/track errors, slip
+    per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
     # While no odometry covers the motion (the estimate published ahead of the fused data,
     # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
     # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken

@@ -3,6 +3,7 @@
 // neighbour, gating of false detections, lost odometry messages, configuration errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "kfloc/estimator/estimator_core.hpp"
@@ -150,6 +151,37 @@ TEST_P(IndoorFuserTest, NoiseFreeDataIsTrackedExactlyAcrossLandmarkUpdatesAndLos
   const RunResult r = run(GetParam(), "id", data);
   RecordProperty("rmse", std::to_string(r.rmse));
   EXPECT_LT(r.rmse, 2e-4) << GetParam();
+}
+
+// The published estimate at the newest data time is a fusion lag (0.1 s) ahead of the fused
+// state; it follows the odometry already queued instead of extrapolating the last rate. With
+// noise-free data and a turn rate that changes (at up to 0.047 rad/s^2) it is exact to the
+// rate change inside one 20 ms odometry interval (1e-5 rad); extrapolating the fused state
+// over the lag instead is off by up to 2.9e-4 rad (measured by switching the look-ahead off).
+TEST_P(IndoorFuserTest, PublishedEstimateFollowsTheQueuedOdometry) {
+  testing::IndoorOptions opt;
+  opt.noise = false;
+  const auto data = testing::make_indoor_dataset(40.0, 36, opt);
+  auto core = make_estimator(
+      Config::parse(testing::indoor_scenario("id"), "indoor-test-scenario"), GetParam());
+  struct Ignore final : RecordSink {
+    void on_record(const UpdateRecord&, const Estimate*) override {}
+  } ignore;
+  double worst = 0.0;
+  int checked = 0;
+  for (const auto& m : data.measurements) {
+    core->push(m);
+    core->advance(ignore);
+    const Utime now = core->newest();
+    Estimate e;
+    if (now < 5000000 || now % 100000 != 0 || !core->estimate_at(now, e)) continue;
+    ASSERT_GT(now - core->fused_until(), 50000);  // the fused state is well behind
+    const auto truth = testing::indoor_truth_at(data, now);
+    worst = std::max(worst, std::abs(std::remainder(e.x[2] - truth.theta, 2.0 * filter::kPi)));
+    ++checked;
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_LT(worst, 5e-5) << GetParam();
 }
 
 // Odometry stops for 3 s while the robot turns (a stalled driver). The filter extrapolates

@@ -26,8 +26,10 @@ class EngineCore final : public EstimatorCore {
   FuseResult push(const Measurement& m) override { return engine_.push(m); }
   void advance(RecordSink& sink) override { engine_.advance(Forward{engine_.fuser(), sink, est_}); }
   void flush(RecordSink& sink) override { engine_.flush(Forward{engine_.fuser(), sink, est_}); }
+  // With the inputs still queued for fusion: the published estimate follows the motion
+  // they tell instead of extrapolating the fused state over the lag.
   bool estimate_at(Utime t, Estimate& out) const override {
-    return engine_.fuser().estimate_at(t, out);
+    return engine_.fuser().estimate_at(t, engine_.pending(), engine_.queued(), out);
   }
   bool initialized() const override { return engine_.fuser().initialized(); }
   Utime newest() const override { return engine_.newest(); }

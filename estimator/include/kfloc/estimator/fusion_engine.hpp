@@ -10,6 +10,9 @@
 //   void apply(const Measurement& m, UpdateRecord& out);  // predict to m.utime, then fuse
 //   bool initialized() const;
 //   bool estimate_at(Utime t, Estimate& out) const;        // prediction to t, filter kept
+//   bool estimate_at(Utime t, const Measurement* pending, std::size_t n, Estimate& out) const;
+//                                                          // the same, with the queued
+//                                                          // inputs (attitude, odometry)
 //   Utime time() const;                                    // filter time
 //   void reset();                                          // back to uninitialised
 
@@ -62,6 +65,8 @@ class FusionEngine {
   Utime newest() const { return newest_; }
   Utime fused_until() const { return fused_until_; }
   std::size_t queued() const { return buffer_.size(); }
+  // The queued measurements, in fusion order (queued() of them).
+  const Measurement* pending() const { return buffer_.data(); }
   const Fuser& fuser() const { return fuser_; }
   Fuser& fuser() { return fuser_; }
 

@@ -102,10 +102,33 @@ class IndoorFuser {
     }
   }
 
-  bool estimate_at(Utime t, Estimate& out) const {
+  bool estimate_at(Utime t, Estimate& out) const { return estimate_at(t, nullptr, 0, out); }
+
+  // The estimate at t, predicted with the queued odometry (`pending`, n measurements in time
+  // order, not fused yet) where it covers (time(), t] and extrapolated beyond it; the fuser
+  // is not changed.
+  bool estimate_at(Utime t, const Measurement* pending, std::size_t n, Estimate& out) const {
     if (!initialized_) return false;
     Filter copy = filter_;
-    if (t > time_ && !predict(copy, extrapolation(time_, t), t - time_)) return false;
+    Utime at = time_;
+    Rate rate = rate_;
+    for (std::size_t i = 0; i < n && at < t; ++i) {
+      const Measurement& m = pending[i];
+      if (m.kind != SensorKind::Odometry || !(m.aux > 0.0) || m.utime <= at) continue;
+      if (m.utime <= t) {
+        if (!odometry_step(copy, at, rate, m)) return false;
+        continue;
+      }
+      // The interval that ends after t, if it covers `at`: its rate up to t.
+      if (m.utime - to_utime(m.aux) <= at) {
+        const models::OdometryIncrement u = params_.process.from_wheels(m.z[2], m.z[3]);
+        const double fraction = to_seconds(t - at) / m.aux;
+        if (!predict(copy, {u.ds * fraction, u.dth * fraction}, t - at)) return false;
+        at = t;
+      }
+      break;
+    }
+    if (t > at && !predict(copy, extrapolation(rate, at, t), t - at)) return false;
     out.utime = t;
     out.n = N;
     out.x.setZero();
@@ -124,7 +147,7 @@ class IndoorFuser {
     if (initialized_) ++resets_;
     initialized_ = false;
     filter_ = prototype_;
-    have_rate_ = false;
+    rate_.known = false;
   }
 
  private:
@@ -139,23 +162,39 @@ class IndoorFuser {
       out.result = FuseResult::RejectedInvalid;
       return;
     }
+    out.result = odometry_step(filter_, time_, rate_, m) ? FuseResult::Input
+                                                         : FuseResult::RejectedInvalid;
+  }
+
+  // What the odometry has told: the latest interval's rate and the time it ended.
+  struct Rate {
+    models::OdometryIncrement per_second;  // ds/dt, dth/dt
+    Utime end = 0;
+    bool known = false;
+  };
+
+  // Predicts `f` from `time` to the end of odometry interval m (aux = dt > 0) with the part
+  // of its travel not yet covered, and takes its rate. False when P could not take the step
+  // (the motion up to m.utime counts as accounted for all the same).
+  bool odometry_step(Filter& f, Utime& time, Rate& rate, const Measurement& m) const {
+    const double dt = m.aux;
+    const Utime start = m.utime - to_utime(dt);
     const models::OdometryIncrement u = params_.process.from_wheels(m.z[2], m.z[3]);
-    out.result = FuseResult::Input;
-    if (m.utime > time_) {
-      const double fraction = to_seconds(m.utime - time_) / dt;
+    bool ok = true;
+    if (m.utime > time) {
+      const double fraction = to_seconds(m.utime - time) / dt;
       models::OdometryIncrement step{u.ds * fraction, u.dth * fraction};
-      if (start > time_) {  // a gap before this interval, bridged at its rate: not observed
-        step.extrapolated_from = std::max(0.0, to_seconds(time_ - rate_end_));
-        step.extrapolated_to = std::max(0.0, to_seconds(start - rate_end_));
+      if (start > time) {  // a gap before this interval, bridged at its rate: not observed
+        step.extrapolated_from = std::max(0.0, to_seconds(time - rate.end));
+        step.extrapolated_to = std::max(0.0, to_seconds(start - rate.end));
       }
-      if (!predict(filter_, step, m.utime - time_)) {
-        out.result = FuseResult::RejectedInvalid;
-      }
-      time_ = m.utime;  // the motion up to t is accounted for, whether or not P could take it
+      ok = predict(f, step, m.utime - time);
+      time = m.utime;
     }
-    rate_ = {u.ds / dt, u.dth / dt};
-    rate_end_ = m.utime;
-    have_rate_ = true;
+    rate.per_second = {u.ds / dt, u.dth / dt};
+    rate.end = m.utime;
+    rate.known = true;
+    return ok;
   }
 
   void apply_landmark(const Measurement& m, UpdateRecord& out) {
@@ -164,7 +203,7 @@ class IndoorFuser {
       return;
     }
     if (m.utime > time_) {
-      if (!predict(filter_, extrapolation(time_, m.utime), m.utime - time_)) {
+      if (!predict(filter_, extrapolation(rate_, time_, m.utime), m.utime - time_)) {
         out.result = FuseResult::RejectedInvalid;
         return;
       }
@@ -202,15 +241,15 @@ class IndoorFuser {
 
   // The motion assumed over (from, to] without odometry for it: the latest rate, or rest;
   // marked as extrapolated since the end of the latest odometry (or the initialisation).
-  models::OdometryIncrement extrapolation(Utime from, Utime to) const {
+  models::OdometryIncrement extrapolation(const Rate& rate, Utime from, Utime to) const {
     models::OdometryIncrement u;
-    if (have_rate_ && to_seconds(to - rate_end_) <= params_.odometry_timeout) {
+    if (rate.known && to_seconds(to - rate.end) <= params_.odometry_timeout) {
       const double span = to_seconds(to - from);
-      u.ds = rate_.ds * span;
-      u.dth = rate_.dth * span;
+      u.ds = rate.per_second.ds * span;
+      u.dth = rate.per_second.dth * span;
     }
-    u.extrapolated_from = std::max(0.0, to_seconds(from - rate_end_));
-    u.extrapolated_to = std::max(0.0, to_seconds(to - rate_end_));
+    u.extrapolated_from = std::max(0.0, to_seconds(from - rate.end));
+    u.extrapolated_to = std::max(0.0, to_seconds(to - rate.end));
     return u;
   }
 
@@ -229,7 +268,7 @@ class IndoorFuser {
     if (!filter_.initialize(params_.initial_state, params_.initial_covariance)) return false;
     initialized_ = true;
     time_ = t;
-    rate_end_ = t;  // no odometry yet: what follows is extrapolated (at rest)
+    rate_.end = t;  // no odometry yet: what follows is extrapolated (at rest)
     return true;
   }
 
@@ -239,9 +278,7 @@ class IndoorFuser {
   filter::ChiSquareGate<2> gate_;
   bool initialized_ = false;
   Utime time_ = 0;
-  models::OdometryIncrement rate_;  // ds/dt, dth/dt of the latest odometry interval
-  Utime rate_end_ = 0;
-  bool have_rate_ = false;
+  Rate rate_;
   std::int64_t resets_ = 0;
   std::int64_t unassociated_ = 0;
   std::int64_t ambiguous_ = 0;

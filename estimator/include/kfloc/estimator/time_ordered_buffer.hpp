@@ -32,6 +32,7 @@ class TimeOrderedBuffer {
     items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(count));
   }
   const Measurement& operator[](std::size_t i) const { return items_[i]; }
+  const Measurement* data() const { return items_.data(); }
   void clear() { items_.clear(); }
 
  private:

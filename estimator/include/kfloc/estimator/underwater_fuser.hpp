@@ -141,11 +141,25 @@ class UnderwaterFuser {
     }
   }
 
-  bool estimate_at(Utime t, Estimate& out) const {
+  bool estimate_at(Utime t, Estimate& out) const { return estimate_at(t, nullptr, 0, out); }
+
+  // The estimate at t, predicted with the queued attitudes (`pending`, n measurements in
+  // time order, not fused yet) up to t, so that a turn within the fusion lag is followed;
+  // the fuser is not changed.
+  bool estimate_at(Utime t, const Measurement* pending, std::size_t n, Estimate& out) const {
     if (!initialized_) return false;
     Filter copy = filter_;
     Utime at = time_;
-    if (!predict(copy, at, t)) return false;
+    models::Attitude input = input_;
+    for (std::size_t i = 0; i < n && pending[i].utime <= t; ++i) {
+      const Measurement& m = pending[i];
+      if (m.kind != SensorKind::Attitude || m.utime < at) continue;
+      if (!predict(copy, at, m.utime, input)) return false;
+      input.roll = m.z[0];
+      input.pitch = m.z[1];
+      input.yaw = m.z[2];
+    }
+    if (!predict(copy, at, t, input)) return false;
     out.utime = t;
     out.n = N;
     out.x.setZero();
@@ -184,12 +198,13 @@ class UnderwaterFuser {
     fuse_innovation(filter_, filter_.innovate(meas, z, R, gate), out);
   }
 
-  // Predicts `f` from time `from` to `to` in steps of at most max_predict_step.
-  bool predict(Filter& f, Utime& from, Utime to) const {
+  // Predicts `f` from time `from` to `to` with attitude `input` held, in steps of at most
+  // max_predict_step.
+  bool predict(Filter& f, Utime& from, Utime to, const models::Attitude& input) const {
     const Utime max_step = to_utime(params_.max_predict_step);
     while (from < to) {
       const Utime step = std::min(max_step, to - from);
-      if (f.predict(params_.process, input_, to_seconds(step)) != filter::PredictStatus::Ok) {
+      if (f.predict(params_.process, input, to_seconds(step)) != filter::PredictStatus::Ok) {
         return false;
       }
       from += step;
@@ -197,7 +212,7 @@ class UnderwaterFuser {
     return true;
   }
 
-  bool predict_to(Utime t) { return predict(filter_, time_, t); }
+  bool predict_to(Utime t) { return predict(filter_, time_, t, input_); }
 
   void remember(const Measurement& m) {
     if (m.kind == SensorKind::Velocity) {
