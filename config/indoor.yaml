@@ -173,10 +173,12 @@ estimator:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
-    # While no odometry covers the motion (the estimate published ahead of the fused data,
-    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
-    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
-    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    # While no odometry covers the motion (a stalled or late driver; docs/models.md) the
+    # robot is taken to keep its last speed and turn rate for odometry_timeout s, then to
+    # stop; sd of the accelerations meanwhile, m/s^2 and rad/s^2 (a tenth of
+    # robot.max_accel, max_turn_accel_deg), and after the timeout the speeds it may still
+    # have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    odometry_timeout: 2.0
     extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
                     max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
@@ -206,10 +208,12 @@ estimator_ekf_fixed:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
-    # While no odometry covers the motion (the estimate published ahead of the fused data,
-    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
-    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
-    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    # While no odometry covers the motion (a stalled or late driver; docs/models.md) the
+    # robot is taken to keep its last speed and turn rate for odometry_timeout s, then to
+    # stop; sd of the accelerations meanwhile, m/s^2 and rad/s^2 (a tenth of
+    # robot.max_accel, max_turn_accel_deg), and after the timeout the speeds it may still
+    # have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    odometry_timeout: 2.0
     extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
                     max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
@@ -239,10 +243,12 @@ estimator_ekf_fixed_rms:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
-    # While no odometry covers the motion (the estimate published ahead of the fused data,
-    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
-    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
-    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    # While no odometry covers the motion (a stalled or late driver; docs/models.md) the
+    # robot is taken to keep its last speed and turn rate for odometry_timeout s, then to
+    # stop; sd of the accelerations meanwhile, m/s^2 and rad/s^2 (a tenth of
+    # robot.max_accel, max_turn_accel_deg), and after the timeout the speeds it may still
+    # have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    odometry_timeout: 2.0
     extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
                     max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
@@ -273,10 +279,12 @@ estimator_ekf_adaptive:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
-    # While no odometry covers the motion (the estimate published ahead of the fused data,
-    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
-    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
-    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    # While no odometry covers the motion (a stalled or late driver; docs/models.md) the
+    # robot is taken to keep its last speed and turn rate for odometry_timeout s, then to
+    # stop; sd of the accelerations meanwhile, m/s^2 and rad/s^2 (a tenth of
+    # robot.max_accel, max_turn_accel_deg), and after the timeout the speeds it may still
+    # have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    odometry_timeout: 2.0
     extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
                     max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
@@ -306,10 +314,12 @@ estimator_ukf_adaptive:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.3  # (sensors.odometry.noise.correlation)
     per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
-    # While no odometry covers the motion (the estimate published ahead of the fused data,
-    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
-    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
-    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    # While no odometry covers the motion (a stalled or late driver; docs/models.md) the
+    # robot is taken to keep its last speed and turn rate for odometry_timeout s, then to
+    # stop; sd of the accelerations meanwhile, m/s^2 and rad/s^2 (a tenth of
+    # robot.max_accel, max_turn_accel_deg), and after the timeout the speeds it may still
+    # have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    odometry_timeout: 2.0
     extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
                     max_turn_rate: 0.79}
     diagonal: false          # full motion covariance
@@ -339,10 +349,12 @@ estimator_ekf_adaptive_diagonal:
     wheel_sigma: 0.01      # m/sqrt(m): Var = k^2 |d| per wheel (sensors.odometry.noise.k)
     wheel_correlation: 0.0    # diagonal variant: wheels independent too
     per_metre: [0.0, 0.0]    # sd of (ds [m], dth [rad]) per sqrt(m) beyond the wheel model: none needed
-    # While no odometry covers the motion (the estimate published ahead of the fused data,
-    # a stalled driver; docs/models.md): sd of the accelerations, m/s^2 and rad/s^2 (a tenth
-    # of robot.max_accel, max_turn_accel_deg), and after odometry_timeout (0.5 s, then taken
-    # at rest) the speeds it may still have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    # While no odometry covers the motion (a stalled or late driver; docs/models.md) the
+    # robot is taken to keep its last speed and turn rate for odometry_timeout s, then to
+    # stop; sd of the accelerations meanwhile, m/s^2 and rad/s^2 (a tenth of
+    # robot.max_accel, max_turn_accel_deg), and after the timeout the speeds it may still
+    # have, m/s and rad/s (robot.speed, max_turn_rate_deg)
+    odometry_timeout: 2.0
     extrapolation: {acceleration: 0.05, angular_acceleration: 0.15, max_speed: 0.8,
                     max_turn_rate: 0.79}
     diagonal: true           # drop the (ds, dth) cross term
