@@ -50,6 +50,20 @@ struct Estimate {
       Eigen::Matrix<double, kMaxState, kMaxState>::Zero();
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
+
+  // utime, n, x and P from a filter's belief at t (the unused tail zeroed); the position
+  // fields are the model's to fill.
+  template <class Filter>
+  void set_belief(Utime t, const Filter& f) {
+    constexpr int N = Filter::N;
+    static_assert(N <= kMaxState, "raise kMaxState for this model");
+    utime = t;
+    n = N;
+    x.setZero();
+    P.setZero();
+    x.template head<N>() = f.state();
+    P.template topLeftCorner<N, N>() = f.covariance();
+  }
 };
 
 }  // namespace kfloc::estimator

@@ -129,12 +129,7 @@ class IndoorFuser {
       break;
     }
     if (t > at && !predict(copy, extrapolation(rate, at, t), t - at)) return false;
-    out.utime = t;
-    out.n = N;
-    out.x.setZero();
-    out.P.setZero();
-    out.x.template head<N>() = copy.state();
-    out.P.template topLeftCorner<N, N>() = copy.covariance();
+    out.set_belief(t, copy);
     // Planar robot: z is 0 and known exactly (variance 0), heading is not a position.
     out.position = Eigen::Vector3d(copy.state()[0], copy.state()[1], 0.0);
     out.position_covariance.setZero();

@@ -160,12 +160,7 @@ class UnderwaterFuser {
       input.yaw = m.z[2];
     }
     if (!predict(copy, at, t, input)) return false;
-    out.utime = t;
-    out.n = N;
-    out.x.setZero();
-    out.P.setZero();
-    out.x.template head<N>() = copy.state();
-    out.P.template topLeftCorner<N, N>() = copy.covariance();
+    out.set_belief(t, copy);
     out.position = copy.state().template head<3>();
     out.position_covariance = copy.covariance().template topLeftCorner<3, 3>();
     return true;
