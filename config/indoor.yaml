@@ -189,9 +189,10 @@ estimator:
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
-    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry, period: 0.02}
     lrf:
       channel: SENSOR_LRF
+      period: 0.2
       type: landmark
       # sigma_r(d) = 0.02 + 0.01 d m, sigma_b = 0.5 deg, range-bearing correlation 0.3
       # (the LRF's design, sensors.lrf.noise)
@@ -224,9 +225,10 @@ estimator_ekf_fixed:
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
-    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry, period: 0.02}
     lrf:
       channel: SENSOR_LRF
+      period: 0.2
       type: landmark
       # one range sigma for every distance: the LRF's nominal 0.02 m (its sigma at short
       # range, what a data sheet gives); bearing sigma and correlation as in the adaptive ones
@@ -259,9 +261,10 @@ estimator_ekf_fixed_rms:
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
-    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry, period: 0.02}
     lrf:
       channel: SENSOR_LRF
+      period: 0.2
       type: landmark
       # one range sigma for every distance, the best constant: 0.18 m, the RMS of the
       # adaptive 0.02 + 0.01 d over the ranges the LRF reports on this floor
@@ -295,9 +298,10 @@ estimator_ekf_adaptive:
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
-    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry, period: 0.02}
     lrf:
       channel: SENSOR_LRF
+      period: 0.2
       type: landmark
       # sigma_r(d) = 0.02 + 0.01 d m, sigma_b = 0.5 deg, range-bearing correlation 0.3
       # (the LRF's design, sensors.lrf.noise)
@@ -330,9 +334,10 @@ estimator_ukf_adaptive:
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
-    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry, period: 0.02}
     lrf:
       channel: SENSOR_LRF
+      period: 0.2
       type: landmark
       # sigma_r(d) = 0.02 + 0.01 d m, sigma_b = 0.5 deg, range-bearing correlation 0.3
       # (the LRF's design, sensors.lrf.noise)
@@ -365,9 +370,10 @@ estimator_ekf_adaptive_diagonal:
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
-    odometry: {channel: SENSOR_ODOMETRY, type: odometry}
+    odometry: {channel: SENSOR_ODOMETRY, type: odometry, period: 0.02}
     lrf:
       channel: SENSOR_LRF
+      period: 0.2
       type: landmark
       # as adaptive, but diagonal R0 (no range-bearing correlation)
       noise: {covariance: [0.02, 0.00872665], form: linear, slope: [0.01, 0.0]}

@@ -74,22 +74,26 @@ estimator:
     depth: {sigma: 0.05, tau: 0.5}               # m
     range: {sigma: 0.02, tau: 0.5}               # m, common to every beacon
   # Measurement noise: the white part of Table 3.6 (the correlated part is a state above).
+  # `period`: the sensor's nominal period; it is reported stale 3 periods + 50 ms after
+  # its last message (docs/estimator-inputs.md).
   sensors:                 # names match the drivers' (gating is evaluated per name)
-    ahrs: {channel: SENSOR_AHRS, type: attitude}
+    ahrs: {channel: SENSOR_AHRS, type: attitude, period: 0.01}
     dvl:
       channel: SENSOR_DVL
       type: velocity
+      period: 0.2
       noise: {covariance: [0.1, 0.1, 0.1]}         # m/s
     depth:
       channel: SENSOR_DEPTH
       type: depth
+      period: 0.02
       noise: {covariance: [0.2]}                   # m
     # Ranges, m: sigma(d) = sigma0 + k d (form linear; slope k = 0 is the fixed case)
-    range1: {channel: SENSOR_RANGE1, type: range, beacon: 1,
+    range1: {channel: SENSOR_RANGE1, type: range, beacon: 1, period: 0.1,
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}
-    range2: {channel: SENSOR_RANGE2, type: range, beacon: 2,
+    range2: {channel: SENSOR_RANGE2, type: range, beacon: 2, period: 0.1,
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}
-    range3: {channel: SENSOR_RANGE3, type: range, beacon: 3,
+    range3: {channel: SENSOR_RANGE3, type: range, beacon: 3, period: 0.1,
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}
-    range4: {channel: SENSOR_RANGE4, type: range, beacon: 4,
+    range4: {channel: SENSOR_RANGE4, type: range, beacon: 4, period: 0.1,
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}

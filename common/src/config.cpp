@@ -3,9 +3,38 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace kfloc {
+
+namespace {
+
+// yaml-cpp keeps both entries of a key given twice and answers lookups with the first:
+// the second would be silently ignored, so it is an error naming both lines.
+void check_duplicate_keys(const YAML::Node& node, const std::string& origin,
+                          const std::string& path) {
+  if (node.IsMap()) {
+    std::map<std::string, int> lines;
+    for (const auto& entry : node) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : YAML::Dump(entry.first);
+      const int line = entry.first.Mark().line + 1;
+      const std::string full = path.empty() ? key : path + "." + key;
+      const auto [it, inserted] = lines.emplace(key, line);
+      if (!inserted) {
+        throw ConfigError(origin + ":" + std::to_string(line) + ": key '" + full +
+                          "' is given twice (first at line " + std::to_string(it->second) + ")");
+      }
+      check_duplicate_keys(entry.second, origin, full);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      check_duplicate_keys(node[i], origin, path + "[" + std::to_string(i) + "]");
+    }
+  }
+}
+
+}  // namespace
 
 Config Config::load(const std::string& path) {
   std::ifstream in(path);
@@ -24,6 +53,7 @@ Config Config::parse(const std::string& text, const std::string& origin) {
                       e.msg);
   }
   if (!root.IsMap()) throw ConfigError(origin + ":1: the document must be a mapping of keys");
+  check_duplicate_keys(root, origin, "");
   auto state = std::make_shared<State>();
   state->file = origin;
   return Config(state, root, "");

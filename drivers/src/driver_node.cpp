@@ -24,13 +24,20 @@ void DriverNode::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*c
     ++counters_.truth_malformed;
     return;
   }
-  if (last_truth_ >= 0 && truth.utime + 1000000 < last_truth_) {
-    spdlog::warn("truth time went back from {:.2f} s to {:.2f} s: simulator restarted, "
-                 "resetting the sensor", to_seconds(last_truth_), to_seconds(truth.utime));
-    sampler_ = std::make_unique<SensorSampler>(scenario_, sensor_);
-    queue_.clear();
-    ++counters_.resets;
-    last_truth_ = -1;
+  switch (time_guard_.judge(truth.utime)) {
+    case TruthTimeGuard::Verdict::Reject:
+      ++counters_.truth_time_rejected;
+      return;
+    case TruthTimeGuard::Verdict::Restart:
+      spdlog::warn("truth time jumped from {:.2f} s to {:.2f} s: simulator restarted, "
+                   "resetting the sensor", to_seconds(last_truth_), to_seconds(truth.utime));
+      sampler_ = std::make_unique<SensorSampler>(scenario_, sensor_);
+      queue_.clear();
+      ++counters_.resets;
+      last_truth_ = -1;
+      break;
+    case TruthTimeGuard::Verdict::Accept:
+      break;
   }
   if (truth.utime > last_truth_) last_truth_ = truth.utime;
   measurements_.clear();

@@ -5,6 +5,10 @@ namespace {
 // A truth sample older than this before an instant is treated as missing: at the
 // 0.01 s step that is four lost SIM_TRUTH messages in a row.
 constexpr double kMaxTruthGap = 0.05;  // s
+// Sample instants resolved per truth message at most: a stream that starts far from the
+// sampler's clock (a simulator restarted at a later time) is caught up over several
+// messages, so one message never holds the process for long.
+constexpr int kMaxInstantsPerTruth = 10000;
 }  // namespace
 
 SensorSampler::SensorSampler(const Scenario& scenario, const std::string& sensor_name)
@@ -28,7 +32,8 @@ void SensorSampler::push_truth(const sim::TruthState& truth, std::vector<Measure
     return;
   }
   source_->on_truth(truth);
-  while (next_instant_ <= truth.utime) {
+  for (int resolved = 0; next_instant_ <= truth.utime && resolved < kMaxInstantsPerTruth;
+       ++resolved) {
     Measurement m;
     m.params = &params_;
     m.seq = clock_.index();

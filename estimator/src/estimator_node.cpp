@@ -30,6 +30,9 @@ bool decode_exact(const void* data, int size, T& msg) {
 
 Utime period_us(double rate_hz) { return rate_hz > 0 ? to_utime(1.0 / rate_hz) : 0; }
 
+// Longest odometry interval a message may claim, s.
+constexpr double kMaxOdometryInterval = 10.0;
+
 }  // namespace
 
 NodeOptions read_node_options(const Config& estimator_section, const std::string& name) {
@@ -37,8 +40,10 @@ NodeOptions read_node_options(const Config& estimator_section, const std::string
   o.name = name;
   if (const auto out = estimator_section.optional_child("output")) {
     o.publish_rate = out->get_nonnegative("publish_rate", o.publish_rate);
+    if (o.publish_rate > 1000.0) out->fail("publish_rate", "must be <= 1000 Hz (0: off)");
     o.publish_after_update = out->get<bool>("publish_after_update", o.publish_after_update);
     o.status_rate = out->get_nonnegative("status_rate", o.status_rate);
+    if (o.status_rate > 100.0) out->fail("status_rate", "must be <= 100 Hz (0: off)");
     o.publish_innovations = out->get<bool>("publish_innovations", o.publish_innovations);
   }
   return o;
@@ -94,6 +99,11 @@ void EstimatorNode::on_message(const std::string& channel, const void* data, int
   ++latency_count_;
 }
 
+void EstimatorNode::count_invalid(SensorState& state) {
+  ++state.invalid;
+  ++counters_.invalid;
+}
+
 // Decodes a message for sensor `index`; false if it is not that sensor's (a range channel
 // shared by beacons carries other ids), true once handled (pushed or counted as dropped).
 bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arrival) {
@@ -103,13 +113,15 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
   m.sensor = index;
   m.kind = spec.kind;
   m.arrival = arrival;
+  m.dim = dimension(spec.kind);
   bool ok = false;
+  bool plausible = true;  // kind-specific checks beyond the per-component limits
   switch (spec.kind) {
     case SensorKind::Attitude: {
       ahrs_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
-        m.dim = 6;
+        m.seq = msg.seq;
         for (int k = 0; k < 3; ++k) {
           m.z[static_cast<std::size_t>(k)] = msg.attitude[k];
           m.z[static_cast<std::size_t>(k + 3)] = msg.angular_rate[k];
@@ -121,12 +133,11 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       dvl_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
-        m.dim = 3;
+        m.seq = msg.seq;
         for (int k = 0; k < 3; ++k) m.z[static_cast<std::size_t>(k)] = msg.velocity[k];
         if (!msg.bottom_lock) {  // no valid velocity without bottom lock
           ++state.received;
-          ++state.invalid;
-          ++counters_.invalid;
+          count_invalid(state);
           return true;
         }
       }
@@ -136,7 +147,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       depth_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
-        m.dim = 1;
+        m.seq = msg.seq;
         m.z[0] = msg.depth;
       }
       break;
@@ -146,8 +157,8 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       if ((ok = decode_exact(data, size, msg))) {
         if (msg.beacon_id != spec.id) return false;
         m.utime = msg.utime;
+        m.seq = msg.seq;
         m.id = msg.beacon_id;
-        m.dim = 1;
         m.z[0] = msg.range;
       }
       break;
@@ -156,9 +167,10 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       wheel_odometry_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         m.utime = msg.utime;
-        m.dim = 4;
+        m.seq = msg.seq;
         m.z = {msg.velocity, msg.yaw_rate, msg.delta_left, msg.delta_right, 0.0, 0.0};
         m.aux = msg.dt;
+        plausible = msg.dt >= 0.0 && msg.dt <= kMaxOdometryInterval;
       }
       break;
     }
@@ -166,15 +178,20 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
       lrf_scan_t msg{};
       if ((ok = decode_exact(data, size, msg))) {
         ++state.received;
-        state.seen = true;
-        state.last_utime = std::max(state.last_utime, msg.utime);
+        m.utime = msg.utime;
+        m.seq = msg.seq;
+        int part = 0;
         for (const auto& obs : msg.observations) {
           Measurement o = m;
-          o.utime = msg.utime;
           o.id = obs.landmark_id;
-          o.dim = 2;
+          o.part = part++;
           o.z[0] = obs.range;
           o.z[1] = obs.bearing;
+          if (!o.finite() || !within_limits(spec, o)) {
+            count_invalid(state);
+            if (o.finite()) ++state.out_of_range, ++counters_.out_of_range;
+            continue;
+          }
           push(o);
         }
         return true;
@@ -189,28 +206,47 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
     return true;
   }
   ++state.received;
-  state.seen = true;
-  state.last_utime = std::max(state.last_utime, m.utime);
+  // Non-finite values are the engine's to count; finite ones outside the physical limits
+  // are invalid with a reason of their own.
+  if (m.finite() && (!plausible || !within_limits(spec, m))) {
+    count_invalid(state);
+    ++state.out_of_range;
+    ++counters_.out_of_range;
+    return true;
+  }
   push(m);
   return true;
 }
 
-void EstimatorNode::push(const Measurement& m) {
+// Hands a measurement to the engine and counts why it was dropped, if it was. The sensor's
+// last time only follows accepted measurements, so a rejected one cannot fake freshness.
+bool EstimatorNode::push(const Measurement& m) {
   SensorState& state = sensors_[static_cast<std::size_t>(m.sensor)];
   switch (core_->push(m)) {
     case FuseResult::Input:
-      return;
+      if (core_->clock_jumps() != jumps_seen_) start_new_time_base();
+      state.seen = true;
+      state.last_utime = std::max(state.last_utime, m.utime);
+      state.last_heard = core_->newest();
+      return true;
     case FuseResult::Late:
       ++state.late;
       ++counters_.late;
-      return;
+      return false;
+    case FuseResult::Future:
+      ++state.future;
+      ++counters_.future;
+      return false;
+    case FuseResult::Duplicate:
+      ++state.duplicate;
+      ++counters_.duplicate;
+      return false;
     case FuseResult::Overflow:
       ++counters_.overflow;
-      return;
+      return false;
     default:
-      ++state.invalid;
-      ++counters_.invalid;
-      return;
+      count_invalid(state);
+      return false;
   }
 }
 
@@ -275,41 +311,96 @@ void EstimatorNode::publish_estimate(const Estimate& e, bool after_update) {
   publisher_.publish(est_channel_, buffer_.data(), static_cast<int>(buffer_.size()));
 }
 
+// After a jump of the data clock nothing measured on the old time base says anything about
+// freshness, and the publication ticks start again from the new one.
+void EstimatorNode::start_new_time_base() {
+  jumps_seen_ = core_->clock_jumps();
+  for (auto& s : sensors_) {
+    s.seen = false;
+    s.last_utime = 0;
+    s.last_heard = 0;
+  }
+  next_publish_ = -1;
+  next_status_ = -1;
+  spdlog::warn("{}: the data clock jumped (confirmed by several sensors): filter restarted",
+               options_.name);
+}
+
+// Judged by when the sensor was last heard from on the estimator's clock, not by its
+// measurement time, so that a sensor's latency does not count as silence. Both times are
+// valid (DataClock), so the difference cannot overflow.
+bool EstimatorNode::is_stale(std::size_t sensor, Utime now) const {
+  const SensorState& s = sensors_[sensor];
+  return !s.seen || now - s.last_heard > to_utime(core_->sensors()[sensor].stale_timeout);
+}
+
+bool EstimatorNode::status_changed() const {
+  if (core_->initialized() != reported_initialized_ || core_->resets() != reported_resets_ ||
+      core_->clock_jumps() != reported_jumps_) {
+    return true;
+  }
+  const Utime now = core_->newest();
+  for (std::size_t i = 0; i < sensors_.size(); ++i) {
+    if (is_stale(i, now) != sensors_[i].reported_stale) return true;
+  }
+  return false;
+}
+
 // Estimates at fixed ticks of the data clock, predicted from the (lagged) filter to the
-// tick; status at its own ticks. Ticks follow measurement time, so replay matches live.
+// tick; status at its own ticks, and at once when something changed. Ticks follow
+// measurement time, so replay matches live. Catching up is bounded: after a gap the ticks
+// resume from now instead of filling it in.
 void EstimatorNode::publish_periodic() {
   const Utime now = core_->newest();
+  if (!valid_utime(now)) return;  // nothing accepted yet
   const Utime est_period = period_us(options_.publish_rate);
   const Utime status_period = period_us(options_.status_rate);
+  constexpr Utime kMaxCatchUpTicks = 10;
   if (est_period > 0) {
-    if (next_publish_ < 0) next_publish_ = (now / est_period + 1) * est_period;
+    if (next_publish_ < 0 || now - next_publish_ > kMaxCatchUpTicks * est_period) {
+      next_publish_ = (now / est_period + 1) * est_period;
+    }
     while (now >= next_publish_) {
       Estimate e;
       if (core_->estimate_at(next_publish_, e)) publish_estimate(e, false);
       next_publish_ += est_period;
     }
   }
+  bool due = status_changed();
   if (status_period > 0) {
     if (next_status_ < 0) next_status_ = (now / status_period + 1) * status_period;
     if (now >= next_status_) {
-      estimator_status_t msg = status();
-      msg.seq = status_seq_++;
-      buffer_.resize(static_cast<std::size_t>(msg.getEncodedSize()));
-      msg.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
-      publisher_.publish(status_channel_, buffer_.data(), static_cast<int>(buffer_.size()));
-      while (now >= next_status_) next_status_ += status_period;
+      due = true;
+      next_status_ = (now / status_period + 1) * status_period;
     }
   }
+  if (due) publish_status();
+}
+
+void EstimatorNode::publish_status() {
+  estimator_status_t msg = status();
+  msg.seq = status_seq_++;
+  buffer_.resize(static_cast<std::size_t>(msg.getEncodedSize()));
+  msg.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+  publisher_.publish(status_channel_, buffer_.data(), static_cast<int>(buffer_.size()));
+  const Utime now = core_->newest();
+  for (std::size_t i = 0; i < sensors_.size(); ++i) {
+    sensors_[i].reported_stale = is_stale(i, now);
+  }
+  reported_initialized_ = core_->initialized();
+  reported_resets_ = core_->resets();
+  reported_jumps_ = core_->clock_jumps();
 }
 
 estimator_status_t EstimatorNode::status() const {
   estimator_status_t msg;
   const Utime now = core_->newest();
-  msg.utime = core_->fused_until();
+  msg.utime = std::max<Utime>(0, core_->fused_until());
   msg.seq = status_seq_;
   msg.filter = options_.name;
   msg.algorithm = core_->algorithm();
   msg.filter_resets = core_->resets();
+  msg.clock_jumps = core_->clock_jumps();
   msg.processing_latency_mean = latency_count_ ? latency_sum_ / latency_count_ : 0.0;
   msg.processing_latency_max = latency_max_;
   msg.num_sensors = static_cast<int32_t>(sensors_.size());
@@ -331,8 +422,11 @@ estimator_status_t EstimatorNode::status() const {
     a.rejected_gate = s.rejected_gate;
     a.rejected_invalid = s.invalid;
     a.rejected_late = s.late;
+    a.rejected_future = s.future;
+    a.rejected_duplicate = s.duplicate;
+    a.rejected_out_of_range = s.out_of_range;
     a.last_fused_utime = s.last_fused;
-    a.stale = !s.seen || (now - s.last_utime) > to_utime(spec.stale_timeout);
+    a.stale = !valid_utime(now) || is_stale(i, now);
     if (a.stale) stale_names += (stale_names.empty() ? "" : ", ") + spec.name;
     msg.sensors.push_back(a);
   }

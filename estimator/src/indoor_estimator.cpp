@@ -100,19 +100,15 @@ std::unique_ptr<EstimatorCore> make_indoor_estimator(const Config& scenario,
   const Config sensors = section.child("sensors");
   for (const auto& name : sensors.keys()) {
     const Config s = sensors.child(name);
-    SensorSpec spec;
-    spec.name = name;
-    spec.channel = s.get<std::string>("channel");
-    spec.stale_timeout = s.get_positive("stale_timeout", 1.0);
     const std::string type = s.get_choice("type", {"odometry", "landmark"});
-    if (type == "odometry") {
+    const SensorSpec spec = read_sensor_spec(
+        s, name, type == "odometry" ? SensorKind::Odometry : SensorKind::Landmark);
+    if (spec.kind == SensorKind::Odometry) {
       if (have_odometry) s.fail("type", "a second odometry sensor is not supported");
       have_odometry = true;
-      spec.kind = SensorKind::Odometry;
     } else {
       if (have_lrf) s.fail("type", "a second landmark sensor is not supported");
       have_lrf = true;
-      spec.kind = SensorKind::Landmark;
       params.lrf_noise = read_noise<2>(s.child("noise"));
     }
     specs.push_back(spec);

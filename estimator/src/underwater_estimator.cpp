@@ -65,6 +65,8 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   if constexpr (Process::kHasSensorErrors) errors = read_sensor_errors(section.child("sensor_errors"));
   params.process = Process(accel, false, errors);
   params.max_predict_step = process.get_positive("max_step", params.max_predict_step);
+  params.max_predict_gap = process.get_positive("max_gap", params.max_predict_gap);
+  if (params.max_predict_gap > 3600.0) process.fail("max_gap", "must be <= 3600 s");
   params.gate_probability = section.get<double>("gate_probability", params.gate_probability);
   if (!(params.gate_probability > 0.0 && params.gate_probability <= 1.0)) {
     section.fail("gate_probability", "must be in (0, 1]");
@@ -82,11 +84,7 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   const Config sensors = section.child("sensors");
   for (const auto& name : sensors.keys()) {
     const Config s = sensors.child(name);
-    SensorSpec spec;
-    spec.name = name;
-    spec.channel = s.get<std::string>("channel");
-    spec.kind = read_kind(s);
-    spec.stale_timeout = s.get_positive("stale_timeout", 1.0);
+    SensorSpec spec = read_sensor_spec(s, name, read_kind(s));
     const int index = static_cast<int>(specs.size());
     switch (spec.kind) {
       case SensorKind::Attitude:

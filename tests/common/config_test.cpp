@@ -105,3 +105,23 @@ TEST(Config, SequenceElementsAreCheckedForUnknownKeys) {
 
 }  // namespace
 }  // namespace kfloc
+
+namespace kfloc {
+namespace {
+
+// yaml-cpp would answer with the first of two equal keys and ignore the second: an error
+// naming both lines, at any depth, in mappings inside sequences too.
+TEST(Config, DuplicateKeysNameBothLines) {
+  expect_error([] { Config::parse("a: 1\nb: 2\na: 3\n", "dup.yaml"); },
+               {"dup.yaml:3:", "key 'a'", "given twice", "first at line 1"});
+  expect_error(
+      [] { Config::parse("estimator:\n  output:\n    publish_rate: 10\n    publish_rate: 1e9\n",
+                         "deep.yaml"); },
+      {"deep.yaml:4:", "'estimator.output.publish_rate'", "first at line 3"});
+  expect_error([] { Config::parse("beacons:\n  - {id: 1, id: 2}\n", "seq.yaml"); },
+               {"seq.yaml:2:", "'beacons[0].id'"});
+  EXPECT_NO_THROW(Config::parse("a: {x: 1}\nb: {x: 2}\n", "fine.yaml"));
+}
+
+}  // namespace
+}  // namespace kfloc

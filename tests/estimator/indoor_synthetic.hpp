@@ -133,6 +133,7 @@ inline IndoorDataset make_indoor_dataset(double duration_s, unsigned seed,
       last_odometry = t;
     }
     if (t % 200000 == 10000) {  // LRF, 10 ms after an odometry sample
+      int part = 0;  // observations of one scan, as the estimator node numbers them
       for (int j = 0; j < 12; ++j) {
         const double dx = lm[j][0] - p.x, dy = lm[j][1] - p.y;
         const double r = std::hypot(dx, dy);
@@ -145,6 +146,7 @@ inline IndoorDataset make_indoor_dataset(double duration_s, unsigned seed,
         m.sensor = kLrf;
         m.kind = SensorKind::Landmark;
         m.id = opt.known_ids ? j + 1 : -1;
+        m.part = part++;
         m.dim = 2;
         m.z[0] = r + scale * sr * e1;
         m.z[1] = std::remainder(
@@ -160,6 +162,7 @@ inline IndoorDataset make_indoor_dataset(double duration_s, unsigned seed,
         m.sensor = kLrf;
         m.kind = SensorKind::Landmark;
         m.id = -1;
+        m.part = part++;
         m.dim = 2;
         m.z[0] = 0.5 + (max_range - 0.5) * uniform(rng);
         m.z[1] = fov * (uniform(rng) - 0.5);

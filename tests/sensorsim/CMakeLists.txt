@@ -1,6 +1,7 @@
 kfloc_add_test(sensorsim_noise_test SOURCES test_noise_elements.cpp LIBS kfloc_sensorsim)
 kfloc_add_test(sensorsim_timing_test SOURCES test_timing.cpp LIBS kfloc_sensorsim)
-kfloc_add_test(sensorsim_truth_test SOURCES test_truth.cpp LIBS kfloc_sensorsim)
+kfloc_add_test(sensorsim_truth_test SOURCES test_truth.cpp test_truth_time_guard.cpp
+  LIBS kfloc_sensorsim)
 kfloc_add_test(sensorsim_scenario_test SOURCES test_scenario.cpp LIBS kfloc_sensorsim)
 target_compile_definitions(sensorsim_scenario_test PRIVATE
   KFLOC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

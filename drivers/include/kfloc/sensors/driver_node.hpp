@@ -2,8 +2,9 @@
 // The runtime of one simulated sensor process: subscribes SIM_TRUTH, feeds the truth to
 // its SensorSampler and publishes each measurement (SENSOR_<NAME>) and its noise
 // annotation (SIM_NOISE_<NAME>) when the truth stream reaches utime + latency.
-// Malformed or non-finite truth is counted and dropped; a truth stream that jumps back
-// by more than a second (the simulator was restarted) resets the sensor.
+// Malformed or non-finite truth is counted and dropped; a truth time far ahead of the
+// stream is dropped and counted, and a jump that the stream confirms, or one back by more
+// than a second (the simulator was restarted), resets the sensor (TruthTimeGuard).
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -14,12 +15,14 @@
 #include "kfloc/sensors/publication_queue.hpp"
 #include "kfloc/sensors/scenario.hpp"
 #include "kfloc/sensors/sensor_sampler.hpp"
+#include "kfloc/sensors/truth_time_guard.hpp"
 
 namespace kfloc::sensors {
 
 struct DriverCounters {
   std::int64_t truth_received = 0;
   std::int64_t truth_malformed = 0;  // did not decode, or non-finite / negative time
+  std::int64_t truth_time_rejected = 0;  // time far ahead of the stream, or out of range
   std::int64_t published = 0;        // measurements published
   std::int64_t resets = 0;
   std::int64_t scenario_seed_mismatch = 0;
@@ -45,6 +48,7 @@ class DriverNode {
   PublicationQueue queue_;
   std::vector<Measurement> measurements_;
   Utime last_truth_ = -1;
+  TruthTimeGuard time_guard_;
   DriverCounters counters_;
 };
 

@@ -3,6 +3,7 @@
 // becomes the runtime's model-agnostic estimator. A new model adds a Fuser and one line in
 // the registry (make_estimator.cpp); the engine and the runtime stay untouched.
 
+#include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,7 +18,7 @@ class EngineCore final : public EstimatorCore {
  public:
   EngineCore(Fuser fuser, EngineOptions options,
              std::vector<SensorSpec> sensors, std::string model, std::string algorithm)
-      : engine_(std::move(fuser), options),
+      : engine_(std::move(fuser), with_confirmations(options, sensors.size())),
         sensors_(std::move(sensors)),
         model_(std::move(model)),
         algorithm_(std::move(algorithm)),
@@ -34,6 +35,7 @@ class EngineCore final : public EstimatorCore {
   bool initialized() const override { return engine_.fuser().initialized(); }
   Utime newest() const override { return engine_.newest(); }
   Utime fused_until() const override { return engine_.fused_until(); }
+  std::int64_t clock_jumps() const override { return engine_.clock_jumps(); }
   std::int64_t resets() const override { return engine_.fuser().resets(); }
   const std::vector<std::string>& state_names() const override { return names_; }
   const std::vector<SensorSpec>& sensors() const override { return sensors_; }
@@ -56,6 +58,13 @@ class EngineCore final : public EstimatorCore {
       }
     }
   };
+
+  // A clock jump cannot need more sensors to confirm it than there are.
+  static EngineOptions with_confirmations(EngineOptions o, std::size_t sensors) {
+    o.clock.confirmations =
+        std::max(1, std::min(o.clock.confirmations, static_cast<int>(sensors)));
+    return o;
+  }
 
   FusionEngine<Fuser> engine_;
   std::vector<SensorSpec> sensors_;

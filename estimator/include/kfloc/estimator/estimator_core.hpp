@@ -9,6 +9,7 @@
 
 #include "kfloc/common/config.hpp"
 #include "kfloc/estimator/fusion_records.hpp"
+#include "kfloc/estimator/sensor_spec.hpp"
 
 namespace kfloc::estimator {
 
@@ -18,15 +19,6 @@ class RecordSink {
   virtual ~RecordSink() = default;
   // After each processed measurement; `after_update` is the posterior when it was fused.
   virtual void on_record(const UpdateRecord& record, const Estimate* after_update) = 0;
-};
-
-// How a configured sensor feeds the estimator.
-struct SensorSpec {
-  std::string name;     // e.g. "range1"
-  std::string channel;  // e.g. "SENSOR_RANGE1"
-  SensorKind kind;
-  int id = 0;           // beacon id for ranges
-  double stale_timeout = 1.0;  // s without data before the sensor is reported stale
 };
 
 class EstimatorCore {
@@ -40,6 +32,8 @@ class EstimatorCore {
   virtual bool initialized() const = 0;
   virtual Utime newest() const = 0;
   virtual Utime fused_until() const = 0;
+  // Confirmed jumps of the data clock, each of which restarted the engine.
+  virtual std::int64_t clock_jumps() const = 0;
   virtual std::int64_t resets() const = 0;
   virtual const std::vector<std::string>& state_names() const = 0;
   virtual const std::vector<SensorSpec>& sensors() const = 0;

@@ -47,7 +47,8 @@ class EstimatorNode final : private RecordSink {
 
   struct Counters {
     std::int64_t received = 0, malformed = 0, unknown_channel = 0, invalid = 0, late = 0,
-                 overflow = 0, fused = 0, rejected = 0;
+                 future = 0, duplicate = 0, out_of_range = 0, overflow = 0, fused = 0,
+                 rejected = 0;
   };
   const Counters& counters() const { return counters_; }
   const EstimatorCore& core() const { return *core_; }
@@ -56,16 +57,26 @@ class EstimatorNode final : private RecordSink {
 
  private:
   struct SensorState {
-    std::int64_t received = 0, fused = 0, rejected_gate = 0, invalid = 0, late = 0;
-    Utime last_utime = 0, last_fused = 0;
-    bool seen = false;
+    std::int64_t received = 0, fused = 0, rejected_gate = 0, invalid = 0, late = 0,
+                 future = 0, duplicate = 0, out_of_range = 0;
+    Utime last_utime = 0, last_fused = 0;  // of accepted measurements
+    Utime last_heard = 0;  // the estimator's now when the last accepted one arrived
+    bool seen = false;                     // a measurement was accepted
+    bool reported_stale = true;            // staleness in the last published status
     UpdateRecord last;
   };
 
   void on_record(const UpdateRecord& record, const Estimate* after_update) override;
   bool decode_into(int sensor, const void* data, int size, Utime arrival);
-  void push(const Measurement& m);
+  bool push(const Measurement& m);
+  void count_invalid(SensorState& state);
+  bool is_stale(std::size_t sensor, Utime now) const;
+  void start_new_time_base();
+  // Whether a sensor turned stale or recovered, the filter (re)initialised or the data
+  // clock jumped since the last status: then a status goes out at once.
+  bool status_changed() const;
   void publish_periodic();
+  void publish_status();
   void publish_estimate(const Estimate& e, bool after_update);
 
   std::unique_ptr<EstimatorCore> core_;
@@ -76,6 +87,8 @@ class EstimatorNode final : private RecordSink {
   Counters counters_;
   std::int64_t est_seq_ = 0, status_seq_ = 0;
   Utime next_publish_ = -1, next_status_ = -1;
+  bool reported_initialized_ = false;
+  std::int64_t reported_resets_ = 0, reported_jumps_ = 0, jumps_seen_ = 0;
   double latency_sum_ = 0.0, latency_max_ = 0.0;
   std::int64_t latency_count_ = 0;
   std::int64_t order_ = 0;

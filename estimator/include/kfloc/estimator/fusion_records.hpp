@@ -18,6 +18,8 @@ enum class FuseResult : std::uint8_t {
   Input,            // an input (attitude, odometry) taken by the process model
   Initialising,     // used to initialise the filter, or waiting for enough data
   Late,             // older than the fusion horizon: dropped
+  Future,           // further ahead of the estimator's now than time allows: dropped
+  Duplicate,        // the same measurement (sensor, utime, seq) was taken already: dropped
   Overflow,         // buffer full: dropped
 };
 

@@ -14,11 +14,32 @@
 
 namespace kfloc::estimator {
 
-// `lag` (s, default `default_lag`) and `queue_capacity` of the fusion engine.
+// `lag` (s, default `default_lag`), `queue_capacity` and the `time` sanity settings of
+// the fusion engine (docs/models.md, "Time as input").
 inline EngineOptions read_engine_options(const Config& section, double default_lag) {
   EngineOptions options;
-  options.lag = to_utime(section.get_nonnegative("lag", default_lag));
-  options.capacity = static_cast<std::size_t>(section.get<int>("queue_capacity", 4096));
+  const double lag = section.get_nonnegative("lag", default_lag);
+  if (lag > 10.0) section.fail("lag", "must be <= 10 s");
+  options.lag = to_utime(lag);
+  const int capacity = section.get<int>("queue_capacity", 4096);
+  if (capacity < 16 || capacity > 1000000) section.fail("queue_capacity", "must be in [16, 1000000]");
+  options.capacity = static_cast<std::size_t>(capacity);
+  if (const auto time = section.optional_child("time")) {
+    const double tolerance = time->get_positive("future_tolerance", 0.5);
+    if (tolerance > 60.0) time->fail("future_tolerance", "must be <= 60 s");
+    options.clock.future_tolerance = to_utime(tolerance);
+    options.clock.max_rate = time->get_positive("max_rate", options.clock.max_rate);
+    if (options.clock.max_rate > 1000.0) time->fail("max_rate", "must be <= 1000");
+    const double behind = time->get_positive("jump_behind", 5.0);
+    if (behind > 3600.0) time->fail("jump_behind", "must be <= 3600 s");
+    if (behind < lag) time->fail("jump_behind", "must be >= the lag");
+    options.clock.jump_behind = to_utime(behind);
+    options.clock.confirmations = time->get<int>("confirmations", options.clock.confirmations);
+    if (options.clock.confirmations < 1 || options.clock.confirmations > DataClock::kMaxConfirmations) {
+      time->fail("confirmations",
+                 "must be in [1, " + std::to_string(DataClock::kMaxConfirmations) + "]");
+    }
+  }
   return options;
 }
 

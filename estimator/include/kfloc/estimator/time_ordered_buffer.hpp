@@ -23,6 +23,16 @@ class TimeOrderedBuffer {
     return true;
   }
 
+  // Whether the same measurement (MeasurementKey) is queued already.
+  bool contains(const Measurement& m) const {
+    const auto first = std::lower_bound(items_.begin(), items_.end(), m.utime,
+                                        [](const Measurement& a, Utime t) { return a.utime < t; });
+    for (auto it = first; it != items_.end() && it->utime == m.utime; ++it) {
+      if (MeasurementKey::of(*it).same_as(m)) return true;
+    }
+    return false;
+  }
+
   bool empty() const { return items_.empty(); }
   std::size_t size() const { return items_.size(); }
   std::size_t capacity() const { return items_.capacity(); }

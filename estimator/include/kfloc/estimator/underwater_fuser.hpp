@@ -46,6 +46,7 @@ struct UnderwaterParamsT {
   };
   std::vector<Beacon> beacons;
   double max_predict_step = 0.05;   // s: longer predictions are split into steps
+  double max_predict_gap = 60.0;    // s: a longer gap without data re-initialises instead
   Utime init_window = 1000000;      // us: ranges older than this are not used to initialise
   double init_velocity_sigma = 0.5; // m/s, when no DVL sample is at hand
   double init_position_sigma_floor = 0.2;  // m, added to the trilateration covariance
@@ -194,8 +195,10 @@ class UnderwaterFuser {
   }
 
   // Predicts `f` from time `from` to `to` with attitude `input` held, in steps of at most
-  // max_predict_step.
+  // max_predict_step. A gap longer than max_predict_gap fails (the caller re-initialises):
+  // the step count stays bounded whatever time a message carries.
   bool predict(Filter& f, Utime& from, Utime to, const models::Attitude& input) const {
+    if (to - from > to_utime(params_.max_predict_gap)) return false;
     const Utime max_step = to_utime(params_.max_predict_step);
     while (from < to) {
       const Utime step = std::min(max_step, to - from);
