@@ -2,6 +2,7 @@
 
 #include <exception>
 
+#include "kfloc/common/config.hpp"
 #include "kfloc/common/logging.hpp"
 #include "kfloc/common/shutdown.hpp"
 
@@ -19,7 +20,8 @@ int run_process(const std::string& name, CLI::App& app, ProcessOptions& options,
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // prints help, or the error with a usage hint
+    return code == 0 ? kExitOk : kExitUsage;
   }
   try {
     setup_logging(name, options.log_level);
@@ -27,6 +29,10 @@ int run_process(const std::string& name, CLI::App& app, ProcessOptions& options,
     const int code = body();
     spdlog::default_logger()->flush();
     return code;
+  } catch (const ConfigError& e) {
+    spdlog::error("{}", e.what());
+    spdlog::default_logger()->flush();
+    return kExitUsage;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     spdlog::default_logger()->flush();

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     if ((!names.empty() && names.size() != filters.size()) ||
         (!sections.empty() && sections.size() != filters.size())) {
       spdlog::error("--name and --section must be given once per --filter, or not at all");
-      return 1;
+      return kfloc::kExitUsage;
     }
     const auto scenario = kfloc::Config::load(config_path);
     lcm::LogFile in(in_path, "r");

@@ -330,7 +330,9 @@ class Launcher:
     def _on_exit(self, p, now):
         if not p.finished or self.stop_reason is not None:
             return
-        if p.ends_run and not p.failed:
+        if p.config_error:
+            self._begin_stop(f"{p.name}: configuration error", now)
+        elif p.ends_run and not p.failed:
             self._begin_stop(f"{p.name} finished (ends_run)", now)
         elif p.required and p.failed:
             self._begin_stop(f"required process {p.name} failed", now)
@@ -344,13 +346,14 @@ class Launcher:
     def _finish(self):
         wall = time.monotonic() - self.t0
         procs = self.procs + [self.logger]
-        failed = [p.name for p in procs
-                  if p.required and (p.failed or (p is self.logger and self.logger_lost))]
+        failed = [p.name for p in procs if p.config_error or
+                  (p.required and (p.failed or (p is self.logger and self.logger_lost)))]
         code = 1 if failed else 0
         for p in procs:
             exits = ", ".join(describe_exit(c) for c in p.exit_codes) or "never ran"
             flags = [f for f, on in (("FAILED", p.name in failed), ("killed", p.killed),
-                                     ("gave up", p.gave_up)) if on]
+                                     ("gave up", p.gave_up),
+                                     ("configuration error", p.config_error)) if on]
             self.say(f"{p.name}: exits {exits}; restarts {p.restarts}"
                      + (f"; {', '.join(flags)}" if flags else ""))
         summary = {

@@ -15,6 +15,10 @@ import time
 # does not spin. A process that stayed up this long is considered healthy again.
 MAX_RESTART_DELAY = 30.0
 HEALTHY_AFTER = 10.0
+# kfloc programs exit 2 on bad usage or configuration: at start-up that will not get
+# better by restarting, so the process is not restarted and the run stops at once.
+CONFIG_ERROR_EXIT = 2
+STARTUP_WINDOW = 5.0
 
 STATE_WAITING = "waiting"    # restart scheduled
 STATE_RUNNING = "running"
@@ -46,6 +50,7 @@ class ManagedProcess:
         self.exit_codes = []         # every exit, in order (negative: killed by signal)
         self.pids = []
         self.gave_up = False         # crashed with no restart left
+        self.config_error = False    # exited CONFIG_ERROR_EXIT at start-up
         self.killed = False          # needed SIGKILL at stop
         self.stop_requested = False
         self.start_due = 0.0
@@ -133,6 +138,13 @@ class ManagedProcess:
             self.state = STATE_DONE
             return
         failed = code != 0
+        if code == CONFIG_ERROR_EXIT and ran_for < STARTUP_WINDOW:
+            self.state = STATE_DONE
+            self.config_error = True
+            self.gave_up = self.restart != "never"
+            self.on_event(self.name, f"exited with a configuration error ({describe_exit(code)} "
+                                     f"after {ran_for:.2g} s): not restarted")
+            return
         self.consecutive_failures = self.consecutive_failures + 1 if failed else 0
         if ran_for >= HEALTHY_AFTER and failed:
             self.consecutive_failures = 1
@@ -195,7 +207,7 @@ class ManagedProcess:
     def failed(self):
         """Failed: gave up restarting, ended with an error, or had to be killed.
         A stop we asked for may end with 0 or with the SIGINT we sent."""
-        if self.gave_up or self.killed:
+        if self.gave_up or self.killed or self.config_error:
             return True
         if not self.exit_codes:
             return False
@@ -215,6 +227,7 @@ class ManagedProcess:
             "pids": self.pids,
             "exit_code": self.exit_codes[-1] if self.exit_codes else None,
             "gave_up": self.gave_up,
+            "config_error": self.config_error,
             "killed": self.killed,
             "stopped_by_launcher": self.stop_requested and bool(self.exit_codes),
             "failed": self.failed,

@@ -201,6 +201,57 @@ def test_required_failure_ends_the_run_non_zero(env, tmp_path):
     assert "FAILED: broken" in result.stdout
 
 
+def test_a_configuration_error_at_start_up_stops_the_run_without_restarts(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        defaults: {{grace_period: 1}}
+        processes:
+          - name: steady
+            command: {FAKE}, --channel, A]
+          - name: misconfigured
+            command: {FAKE}, --exit-after, 0.1, --exit-code, 2]
+            restart: on-failure
+            required: false
+        """)
+    out = tmp_path / "run"
+    started = time.monotonic()
+    result = run_launch(env, path, "--out", out, "--duration", 20)
+    assert time.monotonic() - started < 5, result.stdout
+    assert result.returncode == 1, result.stdout
+    data = summary(out)
+    bad = data["by_name"]["misconfigured"]
+    assert bad["exit_codes"] == [2] and bad["restarts"] == 0 and bad["config_error"]
+    assert data["stop_reason"] == "misconfigured: configuration error"
+    assert data["failed"] == ["misconfigured"]
+    assert "not restarted" in result.stdout
+
+
+# The real estimator with a typo in its section: it exits 2 naming file, line and key, and
+# the launch ends at once instead of restarting it for half a minute.
+def test_an_estimator_with_a_config_error_fails_the_launch_in_two_seconds(env, tmp_path):
+    scenario = (ROOT / "config" / "underwater.yaml").read_text()
+    broken = tmp_path / "broken.yaml"
+    broken.write_text(scenario.replace("  lag: 0.3", "  lagg: 0.3", 1))
+    path = write_launch(tmp_path, f"""\
+        processes:
+          - name: ekf
+            command: [kfloc-estimator, --config, "{broken}", --filter, ekf]
+            restart: on-failure
+          - name: steady
+            command: {FAKE}, --channel, A]
+        """)
+    out = tmp_path / "run"
+    started = time.monotonic()
+    result = run_launch(env, path, "--out", out, "--duration", 30)
+    elapsed = time.monotonic() - started
+    assert result.returncode == 1, result.stdout
+    data = summary(out)
+    assert data["by_name"]["ekf"]["exit_codes"] == [2]
+    assert data["stop_reason"] == "ekf: configuration error"
+    assert f"{broken}:" in result.stdout and "estimator.lagg" in result.stdout, result.stdout
+    assert elapsed < 4.0, elapsed  # the launcher's own start and stop included
+    assert data["duration_s"] < 2.0, data["duration_s"]
+
+
 def test_optional_failure_does_not_fail_the_run(env, tmp_path):
     path = write_launch(tmp_path, f"""\
         processes:

@@ -10,6 +10,13 @@
 
 namespace kfloc {
 
+// One exit-code convention for every kfloc program (C++ and Python): 0 success (also a
+// clean stop on SIGINT/SIGTERM), 1 a failure at run time, 2 bad usage or configuration
+// (the launcher does not restart a process that exits 2 at start-up).
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
 struct ProcessOptions {
   std::string lcm_url;  // empty: LCM's default (LCM_DEFAULT_URL or udpm://239.255.76.67:7667)
   std::string log_level = "info";
@@ -19,9 +26,9 @@ struct ProcessOptions {
 void add_process_options(CLI::App& app, ProcessOptions& options);
 
 // Parses the command line, sets up logging as `name` and the shutdown handlers, then
-// runs `body`. Returns the process exit code: body's, 0 for --help, 1 on bad arguments
-// and on any exception (after logging it), 130/143 style codes are not used: a clean
-// shutdown on SIGINT/SIGTERM is a success.
+// runs `body`. Returns the process exit code: body's, 0 for --help, kExitUsage for bad
+// arguments and a ConfigError, kExitFailure for any other exception (after logging it);
+// 130/143 style codes are not used: a clean shutdown on SIGINT/SIGTERM is a success.
 int run_process(const std::string& name, CLI::App& app, ProcessOptions& options, int argc,
                 char** argv, const std::function<int()>& body);
 

@@ -1,0 +1,53 @@
+"""Every kfloc binary given a bad configuration exits 2 (the configuration-error code the
+launcher does not restart) and names the file, the line and the key."""
+import os
+import re
+import subprocess
+
+import pytest
+
+from conftest import ROOT
+
+
+def broken_config(tmp_path, old, new):
+    text = (ROOT / "config" / "underwater.yaml").read_text()
+    assert old in text
+    path = tmp_path / "underwater.yaml"
+    path.write_text(text.replace(old, new, 1))
+    os.symlink(ROOT / "config" / "presets", tmp_path / "presets")
+    return path
+
+
+CASES = [
+    # (binary and arguments, what to break, how, the key the error must name)
+    (["kfloc-simulator", "--duration", "1"], "  outliers: true ", "  outlierz: true ",
+     "sensors.outlierz"),
+    (["kfloc-driver", "--sensor", "dvl"], "  outliers: true ", "  outlierz: true ",
+     "sensors.outlierz"),
+    (["kfloc-batch-generate", "--duration", "1", "--out", "{tmp}/x.lcmlog"],
+     "  outliers: true ", "  outlierz: true ", "sensors.outlierz"),
+    (["kfloc-estimator"], "  lag: 0.3", "  lagg: 0.3", "estimator.lagg"),
+    (["kfloc-replay", "--in", "{tmp}/underwater.yaml", "--out", "{tmp}/y.lcmlog"],
+     "  lag: 0.3", "  lag: 0.3\n  lag: 0.2", "estimator.lag"),
+    (["kfloc-estimator"], "output: {publish_rate: 10.0,", "output: {publish_rate: 1e9,",
+     "estimator.output.publish_rate"),
+]
+
+
+@pytest.mark.parametrize("argv,old,new,key", CASES, ids=[f"{c[0][0]}-{c[3]}" for c in CASES])
+def test_a_bad_config_exits_2_naming_file_line_and_key(build_dir, tmp_path, argv, old, new, key):
+    config = broken_config(tmp_path, old, new)
+    args = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    result = subprocess.run([str(build_dir / "bin" / args[0]), "--config", str(config), *args[1:]],
+                            capture_output=True, text=True, timeout=20)
+    output = result.stdout + result.stderr
+    assert result.returncode == 2, output
+    assert re.search(re.escape(str(config)) + r":\d+: .*'" + re.escape(key) + "'", output), output
+
+
+def test_bad_arguments_exit_2_and_help_exits_0(build_dir):
+    for binary in ("kfloc-simulator", "kfloc-driver", "kfloc-estimator", "kfloc-replay",
+                   "kfloc-batch-generate"):
+        path = str(build_dir / "bin" / binary)
+        assert subprocess.run([path, "--no-such-option"], capture_output=True).returncode == 2
+        assert subprocess.run([path, "--help"], capture_output=True).returncode == 0
