@@ -45,6 +45,8 @@ NodeOptions read_node_options(const Config& estimator_section, const std::string
     o.status_rate = out->get_nonnegative("status_rate", o.status_rate);
     if (o.status_rate > 100.0) out->fail("status_rate", "must be <= 100 Hz (0: off)");
     o.publish_innovations = out->get<bool>("publish_innovations", o.publish_innovations);
+    o.converged_position_sigma =
+        out->get_positive("converged_position_sigma", o.converged_position_sigma);
   }
   return o;
 }
@@ -256,7 +258,11 @@ void EstimatorNode::on_record(const UpdateRecord& record, const Estimate* after_
     ++state.invalid;
     ++counters_.invalid;
   }
+  if (record.result == FuseResult::Initialising) position_sigma_ = 0.0;  // not known yet
   if (!record.is_update()) return;
+  if (after_update != nullptr) {
+    position_sigma_ = std::sqrt(std::max(0.0, after_update->position_covariance.trace()));
+  }
   state.last = record;
   if (record.result == FuseResult::Fused) {
     ++state.fused;
@@ -322,6 +328,7 @@ void EstimatorNode::start_new_time_base() {
   }
   next_publish_ = -1;
   next_status_ = -1;
+  position_sigma_ = 0.0;
   spdlog::warn("{}: the data clock jumped (confirmed by several sensors): filter restarted",
                options_.name);
 }
@@ -334,9 +341,16 @@ bool EstimatorNode::is_stale(std::size_t sensor, Utime now) const {
   return !s.seen || now - s.last_heard > to_utime(core_->sensors()[sensor].stale_timeout);
 }
 
+// Initialised, and no fused estimate since (re)initialisation has left the position more
+// uncertain than the threshold.
+bool EstimatorNode::converged() const {
+  return core_->initialized() && position_sigma_ > 0.0 &&
+         position_sigma_ <= options_.converged_position_sigma;
+}
+
 bool EstimatorNode::status_changed() const {
-  if (core_->initialized() != reported_initialized_ || core_->resets() != reported_resets_ ||
-      core_->clock_jumps() != reported_jumps_) {
+  if (core_->initialized() != reported_initialized_ || converged() != reported_converged_ ||
+      core_->resets() != reported_resets_ || core_->clock_jumps() != reported_jumps_) {
     return true;
   }
   const Utime now = core_->newest();
@@ -388,6 +402,7 @@ void EstimatorNode::publish_status() {
     sensors_[i].reported_stale = is_stale(i, now);
   }
   reported_initialized_ = core_->initialized();
+  reported_converged_ = converged();
   reported_resets_ = core_->resets();
   reported_jumps_ = core_->clock_jumps();
 }
@@ -433,6 +448,9 @@ estimator_status_t EstimatorNode::status() const {
   if (!core_->initialized()) {
     msg.health = estimator_status_t::HEALTH_INITIALIZING;
     msg.message = "waiting for data to initialise";
+  } else if (!converged()) {
+    msg.health = estimator_status_t::HEALTH_INITIALIZING;
+    msg.message = "converging: position sigma " + fmt::format("{:.3f}", position_sigma_) + " m";
   } else if (!stale_names.empty()) {
     msg.health = estimator_status_t::HEALTH_DEGRADED;
     msg.message = "stale: " + stale_names;

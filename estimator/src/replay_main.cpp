@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
       }
       ++events;
     }
+    if (events == 0 && !kfloc::shutdown_requested()) {
+      spdlog::error("{}: no LCM log event in it: not an lcm-log file, or empty", in_path);
+      return kfloc::kExitUsage;
+    }
     for (auto& node : nodes) node->flush();
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const auto& c = nodes[i]->counters();

@@ -271,3 +271,46 @@ TEST(EstimatorNodeFaults, ABadFirstMessageIsOutvotedByTheOtherSensors) {
 
 }  // namespace
 }  // namespace kfloc::estimator
+
+namespace kfloc::estimator {
+namespace {
+
+// An estimator started (or restarted) in the middle of a run: INITIALIZING until the
+// position is known to converged_position_sigma, then OK; its first estimates carry the
+// large initial covariance.
+TEST(EstimatorNodeFaults, AStartedEstimatorReportsInitialisingUntilConverged) {
+  const auto input = testing::as_messages(testing::make_dataset(30.0, 29));
+  NodeRun run({});
+  bool initialising_seen = false, ok_seen = false, ok_before_converged = false;
+  double first_sigma = -1.0;
+  for (std::size_t k = input.size() / 3; k < input.size(); ++k) {
+    const std::size_t before = run.pub.messages.size();
+    run.feed(input[k]);
+    for (std::size_t i = before; i < run.pub.messages.size(); ++i) {
+      const auto& m = run.pub.messages[i];
+      if (m.channel == "EST_EKF" && first_sigma < 0) {
+        estimate_t e;
+        e.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size()));
+        first_sigma = std::sqrt(e.position_covariance[0][0] + e.position_covariance[1][1] +
+                                e.position_covariance[2][2]);
+      }
+      if (m.channel != "STATUS_EKF") continue;
+      const auto s = decode_status(m);
+      if (s.health == estimator_status_t::HEALTH_INITIALIZING && run.node->core().initialized()) {
+        initialising_seen = true;
+        EXPECT_NE(s.message.find("converging"), std::string::npos) << s.message;
+      }
+      if (s.health == estimator_status_t::HEALTH_OK) {
+        ok_seen = true;
+        if (first_sigma > 0 && !initialising_seen) ok_before_converged = true;
+      }
+    }
+  }
+  EXPECT_GT(first_sigma, 0.25) << "the first estimate carries the initial covariance";
+  EXPECT_TRUE(initialising_seen);
+  EXPECT_TRUE(ok_seen);
+  EXPECT_FALSE(ok_before_converged);
+}
+
+}  // namespace
+}  // namespace kfloc::estimator

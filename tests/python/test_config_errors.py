@@ -51,3 +51,12 @@ def test_bad_arguments_exit_2_and_help_exits_0(build_dir):
         path = str(build_dir / "bin" / binary)
         assert subprocess.run([path, "--no-such-option"], capture_output=True).returncode == 2
         assert subprocess.run([path, "--help"], capture_output=True).returncode == 0
+
+
+def test_replay_refuses_an_input_that_is_not_an_lcm_log(build_dir, tmp_path):
+    result = subprocess.run([str(build_dir / "bin" / "kfloc-replay"), "--config",
+                             str(ROOT / "config" / "underwater.yaml"), "--in",
+                             str(ROOT / "config" / "underwater.yaml"), "--out",
+                             str(tmp_path / "out.lcmlog")], capture_output=True, text=True)
+    assert result.returncode == 2
+    assert "not an lcm-log file" in result.stdout + result.stderr

@@ -28,6 +28,9 @@ struct NodeOptions {
   bool publish_after_update = true;
   double status_rate = 2.0;      // Hz (simulated time)
   bool publish_innovations = true;
+  // Health stays INITIALIZING after (re)initialisation until the position uncertainty,
+  // sqrt(trace) of the fused position covariance, is below this (m).
+  double converged_position_sigma = 0.25;
 };
 
 // Reads the node's options from the scenario's `estimator.output` section (optional).
@@ -78,6 +81,7 @@ class EstimatorNode final : private RecordSink {
   void publish_periodic();
   void publish_status();
   void publish_estimate(const Estimate& e, bool after_update);
+  bool converged() const;
 
   std::unique_ptr<EstimatorCore> core_;
   NodeOptions options_;
@@ -87,7 +91,8 @@ class EstimatorNode final : private RecordSink {
   Counters counters_;
   std::int64_t est_seq_ = 0, status_seq_ = 0;
   Utime next_publish_ = -1, next_status_ = -1;
-  bool reported_initialized_ = false;
+  bool reported_initialized_ = false, reported_converged_ = false;
+  double position_sigma_ = 0.0;  // of the last fused estimate, m
   std::int64_t reported_resets_ = 0, reported_jumps_ = 0, jumps_seen_ = 0;
   double latency_sum_ = 0.0, latency_max_ = 0.0;
   std::int64_t latency_count_ = 0;
