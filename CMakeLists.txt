@@ -16,6 +16,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 option(KFLOC_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KFLOC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(KFLOC_WERROR "Treat warnings as errors" OFF)
+# e.g. address,undefined: scripts/test builds and runs every test once that way (build-asan/).
+set(KFLOC_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...), empty: none")
+if(KFLOC_SANITIZE)
+  add_compile_options(-fsanitize=${KFLOC_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${KFLOC_SANITIZE})
+endif()
 
 include(GNUInstallDirs)
 # Installed executables find liblcm (shipped inside the lcm Python wheel) and our libraries.

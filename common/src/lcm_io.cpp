@@ -1,10 +1,14 @@
 #include "kfloc/common/lcm_io.hpp"
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace kfloc {
 
-std::unique_ptr<lcm::LCM> open_lcm(const std::string& url) {
+std::unique_ptr<lcm::LCM> open_lcm(const std::string& requested) {
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  const std::string url =
+      !requested.empty() ? requested : (env != nullptr && *env != '\0' ? env : kDefaultLcmUrl);
   auto lcm = std::make_unique<lcm::LCM>(url);
   if (!lcm->good()) {
     throw std::runtime_error("cannot open LCM provider '" + (url.empty() ? "default" : url) +

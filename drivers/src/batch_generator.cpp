@@ -54,7 +54,7 @@ BatchResult generate_batch_log(const Scenario& scenario, const std::string& path
       measurements.clear();
       sampler.push_truth(truth, measurements);
       for (const auto& m : measurements) {
-        queue.push(m.publish_utime, encode_measurement(m));
+        if (m.outcome == SampleOutcome::Measured) queue.push(m.publish_utime, encode_measurement(m));
         queue.push(m.publish_utime, encode_noise(m));
       }
     }

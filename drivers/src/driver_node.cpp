@@ -43,7 +43,7 @@ void DriverNode::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*c
   measurements_.clear();
   sampler_->push_truth(truth, measurements_);
   for (const auto& m : measurements_) {
-    queue_.push(m.publish_utime, encode_measurement(m));
+    if (m.outcome == SampleOutcome::Measured) queue_.push(m.publish_utime, encode_measurement(m));
     queue_.push(m.publish_utime, encode_noise(m));
   }
   queue_.release(last_truth_, [&](Utime, const EncodedMessage& e) {

@@ -141,6 +141,13 @@ EncodedMessage encode_noise(const Measurement& m) {
   msg.seq = m.seq;
   msg.sensor = m.params->name;
   msg.latency = m.latency;
+  msg.status = m.outcome == SampleOutcome::Measured  ? sensor_noise_t::STATUS_MEASURED
+               : m.outcome == SampleOutcome::Dropout ? sensor_noise_t::STATUS_DROPOUT
+                                                     : sensor_noise_t::STATUS_NO_TRUTH;
+  if (m.outcome == SampleOutcome::NoTruth) {  // nothing was measured: no values
+    msg.n = 0;
+    return {noise_channel(m.params->name), encode(msg)};
+  }
   msg.n = static_cast<std::int32_t>(m.clean.size());
   msg.clean = to_std(m.clean);
   msg.measured = to_std(m.noise.measured);

@@ -43,18 +43,18 @@ void SensorSampler::push_truth(const sim::TruthState& truth, std::vector<Measure
     const auto state = truth_.at(m.utime);
     source_->measure(t, state, m);  // called for every instant: streams stay aligned
     advance_clock();
+    m.latency = params_.latency;
     if (!state) {
       ++counters_.no_truth;
-      continue;
-    }
-    if (m.noise.dropped) {
+      m.outcome = SampleOutcome::NoTruth;
+    } else if (m.noise.dropped) {
       ++counters_.dropped;
-      continue;
+      m.outcome = SampleOutcome::Dropout;
+    } else {
+      if (params_.time_of_flight) m.latency += m.clean[0] / sound_speed_;
+      ++counters_.produced;
     }
-    m.latency = params_.latency;
-    if (params_.time_of_flight) m.latency += m.clean[0] / sound_speed_;
     m.publish_utime = m.utime + to_utime(m.latency);
-    ++counters_.produced;
     out.push_back(std::move(m));
   }
 }

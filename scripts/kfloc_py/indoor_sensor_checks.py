@@ -182,7 +182,8 @@ def load_lrf(log):
     meas, noise = log.channel("SENSOR_LRF"), log.channel("SIM_NOISE_LRF")
     if meas is None:
         return [], None
-    by_seq = {m.seq: m for m in (noise.messages if noise is not None else [])}
+    by_seq, dropout_seq, no_truth_seq = sensor_data.split_annotations(
+        noise.messages if noise is not None else [])
     scans = []
     for ts, m in zip(meas.timestamps, meas.messages):
         nm = by_seq.get(m.seq)
@@ -199,6 +200,8 @@ def load_lrf(log):
         outlier=np.array([bool(r["noise"] and r["noise"].outlier) for r in scans], bool),
         latency=np.array([r["noise"].latency if r["noise"] else np.nan for r in scans]))
     s.noise_only = len(set(by_seq) - {r["seq"] for r in scans})
+    s.dropout_seq, s.no_truth_seq = dropout_seq, no_truth_seq
+    s.annotated = noise is not None
     return scans, s
 
 

@@ -57,7 +57,8 @@ def injected(log, s: SensorInnovations) -> tuple[np.ndarray, np.ndarray, int] | 
     ch = log.channel("SIM_NOISE_" + s.sensor.upper())
     if ch is None:
         return None
-    by_utime = {m.utime: m for m in ch.messages}
+    # Only measured samples were published, so only they can be behind an update.
+    by_utime = {m.utime: m for m in ch.messages if getattr(m, "status", 0) == 0}
     known = np.zeros(len(s.utime), dtype=bool)
     outl = np.zeros(len(s.utime), dtype=bool)
     multi = False

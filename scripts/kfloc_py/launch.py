@@ -31,6 +31,9 @@ TTY_STATUS_PERIOD = 0.5   # redraw of the in-place status line, s
 LOGGER_READY_TIMEOUT = 3.0
 
 
+DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+
+
 def parse_args(argv):
     parser = argparse.ArgumentParser(
         prog="scripts/launch",
@@ -135,6 +138,9 @@ class Run:
         base_env.update(self.spec.environment)
         if args.lcm_url:
             base_env["LCM_DEFAULT_URL"] = args.lcm_url
+        # The logger and the Python processes get kfloc's default too (lcm_io.hpp): LCM's
+        # own with a 4 MiB receive buffer, so that a busy moment loses no packet.
+        base_env.setdefault("LCM_DEFAULT_URL", DEFAULT_LCM_URL)
         # Python processes would otherwise buffer a pipe's output for kilobytes.
         base_env.setdefault("PYTHONUNBUFFERED", "1")
         self.lcm_url = base_env.get("LCM_DEFAULT_URL")

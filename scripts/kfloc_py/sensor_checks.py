@@ -88,16 +88,42 @@ def timing_checks(s, d) -> list:
     return out
 
 
+# What may be lost between a driver and the log before verification fails: the target for
+# an idle or a loaded machine (docs/evaluation.md).
+MAX_TRANSPORT_LOSS = 1e-4
+
+
 def dropout_checks(s, d) -> list:
+    """The designed dropout rate, and the transport loss apart from it. Every sample
+    instant in the seq span is one of: published (SENSOR_*), annotated as a designed
+    dropout or as skipped for lack of truth (SIM_NOISE status), or neither: lost between
+    the driver and the log. Logs without status annotations count every gap as a dropout."""
     if len(s.seq) < 2:
         return []
-    expected = int(s.seq[-1] - s.seq[0] + 1)
-    missing = expected - len(np.unique(s.seq))
-    rate = missing / expected
+    published = np.unique(s.seq)
+    first, last = int(published[0]), int(published[-1])
+    expected = last - first + 1
+    inside = lambda a: a[(a >= first) & (a <= last)]
+    dropout, no_truth = inside(s.dropout_seq), inside(s.no_truth_seq)
+    annotated = s.annotated
+    gaps = expected - len(published)
+    if not annotated:
+        dropouts, lost = gaps, 0
+    else:
+        dropouts = len(dropout)
+        lost = gaps - len(np.union1d(dropout, no_truth))
+    instants = expected - len(no_truth) - lost  # where the design decides
+    rate = dropouts / instants if instants else 0.0
     p = d.dropout_probability
-    return [Check(s.name, "dropout rate", rate, p, expected, "binomial",
-                  lambda a, p=p, n=expected: stats.rate_acceptance(p, n, a), "",
-                  f"{missing} seq gaps; 95% CI {_ci(missing, expected)}")]
+    out = [Check(s.name, "dropout rate", rate, p, instants, "binomial",
+                 lambda a, p=p, n=instants: stats.rate_acceptance(p, n, a), "",
+                 f"{dropouts} designed dropouts; 95% CI {_ci(dropouts, instants)}")]
+    if annotated:
+        out.append(Check(s.name, "transport loss", lost / expected, 0.0, expected, "bound",
+                         (0.0, MAX_TRANSPORT_LOSS), "",
+                         f"{lost} samples neither in the log nor annotated as not published; "
+                         f"{len(no_truth)} skipped by the driver for lack of truth"))
+    return out
 
 
 def _ci(k, n):

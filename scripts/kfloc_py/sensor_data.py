@@ -39,7 +39,11 @@ class SensorSeries:
     bias: np.ndarray
     outlier: np.ndarray
     latency: np.ndarray        # s
-    noise_only: int = 0        # SIM_NOISE records without a published measurement
+    noise_only: int = 0        # SIM_NOISE records of measured samples without a SENSOR_*
+    # seq of the sample instants the driver annotated as not published:
+    dropout_seq: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0, np.int64))
+    no_truth_seq: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0, np.int64))
+    annotated: bool = False    # the log has the driver's SIM_NOISE annotations
 
     @property
     def t(self) -> np.ndarray:
@@ -48,6 +52,25 @@ class SensorSeries:
     @property
     def dim(self) -> int:
         return self.value.shape[1]
+
+
+STATUS_MEASURED, STATUS_DROPOUT, STATUS_NO_TRUTH = 0, 1, 2
+
+
+def split_annotations(messages):
+    """SIM_NOISE messages -> ({seq: annotation} of measured samples, dropout seqs, seqs
+    without truth). Only measured samples have a SENSOR_* message."""
+    measured, dropout, no_truth = {}, [], []
+    for m in messages:
+        status = getattr(m, "status", STATUS_MEASURED)
+        if status == STATUS_DROPOUT:
+            dropout.append(m.seq)
+        elif status == STATUS_NO_TRUTH:
+            no_truth.append(m.seq)
+        else:
+            measured[m.seq] = m
+    return (measured, np.unique(np.array(dropout, np.int64)),
+            np.unique(np.array(no_truth, np.int64)))
 
 
 def sensor_channel(name: str) -> str:
@@ -74,10 +97,8 @@ def load_sensor(log, name: str) -> SensorSeries | None:
     noise = log.channel(noise_channel(name))
     if meas is None and noise is None:
         return None
-    by_seq = {}
-    if noise is not None:
-        for m in noise.messages:
-            by_seq[m.seq] = m
+    by_seq, dropout_seq, no_truth_seq = split_annotations(
+        noise.messages if noise is not None else [])
     n = next(iter(by_seq.values())).n if by_seq else None
     rows = []
     if meas is not None:
@@ -85,7 +106,8 @@ def load_sensor(log, name: str) -> SensorSeries | None:
             rows.append((m.utime, m.seq, ts, m))
     else:  # noise annotations only: use their utime and measured value
         for ts, m in zip(noise.timestamps, noise.messages):
-            rows.append((m.utime, m.seq, ts, None))
+            if getattr(m, "status", STATUS_MEASURED) == STATUS_MEASURED:
+                rows.append((m.utime, m.seq, ts, None))
     rows.sort(key=lambda r: (r[1], r[0]))
     if n is None:
         n = len(measurement_values(rows[0][3], 3)) if rows else 1
@@ -114,4 +136,6 @@ def load_sensor(log, name: str) -> SensorSeries | None:
         if m is None:
             s.value[i] = nm.measured
     s.noise_only = len(set(by_seq) - used)
+    s.dropout_seq, s.no_truth_seq = dropout_seq, no_truth_seq
+    s.annotated = noise is not None
     return s

@@ -173,12 +173,15 @@ def write_sensor_log(path, duration=120.0, seed=1, sensors=None, designed=None, 
         s = samples[name] = _sensor_samples(name, spec, truth, rng, duration)
         k = int(name[5:]) if name.startswith("range") else 0
         for seq in range(len(s["times"])):
-            if not s["keep"][seq]:
-                continue
             utime = int(round(s["times"][seq] * 1e6))
             measured = s["measured"][seq]
             pub = utime + int(round(s["latency"][seq] * 1e6))
             nm = kfloc.sensor_noise_t()
+            if not s["keep"][seq]:  # a designed dropout: annotated, not published
+                nm.utime, nm.seq, nm.sensor, nm.n = utime, seq, name, 0
+                nm.status = kfloc.sensor_noise_t.STATUS_DROPOUT
+                w.add(pub, "SIM_NOISE_" + name.upper(), nm)
+                continue
             nm.utime, nm.seq, nm.sensor, nm.latency, nm.n = utime, seq, name, (pub - utime) * 1e-6, len(measured)
             nm.clean, nm.measured = list(s["clean"][seq]), list(measured)
             nm.error = list(measured - s["clean"][seq])

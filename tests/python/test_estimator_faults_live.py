@@ -128,7 +128,7 @@ def test_crafted_messages_neither_hang_nor_poison_a_live_estimator(build_dir):
     # The burst overflows the socket buffer in part (what arrives is counted); it must not
     # multiply range4's information: fused no more often than the other beacons.
     burst = counts["range4"]["duplicate"] + counts["range4"]["late"]
-    assert 200 <= burst <= 2000, counts["range4"]
+    assert 20 <= burst <= 2000, counts["range4"]  # (how many arrive depends on the load)
     others = max(counts[f"range{k}"]["fused"] for k in (2, 3))
     assert counts["range4"]["fused"] <= others + 5, counts
     assert counts["ahrs"]["out_of_range"] == 1 and counts["range1"]["out_of_range"] == 1

@@ -94,3 +94,25 @@ def test_wrapper_script_exit_codes(good_log, root, tmp_path):
                        capture_output=True, text=True, env=env, timeout=120)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "PASS" in p.stdout.splitlines()[-1]
+
+
+def test_transport_loss_is_told_apart_from_designed_dropouts(good_log, tmp_path):
+    """Packets the logger missed (SENSOR_* and SIM_NOISE_* both absent) fail a transport
+    loss check of their own; the designed dropouts (annotated) still pass."""
+    lossy = tmp_path / "lossy.lcmlog"
+    src, dst = lcm.EventLog(str(good_log), "r"), lcm.EventLog(str(lossy), "w", overwrite=True)
+    dropped = 0
+    for e in src:
+        if e.channel in ("SENSOR_RANGE3", "SIM_NOISE_RANGE3") and e.data:
+            seq = int.from_bytes(e.data[16:24], "big", signed=True)
+            if seq % 50 == 7:  # 2 % of range3, each message pair lost in transport
+                dropped += e.channel == "SENSOR_RANGE3"
+                continue
+        dst.write_event(e.timestamp, e.channel, e.data)
+    dst.close()
+    assert dropped > 15
+    assert verify_sensors.main([str(lossy), "--json", str(tmp_path / "v.json")]) == 1
+    doc, failed = _failed(tmp_path / "v.json")
+    assert failed == {("range3", "transport loss")}, failed
+    check = next(c for c in doc["checks"] if (c["sensor"], c["parameter"]) == ("range3", "transport loss"))
+    assert check["measured"] * check["n"] == pytest.approx(dropped)

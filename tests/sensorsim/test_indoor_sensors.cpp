@@ -6,6 +6,8 @@
 // logs. Tolerances: kZ = 5 standard errors of the sample size used (stats.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -314,6 +316,9 @@ TEST(WheelOdometry, ThroughTheSamplerAMessageCoversTheTimeSinceThePreviousOne) {
     odo.push_truth(robot.state(), out);
     robot.step();
   }
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [](const Measurement& m) { return m.outcome != SampleOutcome::Measured; }),
+            out.end());
   ASSERT_GT(out.size(), 1000u);
   std::int64_t gaps = 0;
   for (size_t i = 1; i < out.size(); ++i) {

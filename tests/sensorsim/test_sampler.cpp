@@ -48,6 +48,15 @@ std::string slurp(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// The published measurements out of push_truth's one-per-instant output.
+std::vector<Measurement> measured_only(const std::vector<Measurement>& all) {
+  std::vector<Measurement> out;
+  for (const auto& m : all) {
+    if (m.outcome == SampleOutcome::Measured) out.push_back(m);
+  }
+  return out;
+}
+
 std::string temp_path(const std::string& name) {
   return ::testing::TempDir() + "/kfloc_" + name + "_" + std::to_string(::getpid()) + ".lcmlog";
 }
@@ -57,7 +66,9 @@ TEST(SensorSampler, MeasurementsAtJitteredInstantsWithTimeOfFlightLatency) {
   const Scenario s = scenario();
   SensorSampler range(s, "range2");
   std::vector<Measurement> out;
-  for (const auto& t : truth_run(s, 1001)) range.push_truth(t, out);  // 10 s
+  std::vector<Measurement> all;
+  for (const auto& t : truth_run(s, 1001)) range.push_truth(t, all);  // 10 s
+  out = measured_only(all);
   ASSERT_GT(out.size(), 90u);
   const Eigen::Vector3d beacon = s.beacon(2).position;
   for (std::size_t i = 1; i < out.size(); ++i) {
@@ -82,6 +93,8 @@ TEST(SensorSampler, AProcessJoiningLateProducesTheSameSamples) {
     early.push_truth(truth[k], a);
     if (k >= 750) late.push_truth(truth[k], b);
   }
+  a = measured_only(a);
+  b = measured_only(b);
   ASSERT_GT(b.size(), 40u);
   EXPECT_EQ(late.counters().no_truth, 37);  // instants 0.2 .. 7.4 s had no truth yet
   std::size_t matched = 0;
@@ -114,6 +127,17 @@ TEST(SensorSampler, DropoutsShowAsSequenceGapsAndBadTruthIsCounted) {
   EXPECT_EQ(depth.counters().truth_rejected, 2);
   const auto& c = depth.counters();
   EXPECT_EQ(c.instants, c.produced + c.dropped + c.no_truth);
+  // Every instant comes out, with what became of it (SIM_NOISE annotates each).
+  ASSERT_EQ(static_cast<std::int64_t>(out.size()), c.instants);
+  std::int64_t dropouts = 0, missing_truth = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(out[i].seq, static_cast<std::int64_t>(i) + out.front().seq);
+    dropouts += out[i].outcome == SampleOutcome::Dropout;
+    missing_truth += out[i].outcome == SampleOutcome::NoTruth;
+  }
+  EXPECT_EQ(dropouts, c.dropped);
+  EXPECT_EQ(missing_truth, c.no_truth);
+  out = measured_only(out);
   std::int64_t gaps = 0;
   for (std::size_t i = 1; i < out.size(); ++i) gaps += out[i].seq - out[i - 1].seq - 1;
   EXPECT_EQ(gaps + (out.front().seq), c.dropped);

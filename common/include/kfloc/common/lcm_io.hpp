@@ -10,6 +10,14 @@
 
 namespace kfloc {
 
+// The URL every kfloc process uses when neither --lcm-url nor LCM_DEFAULT_URL says
+// otherwise: LCM's own default (multicast, ttl 0: this host only) with a 4 MiB socket
+// receive buffer, so that a process busy for a moment loses no packet at --speed 10. The
+// kernel caps the buffer at net.core.rmem_max (docs/launch.md).
+inline constexpr const char* kDefaultLcmUrl =
+    "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+
+// Opens `url`, or the default above when it is empty and LCM_DEFAULT_URL is unset.
 // Throws std::runtime_error when the provider cannot be opened.
 std::unique_ptr<lcm::LCM> open_lcm(const std::string& url);
 

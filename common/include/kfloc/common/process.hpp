@@ -18,7 +18,7 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 
 struct ProcessOptions {
-  std::string lcm_url;  // empty: LCM's default (LCM_DEFAULT_URL or udpm://239.255.76.67:7667)
+  std::string lcm_url;  // empty: $LCM_DEFAULT_URL, else kDefaultLcmUrl (lcm_io.hpp)
   std::string log_level = "info";
 };
 

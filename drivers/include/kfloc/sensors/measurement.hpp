@@ -14,8 +14,17 @@
 
 namespace kfloc::sensors {
 
+// What became of a sample instant. Every instant is annotated (SIM_NOISE_<NAME>), so that
+// verification tells a designed dropout and a missed truth apart from transport loss.
+enum class SampleOutcome : std::uint8_t {
+  Measured,  // published
+  Dropout,   // a designed dropout: not published
+  NoTruth,   // no truth state at the instant (missed SIM_TRUTH): not published
+};
+
 struct Measurement {
   const SensorParams* params = nullptr;
+  SampleOutcome outcome = SampleOutcome::Measured;
   std::int64_t seq = 0;     // index of the sample instant
   Utime utime = 0;          // measurement time (the jittered instant), us
   double latency = 0.0;     // s: constant + time of flight

@@ -34,9 +34,9 @@ class SensorSampler {
  public:
   SensorSampler(const Scenario& scenario, const std::string& sensor_name);
 
-  // Feeds one truth sample; appends the measurements whose instants are now resolved
-  // (instant <= truth.utime) and not dropped. Non-finite or out-of-order truth is
-  // counted and ignored.
+  // Feeds one truth sample; appends one Measurement per sample instant now resolved
+  // (instant <= truth.utime), each with its outcome: only Measured ones are published,
+  // every one is annotated. Non-finite or out-of-order truth is counted and ignored.
   void push_truth(const sim::TruthState& truth, std::vector<Measurement>& out);
 
   const SensorParams& params() const { return params_; }

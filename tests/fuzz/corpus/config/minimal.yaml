@@ -1,0 +1,3 @@
+estimator:
+  model: underwater
+  lag: 0.3

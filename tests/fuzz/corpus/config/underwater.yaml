@@ -1,0 +1,99 @@
+# Underwater scenario: read by kfloc-simulator, every kfloc-driver, kfloc-batch-generate
+# and the estimator. Every key is described in docs/sensors.md.
+scenario:
+  name: underwater-survey
+  seed: 1
+  duration: 600.0          # s (ten minutes)
+
+sound_speed: 1500.0        # m/s, acoustic time of flight of the ranges
+
+# World frame NED: x north, y east, z down (= depth), metres.
+mission:
+  type: lawnmower          # lawnmower | waypoints
+  start: {position: [-10.0, 0.0, 2.0], yaw_deg: 0.0}
+  repeat: true             # after the last leg fly back and survey again
+  vehicle:
+    speed: 1.0             # m/s through the water
+    max_turn_rate_deg: 6.0
+    max_yaw_accel_deg: 3.0
+    max_pitch_deg: 15.0
+    max_pitch_rate_deg: 3.0
+    current: [0.05, 0.1, 0.0]   # m/s, north/east/down: the vehicle crabs, DVL v != 0
+  lawnmower:               # survey of 100 m x 80 m: legs north-south, 20 m apart
+    origin: [0.0, 0.0]
+    heading_deg: 0.0
+    leg_length: 100.0
+    leg_spacing: 20.0
+    legs: 5
+    depths: [5.0, 10.0, 15.0, 10.0]   # per leg: depth changes in the turns
+
+# Four seafloor transponders 25 m outside the corners of the survey area at different
+# depths: every point of the area sees them from four quadrants (good horizontal
+# geometry) and the depth spread keeps the vertical geometry from being degenerate.
+beacons:
+  - {id: 1, position: [-25.0, -25.0, 40.0]}
+  - {id: 2, position: [125.0, -25.0, 45.0]}
+  - {id: 3, position: [125.0, 105.0, 35.0]}
+  - {id: 4, position: [-25.0, 105.0, 50.0]}
+
+sensors:
+  preset: seed-table-3.6   # or: datasheet (config/presets/<name>.yaml)
+  outliers: true           # false: the clean case (every outlier probability 0)
+  correlated: true         # false: no correlated (t_gap) noise
+  # Per-sensor overrides of the preset, any key of docs/sensors.md, e.g.:
+  # range: {outliers: {probability: 0.05}}   # every range
+  # range3: {dropout_probability: 0.1}       # one beacon
+
+# The estimator's own section (read by kfloc-estimator and kfloc-replay; the simulation
+# ignores it). State [n, e, d, u, v, w]: docs/models.md. How the values were chosen:
+# docs/results.md, "Tuning".
+estimator:
+  model: underwater
+  lag: 0.3                 # s: late measurements inside this horizon are fused in order
+  gate_probability: 0.999  # chi-square gate per update
+  max_consecutive_range_rejections: 40   # then the filter re-initialises
+  process:
+    # sqrt of the body-frame acceleration spectral density, m/s^(3/2) per axis
+    # (or a full 3x3 spectral density matrix in m^2/s^3). 0.008 from a sweep over
+    # 0.003..0.01 on seeds 1..6 (docs/results.md, Tuning).
+    acceleration_noise: [0.008, 0.008, 0.008]
+    max_step: 0.05         # s: longer predictions are split
+  ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
+  initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  # The drivers' correlated (t_gap) errors as Gauss-Markov states (docs/models.md): the
+  # 11-state model [n, e, d, u, v, w, dvl_error_u/v/w, depth_error, range_error]. sigma is
+  # the stationary standard deviation of each error (docs/sensors.md: the preset's
+  # `correlated.sigma`); tau its correlation time. A term redrawn every t_gap seconds has
+  # the triangular autocorrelation sigma^2 (1 - |s| / t_gap), whose integral a Gauss-Markov
+  # process with tau = t_gap / 2 matches. The range error is one state shared by every
+  # beacon, as the drivers' term is (`shared: true`). Without this section the filter runs
+  # the 6-state model, which treats these errors as white.
+  sensor_errors:
+    dvl: {sigma: [0.02, 0.02, 0.02], tau: 0.5}   # m/s per body axis
+    depth: {sigma: 0.05, tau: 0.5}               # m
+    range: {sigma: 0.02, tau: 0.5}               # m, common to every beacon
+  # Measurement noise: the white part of Table 3.6 (the correlated part is a state above).
+  # `period`: the sensor's nominal period; it is reported stale 3 periods + 50 ms after
+  # its last message (docs/estimator-inputs.md).
+  sensors:                 # names match the drivers' (gating is evaluated per name)
+    ahrs: {channel: SENSOR_AHRS, type: attitude, period: 0.01}
+    dvl:
+      channel: SENSOR_DVL
+      type: velocity
+      period: 0.2
+      noise: {covariance: [0.1, 0.1, 0.1]}         # m/s
+    depth:
+      channel: SENSOR_DEPTH
+      type: depth
+      period: 0.02
+      noise: {covariance: [0.2]}                   # m
+    # Ranges, m: sigma(d) = sigma0 + k d (form linear; slope k = 0 is the fixed case)
+    range1: {channel: SENSOR_RANGE1, type: range, beacon: 1, period: 0.1,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+    range2: {channel: SENSOR_RANGE2, type: range, beacon: 2, period: 0.1,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+    range3: {channel: SENSOR_RANGE3, type: range, beacon: 3, period: 0.1,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+    range4: {channel: SENSOR_RANGE4, type: range, beacon: 4, period: 0.1,
+             noise: {covariance: [0.1], form: linear, slope: [0.0]}}

@@ -1,0 +1,40 @@
+# The indoor experiment (issue 6): the simulation (simulator, wheel odometry, LRF) and four
+# estimators side by side on the same sensor stream, each configured by its own section
+# of config/indoor.yaml:
+#   ekf_fixed     EKF, fixed measurement uncertainty          (estimator_ekf_fixed)
+#   ekf_adaptive  EKF, distance-adaptive uncertainty          (estimator_ekf_adaptive)
+#   ukf_adaptive  UKF, distance-adaptive uncertainty          (estimator_ukf_adaptive)
+#   ekf_diag      EKF, adaptive, diagonal-only covariances    (estimator_ekf_adaptive_diagonal)
+# The launcher adds the logger.
+#   scripts/launch config/launch/indoor.yaml --speed 10 --duration 50
+defaults: {speed: 1.0, duration: 0}
+processes:
+  - name: ekf_fixed
+    command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ekf,
+              --section, estimator_ekf_fixed, --name, ekf_fixed]
+    restart: on-failure
+  - name: ekf_adaptive
+    command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ekf,
+              --section, estimator_ekf_adaptive, --name, ekf_adaptive]
+    restart: on-failure
+  - name: ukf_adaptive
+    command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ukf,
+              --section, estimator_ukf_adaptive, --name, ukf_adaptive]
+    restart: on-failure
+  - name: ekf_diag
+    command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ekf,
+              --section, estimator_ekf_adaptive_diagonal, --name, ekf_diag]
+    restart: on-failure
+  - name: simulator
+    # --start-delay: wall seconds before t = 0, so that drivers and estimators are subscribed.
+    command: [kfloc-simulator, --config, "${config_dir}/indoor.yaml", --speed, "${speed}",
+              --start-delay, "1.5"]
+    required: true
+    restart: never
+    ends_run: true
+  - name: odometry
+    command: [kfloc-driver, --sensor, odometry, --config, "${config_dir}/indoor.yaml"]
+    restart: on-failure
+  - name: lrf
+    command: [kfloc-driver, --sensor, lrf, --config, "${config_dir}/indoor.yaml"]
+    restart: on-failure

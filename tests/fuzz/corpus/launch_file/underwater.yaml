@@ -1,0 +1,41 @@
+# The main job: the underwater simulation (simulator + one process per sensor) and an EKF
+# and a UKF estimator side by side on the same sensor stream. The launcher adds the logger.
+#   scripts/launch config/launch/underwater.yaml --speed 10 --duration 20
+# The simulator runs scenario.duration simulated seconds (or what `--args simulator="--duration S"`
+# says) and then ends the run.
+defaults: {speed: 1.0, duration: 0}
+processes:
+  - name: ekf
+    command: [kfloc-estimator, --config, "${config_dir}/underwater.yaml", --filter, ekf, --name, ekf]
+    restart: on-failure
+  - name: ukf
+    command: [kfloc-estimator, --config, "${config_dir}/underwater.yaml", --filter, ukf, --name, ukf]
+    restart: on-failure
+  - name: simulator
+    # --start-delay: wall seconds before t = 0, so that drivers and estimators are subscribed.
+    command: [kfloc-simulator, --config, "${config_dir}/underwater.yaml", --speed, "${speed}",
+              --start-delay, "1.5"]
+    required: true
+    restart: never
+    ends_run: true
+  - name: dvl
+    command: [kfloc-driver, --sensor, dvl, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure
+  - name: ahrs
+    command: [kfloc-driver, --sensor, ahrs, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure
+  - name: depth
+    command: [kfloc-driver, --sensor, depth, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure
+  - name: range1
+    command: [kfloc-driver, --sensor, range1, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure
+  - name: range2
+    command: [kfloc-driver, --sensor, range2, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure
+  - name: range3
+    command: [kfloc-driver, --sensor, range3, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure
+  - name: range4
+    command: [kfloc-driver, --sensor, range4, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure
