@@ -68,8 +68,12 @@ EstimatorNode::EstimatorNode(std::unique_ptr<EstimatorCore> core, NodeOptions op
   est_msg_.covariance.assign(static_cast<std::size_t>(est_msg_.n),
                              std::vector<double>(static_cast<std::size_t>(est_msg_.n), 0.0));
   innov_msg_.filter = options_.name;
-  innov_msg_.innovation.reserve(Measurement::kMaxDim);
-  innov_msg_.measurement.reserve(Measurement::kMaxDim);
+  // Sized once for the largest measurement: LCM encodes the first nz of each, so filling
+  // a message never resizes (nor allocates) a vector.
+  constexpr auto kMax = static_cast<std::size_t>(Measurement::kMaxDim);
+  innov_msg_.innovation.assign(kMax, 0.0);
+  innov_msg_.measurement.assign(kMax, 0.0);
+  innov_msg_.innovation_covariance.assign(kMax, std::vector<double>(kMax, 0.0));
   buffer_.reserve(4096);
 }
 
@@ -93,7 +97,6 @@ void EstimatorNode::on_message(const std::string& channel, const void* data, int
     if (decode_into(static_cast<int>(i), data, size, arrival_wall)) break;
   }
   if (!matched) ++counters_.unknown_channel;
-  core_->advance(*this);
   publish_periodic();
   const double latency = to_seconds(monotonic_utime() - started);
   latency_sum_ += latency;
@@ -220,40 +223,66 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
   return true;
 }
 
-// Hands a measurement to the engine and counts why it was dropped, if it was. The sensor's
-// last time only follows accepted measurements, so a rejected one cannot fake freshness.
+// Hands a measurement to the engine (which fuses it at once) and counts why it was
+// dropped, if it was. The sensor's last time only follows accepted measurements, so a
+// rejected one cannot fake freshness.
 bool EstimatorNode::push(const Measurement& m) {
   SensorState& state = sensors_[static_cast<std::size_t>(m.sensor)];
-  switch (core_->push(m)) {
-    case FuseResult::Input:
-      if (core_->clock_jumps() != jumps_seen_) start_new_time_base();
-      state.seen = true;
-      state.last_utime = std::max(state.last_utime, m.utime);
-      state.last_heard = core_->newest();
-      return true;
+  accepted_ = false;
+  const FuseResult result = core_->push(m, *this);
+  if (accepted_) {  // the engine took it (on_record ran): whatever the fuser made of it
+    if (core_->clock_jumps() != jumps_seen_) start_new_time_base();
+    state.seen = true;
+    state.last_utime = std::max(state.last_utime, m.utime);
+    state.last_heard = core_->newest();
+    return true;
+  }
+  switch (result) {
     case FuseResult::Late:
       ++state.late;
       ++counters_.late;
-      return false;
+      break;
     case FuseResult::Future:
       ++state.future;
       ++counters_.future;
-      return false;
+      break;
     case FuseResult::Duplicate:
       ++state.duplicate;
       ++counters_.duplicate;
-      return false;
+      break;
     case FuseResult::Overflow:
       ++counters_.overflow;
-      return false;
-    default:
+      break;
+    default:  // refused at the door: non-finite, or a time out of range
       count_invalid(state);
-      return false;
+  }
+  return false;
+}
+
+// Predicted estimates at fixed ticks of the data clock, each published when the first
+// measurement at or after its tick arrives, from the filter as it was just before that
+// measurement: so they follow measurement time (replay matches live) and never run ahead
+// of the fused estimates. Catching up is bounded: after a gap the ticks resume from now.
+void EstimatorNode::on_time(Utime t) {
+  if (core_->clock_jumps() != jumps_seen_) start_new_time_base();
+  const Utime period = period_us(options_.publish_rate);
+  if (period <= 0) return;
+  constexpr Utime kMaxCatchUpTicks = 10;
+  if (next_publish_ < 0) {
+    next_publish_ = (t / period + 1) * period;
+  } else if (t - next_publish_ > kMaxCatchUpTicks * period) {
+    next_publish_ = (t / period) * period;
+  }
+  while (next_publish_ <= t) {
+    Estimate e;
+    if (core_->estimate_at(next_publish_, e)) publish_estimate(e, false);
+    next_publish_ += period;
   }
 }
 
 void EstimatorNode::on_record(const UpdateRecord& record, const Estimate* after_update) {
   SensorState& state = sensors_[static_cast<std::size_t>(record.sensor)];
+  accepted_ = true;
   if (record.result == FuseResult::RejectedInvalid) {
     ++state.invalid;
     ++counters_.invalid;
@@ -272,18 +301,18 @@ void EstimatorNode::on_record(const UpdateRecord& record, const Estimate* after_
     ++state.rejected_gate;
     ++counters_.rejected;
   }
+  // The estimate that includes the measurement goes out first: it is what a controller waits for.
+  if (after_update != nullptr && options_.publish_after_update) {
+    publish_estimate(*after_update, true);
+  }
   if (options_.publish_innovations) {
     innov_msg_.utime = record.utime;
     innov_msg_.sensor = core_->sensors()[static_cast<std::size_t>(record.sensor)].name;
     innov_msg_.nz = record.nz;
-    innov_msg_.innovation.resize(static_cast<std::size_t>(record.nz));
-    innov_msg_.measurement.resize(static_cast<std::size_t>(record.nz));
-    innov_msg_.innovation_covariance.resize(static_cast<std::size_t>(record.nz));
     for (int i = 0; i < record.nz; ++i) {
       innov_msg_.innovation[static_cast<std::size_t>(i)] = record.innovation[i];
       innov_msg_.measurement[static_cast<std::size_t>(i)] = record.measurement[i];
       auto& row = innov_msg_.innovation_covariance[static_cast<std::size_t>(i)];
-      row.resize(static_cast<std::size_t>(record.nz));
       for (int j = 0; j < record.nz; ++j)
         row[static_cast<std::size_t>(j)] = record.innovation_covariance(i, j);
     }
@@ -293,9 +322,6 @@ void EstimatorNode::on_record(const UpdateRecord& record, const Estimate* after_
     buffer_.resize(static_cast<std::size_t>(innov_msg_.getEncodedSize()));
     innov_msg_.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
     publisher_.publish(innov_channel_, buffer_.data(), static_cast<int>(buffer_.size()));
-  }
-  if (after_update != nullptr && options_.publish_after_update) {
-    publish_estimate(*after_update, true);
   }
 }
 
@@ -360,26 +386,11 @@ bool EstimatorNode::status_changed() const {
   return false;
 }
 
-// Estimates at fixed ticks of the data clock, predicted from the (lagged) filter to the
-// tick; status at its own ticks, and at once when something changed. Ticks follow
-// measurement time, so replay matches live. Catching up is bounded: after a gap the ticks
-// resume from now instead of filling it in.
+// Status at its own ticks of the data clock, and at once when something changed.
 void EstimatorNode::publish_periodic() {
   const Utime now = core_->newest();
   if (!valid_utime(now)) return;  // nothing accepted yet
-  const Utime est_period = period_us(options_.publish_rate);
   const Utime status_period = period_us(options_.status_rate);
-  constexpr Utime kMaxCatchUpTicks = 10;
-  if (est_period > 0) {
-    if (next_publish_ < 0 || now - next_publish_ > kMaxCatchUpTicks * est_period) {
-      next_publish_ = (now / est_period + 1) * est_period;
-    }
-    while (now >= next_publish_) {
-      Estimate e;
-      if (core_->estimate_at(next_publish_, e)) publish_estimate(e, false);
-      next_publish_ += est_period;
-    }
-  }
   bool due = status_changed();
   if (status_period > 0) {
     if (next_status_ < 0) next_status_ = (now / status_period + 1) * status_period;
@@ -461,9 +472,6 @@ estimator_status_t EstimatorNode::status() const {
   return msg;
 }
 
-void EstimatorNode::flush() {
-  core_->flush(*this);
-  publish_periodic();
-}
+void EstimatorNode::flush() { publish_periodic(); }
 
 }  // namespace kfloc::estimator

@@ -27,10 +27,8 @@ std::unique_ptr<EstimatorCore> make(const std::string& algorithm) {
 
 Estimate run(EstimatorCore& core, const std::vector<Measurement>& arrivals, NullSink& sink) {
   for (const auto& m : arrivals) {
-    core.push(m);
-    core.advance(sink);
+    core.push(m, sink);
   }
-  core.flush(sink);
   Estimate e;
   EXPECT_TRUE(core.estimate_at(core.fused_until(), e));
   return e;
@@ -39,11 +37,13 @@ Estimate run(EstimatorCore& core, const std::vector<Measurement>& arrivals, Null
 class FusionEngineTest : public ::testing::TestWithParam<std::string> {};
 
 // Measurements delayed by up to 0.25 s (inside the 0.3 s lag) and so arriving out of
-// order give exactly the estimate that time-ordered arrival gives.
+// order give exactly the estimate that time-ordered arrival gives: every late one rewinds
+// the filter and fuses the horizon after it again. Seeds 5 and 6, two delay spreads.
 TEST_P(FusionEngineTest, OutOfOrderInsideTheHorizonEqualsOrdered) {
+  for (const auto& [seed, max_delay] : {std::pair<unsigned, Utime>{5, 250000}, {6, 40000}}) {
   const auto data = make_dataset(60.0, 11);
-  std::mt19937_64 rng(5);
-  std::uniform_int_distribution<Utime> delay(0, 250000);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<Utime> delay(0, max_delay);
   std::vector<std::pair<Utime, Measurement>> late;
   for (const auto& m : data.measurements) late.push_back({m.utime + delay(rng), m});
   std::stable_sort(late.begin(), late.end(),
@@ -62,12 +62,16 @@ TEST_P(FusionEngineTest, OutOfOrderInsideTheHorizonEqualsOrdered) {
   NullSink a, b;
   const Estimate ordered = run(*ordered_core, data.measurements, a);
   const Estimate reordered = run(*shuffled_core, shuffled, b);
-  EXPECT_EQ(a.fused, b.fused);
+  EXPECT_GT(shuffled_core->rewinds(), 1000);
+  // The records tell each measurement's first fusion; a re-fused one may have been gated
+  // differently the first time (before the late one was in): a handful in 5,700.
+  EXPECT_NEAR(a.fused, b.fused, 0.002 * a.fused);
   EXPECT_GT(a.fused, 1000);
   EXPECT_EQ(ordered.utime, reordered.utime);
   for (int i = 0; i < ordered.n; ++i) {
     EXPECT_EQ(ordered.x[i], reordered.x[i]) << "state " << i;
     for (int j = 0; j < ordered.n; ++j) EXPECT_EQ(ordered.P(i, j), reordered.P(i, j));
+  }
   }
 }
 
@@ -77,12 +81,11 @@ TEST_P(FusionEngineTest, TooLateIsDropped) {
   auto core = make(GetParam());
   NullSink sink;
   for (const auto& m : data.measurements) {
-    core->push(m);
-    core->advance(sink);
+    core->push(m, sink);
   }
   Measurement old = data.measurements[data.measurements.size() / 2];
   ASSERT_LT(old.utime, core->fused_until());
-  EXPECT_EQ(core->push(old), FuseResult::Late);
+  EXPECT_EQ(core->push(old, sink), FuseResult::Late);
 }
 
 // A NaN or Inf measurement is refused at the door and never reaches the state.
@@ -91,8 +94,7 @@ TEST_P(FusionEngineTest, NonFiniteInputIsRejected) {
   auto core = make(GetParam());
   NullSink sink;
   for (const auto& m : data.measurements) {
-    core->push(m);
-    core->advance(sink);
+    core->push(m, sink);
   }
   Estimate before;
   ASSERT_TRUE(core->estimate_at(core->fused_until(), before));
@@ -103,10 +105,9 @@ TEST_P(FusionEngineTest, NonFiniteInputIsRejected) {
   bad.id = 1;
   bad.dim = 1;
   bad.z[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(core->push(bad), FuseResult::RejectedInvalid);
+  EXPECT_EQ(core->push(bad, sink), FuseResult::RejectedInvalid);
   bad.z[0] = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(core->push(bad), FuseResult::RejectedInvalid);
-  core->flush(sink);
+  EXPECT_EQ(core->push(bad, sink), FuseResult::RejectedInvalid);
   Estimate after;
   ASSERT_TRUE(core->estimate_at(core->fused_until(), after));
   EXPECT_TRUE(after.x.allFinite());

@@ -62,10 +62,8 @@ RunResult run(const std::string& algorithm, const std::string& association,
   EXPECT_EQ(core->state_names(), (std::vector<std::string>{"x", "y", "theta"}));
   Scorer scorer(data);
   for (const auto& m : data.measurements) {
-    core->push(m);
-    core->advance(scorer);
+    core->push(m, scorer);
   }
-  core->flush(scorer);
   EXPECT_EQ(core->resets(), 0);
   return scorer.finish();
 }
@@ -153,12 +151,10 @@ TEST_P(IndoorFuserTest, NoiseFreeDataIsTrackedExactlyAcrossLandmarkUpdatesAndLos
   EXPECT_LT(r.rmse, 2e-4) << GetParam();
 }
 
-// The published estimate at the newest data time is a fusion lag (0.1 s) ahead of the fused
-// state; it follows the odometry already queued instead of extrapolating the last rate. With
-// noise-free data and a turn rate that changes (at up to 0.047 rad/s^2) it is exact to the
-// rate change inside one 20 ms odometry interval (1e-5 rad); extrapolating the fused state
-// over the lag instead is off by up to 2.9e-4 rad (measured by switching the look-ahead off).
-TEST_P(IndoorFuserTest, PublishedEstimateFollowsTheQueuedOdometry) {
+// Nothing waits for the fusion lag: the fused state is at the newest measurement, and the
+// estimate there, with noise-free data and a turn rate that changes (at up to 0.047
+// rad/s^2), is exact to the rate change inside one 20 ms odometry interval (1e-5 rad).
+TEST_P(IndoorFuserTest, TheEstimateAtTheNewestMeasurementIsExactOnNoiseFreeData) {
   testing::IndoorOptions opt;
   opt.noise = false;
   const auto data = testing::make_indoor_dataset(40.0, 36, opt);
@@ -170,12 +166,11 @@ TEST_P(IndoorFuserTest, PublishedEstimateFollowsTheQueuedOdometry) {
   double worst = 0.0;
   int checked = 0;
   for (const auto& m : data.measurements) {
-    core->push(m);
-    core->advance(ignore);
+    core->push(m, ignore);
     const Utime now = core->newest();
     Estimate e;
     if (now < 5000000 || now % 100000 != 0 || !core->estimate_at(now, e)) continue;
-    ASSERT_GT(now - core->fused_until(), 50000);  // the fused state is well behind
+    ASSERT_EQ(core->fused_until(), now);  // fused on arrival
     const auto truth = testing::indoor_truth_at(data, now);
     worst = std::max(worst, std::abs(std::remainder(e.x[2] - truth.theta, 2.0 * filter::kPi)));
     ++checked;

@@ -53,10 +53,8 @@ RunResult run(const std::string& algorithm, const testing::Dataset& data,
   auto core = make_estimator(Config::parse(scenario, "test-scenario"), algorithm);
   Scorer scorer(data);
   for (const auto& m : data.measurements) {
-    core->push(m);
-    core->advance(scorer);
+    core->push(m, scorer);
   }
-  core->flush(scorer);
   return scorer.finish(*core);
 }
 
@@ -111,45 +109,6 @@ TEST_P(UnderwaterFuserTest, EstimatesACommonRangeError) {
   EXPECT_GT(modelled.mean_nees, 1.0);
   EXPECT_LT(modelled.mean_nees, 6.0);
   EXPECT_EQ(modelled.resets, 0);
-}
-
-// The estimate published ahead of the fused state follows the attitudes still queued: a
-// queued turn of 0.5 rad 0.1 s after the filter time changes the predicted position by
-// (R(new) - R(old)) v over the 0.2 s after it, and leaves the fuser itself unchanged.
-TEST(UnderwaterFuserLookAhead, QueuedAttitudesSteerThePublishedPrediction) {
-  using Fuser = UnderwaterFuser<filter::Ekf<models::UnderwaterProcess>>;
-  UnderwaterParams params;
-  const Eigen::Vector3d beacons[4] = {{-60, -60, 30}, {60, -60, 32}, {60, 60, 28}, {-60, 60, 35}};
-  for (int k = 0; k < 4; ++k) {
-    UnderwaterParams::Beacon b;
-    b.sensor = testing::kRange1 + k;
-    b.id = k + 1;
-    b.model = models::RangeToBeacon(beacons[k]);
-    params.beacons.push_back(b);
-  }
-  Fuser fuser(filter::Ekf<models::UnderwaterProcess>(), params);
-  const auto data = testing::make_dataset(5.0, 24);
-  UpdateRecord record;
-  for (const auto& m : data.measurements) fuser.apply(m, record);
-  ASSERT_TRUE(fuser.initialized());
-  const Utime t0 = fuser.time();
-  Measurement turn;  // the attitude the fuser holds (the last one applied), yawed by 0.5 rad
-  for (const auto& m : data.measurements) {
-    if (m.kind == SensorKind::Attitude) turn = m;
-  }
-  turn.utime = t0 + 100000;
-  turn.z[2] += 0.5;
-  Estimate held, steered, again;
-  ASSERT_TRUE(fuser.estimate_at(t0 + 300000, held));
-  ASSERT_TRUE(fuser.estimate_at(t0 + 300000, &turn, 1, steered));
-  ASSERT_TRUE(fuser.estimate_at(t0 + 300000, again));
-  EXPECT_TRUE(again.x == held.x);  // the look-ahead did not touch the fuser
-  const Eigen::Vector3d v = fuser.filter().state().segment<3>(models::uw::kU);
-  const Eigen::Matrix3d R_old = models::body_to_world(turn.z[0], turn.z[1], turn.z[2] - 0.5);
-  const Eigen::Matrix3d R_new = models::body_to_world(turn.z[0], turn.z[1], turn.z[2]);
-  const Eigen::Vector3d expected = (R_new - R_old) * v * 0.2;
-  EXPECT_LT((steered.position - held.position - expected).norm(), 1e-9);
-  EXPECT_GT(expected.norm(), 0.05);  // the test means something: about 10 cm
 }
 
 TEST(UnderwaterFuserConfig, SensorErrorsNeedEveryTermWithPositiveSigma) {

@@ -1,53 +1,32 @@
 // No heap allocation per predict/update step, for Ekf and Ukf on the underwater models (additive
 // noise; 6 states, and 11 with the sensor errors) and on a model with non-additive noise
-// (augmented UKF). The global operator new is replaced in this binary and counts every
-// allocation; the count must not move while steps run.
+// (augmented UKF). The allocation counter (tests/support) replaces operator new and malloc
+// in this binary and counts every allocation; the count must not move while steps run.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "allocation_counter.hpp"
 #include "kfloc/models/underwater.hpp"
 #include "support.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-// GCC's -Wmismatched-new-delete flags free() inside our own operator delete once it is inlined
-// next to a call of our operator new; the pair is malloc/free underneath, so it is matched.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return ::operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
-  return ::operator new(size, t);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace kfloc::filter {
 namespace {
 
 TEST(AllocationCounter, SeesAllocations) {
   // Direct calls of the replaceable functions (a new-expression may legally be elided).
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   void* p = ::operator new(64);
   ::operator delete(p);
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(testing::allocations() - before, 1);
+  if (!testing::counts_malloc()) return;  // a sanitizer owns malloc
+  // Eigen's heap route (a dynamic-size temporary) and plain malloc are counted too.
+  const long m0 = testing::allocations();
+  void* (*volatile allocate)(std::size_t) = std::malloc;  // a call the compiler cannot elide
+  std::free(allocate(32));
+  Eigen::MatrixXd big = Eigen::MatrixXd::Identity(7, 7);
+  EXPECT_GE(testing::allocations() - m0, 2) << big(0, 0);
 }
 
 template <class F>
@@ -78,7 +57,7 @@ TYPED_TEST(NoAllocation, UnderwaterStepsDoNotAllocate) {
   Attitude att;
   att.covariance = Eigen::Matrix3d::Identity() * 1e-6;
   int fused = 0;
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   for (int k = 0; k < 1000; ++k) {
     att.yaw = 1e-3 * k;
     fused += f.predict(process, att, 0.01) == PredictStatus::Ok;
@@ -90,7 +69,7 @@ TYPED_TEST(NoAllocation, UnderwaterStepsDoNotAllocate) {
              UpdateStatus::Fused;
     f.update(dvl, Vector<3>(NAN, 0, 0), Covariance<3>::Identity() * 0.01);  // rejected path
   }
-  const long during = g_allocations.load() - before;
+  const long during = testing::allocations() - before;
   EXPECT_EQ(during, 0);
   EXPECT_GT(fused, 3000);  // the steps really ran
 }
@@ -102,14 +81,14 @@ TEST(NoAllocation, AugmentedUkfStepsDoNotAllocate) {
   const Covariance<3> R = Covariance<3>::Identity() * 0.1;
   ASSERT_TRUE(ukf.initialize(State<4>::Zero(), Covariance<4>::Identity()));
   ASSERT_TRUE(ekf.initialize(State<4>::Zero(), Covariance<4>::Identity()));
-  const long before = g_allocations.load();
+  const long before = testing::allocations();
   for (int k = 0; k < 1000; ++k) {
     ukf.predict(test::LinearCvNoiseInput{}, {}, 0.05);
     ekf.predict(test::LinearCvNoiseInput{}, {}, 0.05);
     ukf.update(meas, Vector<3>(0.1, 0.2, 0.0), R);
     ekf.update(meas, Vector<3>(0.1, 0.2, 0.0), R);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(testing::allocations() - before, 0);
 }
 
 }  // namespace

@@ -21,3 +21,18 @@ def build_dir():
     if not (BUILD / "CMakeCache.txt").is_file():
         pytest.fail(f"{BUILD} is not a build tree: build first (scripts/test does)")
     return BUILD
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_makereport(item, call):
+    """With KFLOC_NO_SKIP=1 (scripts/test sets it on CI) a test that would skip fails: on
+    the project's own machines every prerequisite is installed, so a skip is a defect."""
+    if os.environ.get("KFLOC_NO_SKIP") != "1" or call.excinfo is None:
+        return None
+    if call.excinfo.errisinstance(pytest.skip.Exception):
+        from _pytest.reports import TestReport
+        report = TestReport.from_item_and_call(item, call)
+        report.outcome = "failed"
+        report.longrepr = f"skipped, but KFLOC_NO_SKIP=1 forbids skips: {call.excinfo.value}"
+        return report
+    return None

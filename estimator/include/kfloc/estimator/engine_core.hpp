@@ -24,17 +24,18 @@ class EngineCore final : public EstimatorCore {
         algorithm_(std::move(algorithm)),
         names_(Fuser::state_names()) {}
 
-  FuseResult push(const Measurement& m) override { return engine_.push(m); }
-  void advance(RecordSink& sink) override { engine_.advance(Forward{engine_.fuser(), sink, est_}); }
-  void flush(RecordSink& sink) override { engine_.flush(Forward{engine_.fuser(), sink, est_}); }
-  // With the inputs still queued for fusion: the published estimate follows the motion
-  // they tell instead of extrapolating the fused state over the lag.
+  FuseResult push(const Measurement& m, RecordSink& sink) override {
+    Forward forward{engine_.fuser(), sink, est_};
+    return engine_.push(m, forward);
+  }
   bool estimate_at(Utime t, Estimate& out) const override {
-    return engine_.fuser().estimate_at(t, engine_.pending(), engine_.queued(), out);
+    return engine_.fuser().estimate_at(t, out);
   }
   bool initialized() const override { return engine_.fuser().initialized(); }
   Utime newest() const override { return engine_.newest(); }
   Utime fused_until() const override { return engine_.fused_until(); }
+  std::int64_t rewinds() const override { return engine_.rewinds(); }
+  std::int64_t refused() const override { return engine_.refused(); }
   std::int64_t clock_jumps() const override { return engine_.clock_jumps(); }
   std::int64_t resets() const override { return engine_.fuser().resets(); }
   const std::vector<std::string>& state_names() const override { return names_; }
@@ -45,13 +46,15 @@ class EngineCore final : public EstimatorCore {
   const FusionEngine<Fuser>& engine() const { return engine_; }
 
  private:
-  // Hands each record to the sink, with the posterior when the measurement was fused.
+  // Hands each record to the sink, with the posterior (at the newest fused time) when the
+  // measurement was fused.
   struct Forward {
     const Fuser& fuser;
     RecordSink& sink;
     Estimate& est;
-    void operator()(const UpdateRecord& r) const {
-      if (r.result == FuseResult::Fused && fuser.estimate_at(r.utime, est)) {
+    void on_time(Utime t) const { sink.on_time(t); }
+    void on_record(const UpdateRecord& r, Utime end) const {
+      if (r.result == FuseResult::Fused && fuser.estimate_at(end, est)) {
         sink.on_record(r, &est);
       } else {
         sink.on_record(r, nullptr);

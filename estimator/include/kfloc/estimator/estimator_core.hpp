@@ -13,25 +13,34 @@
 
 namespace kfloc::estimator {
 
-// Receives what the engine produced, in time order.
+// Receives what the engine produces as it fuses.
 class RecordSink {
  public:
   virtual ~RecordSink() = default;
-  // After each processed measurement; `after_update` is the posterior when it was fused.
+  // A measurement at t is about to be fused in order: the filter is still at the previous
+  // fused time, so predictions up to t can be published now.
+  virtual void on_time(Utime /*t*/) {}
+  // After each processed measurement; `after_update` is the posterior when it was fused:
+  // the state at the newest fused time, which includes it (later than record.utime when a
+  // late measurement rewound the filter).
   virtual void on_record(const UpdateRecord& record, const Estimate* after_update) = 0;
 };
 
 class EstimatorCore {
  public:
   virtual ~EstimatorCore() = default;
-  virtual FuseResult push(const Measurement& m) = 0;
-  virtual void advance(RecordSink& sink) = 0;
-  virtual void flush(RecordSink& sink) = 0;
-  // Prediction of the current filter to time t (false while uninitialised).
+  // Fuses m at once (re-fusing the horizon after it when it is late); the records and
+  // estimates go to `sink` before it returns.
+  virtual FuseResult push(const Measurement& m, RecordSink& sink) = 0;
+  // Prediction of the current filter (at fused_until()) to time t >= fused_until() (false
+  // while uninitialised).
   virtual bool estimate_at(Utime t, Estimate& out) const = 0;
   virtual bool initialized() const = 0;
   virtual Utime newest() const = 0;
   virtual Utime fused_until() const = 0;
+  // Late arrivals that rewound the filter, and the measurements fused again for them.
+  virtual std::int64_t rewinds() const = 0;
+  virtual std::int64_t refused() const = 0;
   // Confirmed jumps of the data clock, each of which restarted the engine.
   virtual std::int64_t clock_jumps() const = 0;
   virtual std::int64_t resets() const = 0;

@@ -45,7 +45,8 @@ class EstimatorNode final : private RecordSink {
   // Handles one received message. `arrival_wall` is the wall-clock arrival time (us) for
   // latency statistics only: it never influences the estimates.
   void on_message(const std::string& channel, const void* data, int size, Utime arrival_wall);
-  // Fuses what is still queued and publishes it (end of a log, shutdown).
+  // Publishes the status if due (end of a log, shutdown): every measurement is fused on
+  // arrival, so nothing else is pending.
   void flush();
 
   struct Counters {
@@ -69,6 +70,7 @@ class EstimatorNode final : private RecordSink {
     UpdateRecord last;
   };
 
+  void on_time(Utime t) override;
   void on_record(const UpdateRecord& record, const Estimate* after_update) override;
   bool decode_into(int sensor, const void* data, int size, Utime arrival);
   bool push(const Measurement& m);
@@ -92,6 +94,7 @@ class EstimatorNode final : private RecordSink {
   std::int64_t est_seq_ = 0, status_seq_ = 0;
   Utime next_publish_ = -1, next_status_ = -1;
   bool reported_initialized_ = false, reported_converged_ = false;
+  bool accepted_ = false;  // on_record ran for the measurement being pushed
   double position_sigma_ = 0.0;  // of the last fused estimate, m
   std::int64_t reported_resets_ = 0, reported_jumps_ = 0, jumps_seen_ = 0;
   double latency_sum_ = 0.0, latency_max_ = 0.0;

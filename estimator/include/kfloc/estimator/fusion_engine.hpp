@@ -1,55 +1,68 @@
 #pragma once
-// Fusion by measurement time, not by arrival. Measurements from separate processes arrive
-// late and out of order; the engine holds them in a time-ordered buffer and fuses a
-// measurement only once the newest data time has passed it by the lag horizon, so that
-// anything arriving within the horizon is fused in its right place. What is older than
-// the last fused time is too late: counted and dropped. The result depends only on the
-// sequence of inputs, so a replay of a log gives what the live run gave.
+// Fusion by measurement time, at once. A measurement that is not older than the newest
+// fused one is fused the moment it arrives. Measurements from separate processes arrive
+// late and out of order: a late one inside the lag horizon rewinds the filter to the
+// snapshot taken after the measurement just before it (in time order) and fuses it and
+// every later one again, in order (ethzasl_msf re-propagates from its state buffer the
+// same way). So the state after any arrival order inside the horizon equals, bit for bit,
+// the state after fusing the same measurements in time order, and no estimate waits for
+// the horizon. Older than the horizon a measurement is late: counted and dropped.
+//
+// The horizon (`lag`, in measurement time) is a history of the measurements fused in it,
+// each with the fuser's snapshot after it, in a buffer of fixed capacity allocated at
+// construction: fusing, rewinding and pruning allocate nothing.
 //
 // Time is input too (DataClock): a measurement time outside [0, kMaxUtime] is invalid, one
 // too far ahead of the engine's "now" is rejected as Future, and a jump of the data clock
-// that several sensors confirm restarts the engine (queue cleared, fuser reset) at the new
+// that several sensors confirm restarts the engine (history cleared, fuser reset) at the new
 // time. The same measurement (sensor, utime, seq, part) delivered twice is fused once.
 //
 // Fuser concept (one per vehicle model, e.g. UnderwaterFuser<Filter>):
 //   void apply(const Measurement& m, UpdateRecord& out);  // predict to m.utime, then fuse
+//   using Snapshot = ...;                                  // its whole changing state,
+//   void save(Snapshot& s) const; void restore(const Snapshot& s);  // fixed size
 //   bool initialized() const;
-//   bool estimate_at(Utime t, Estimate& out) const;        // prediction to t, filter kept
-//   bool estimate_at(Utime t, const Measurement* pending, std::size_t n, Estimate& out) const;
-//                                                          // the same, with the queued
-//                                                          // inputs (attitude, odometry)
-//   Utime time() const;                                    // filter time
+//   bool estimate_at(Utime t, Estimate& out) const;        // prediction to t, fuser kept
 //   void reset();                                          // back to uninitialised
 
-#include <array>
+#include <algorithm>
 #include <cstddef>
 #include <limits>
+#include <vector>
 
 #include "kfloc/estimator/data_clock.hpp"
 #include "kfloc/estimator/fusion_records.hpp"
-#include "kfloc/estimator/time_ordered_buffer.hpp"
 
 namespace kfloc::estimator {
 
 struct EngineOptions {
-  Utime lag = 300000;           // us: how long to wait for late measurements
-  std::size_t capacity = 4096;  // measurements waiting (>= total rate x lag, with margin)
+  Utime lag = 300000;           // us: the horizon inside which late measurements are re-fused
+  std::size_t capacity = 1024;  // measurements the horizon holds at most (>= rate x lag)
   DataClockOptions clock;       // time sanity
 };
 
+// What the engine tells its user while it fuses.
+//   on_time(t): a measurement at t is about to be fused in order; the fuser is still at the
+//               previous fused time (the moment to publish predictions up to t).
+//   on_record(record, end): a measurement was processed; `end` is the time of the newest
+//               fused measurement, whose state is the fuser's now (later than record.utime
+//               after a rewind).
 template <class Fuser>
 class FusionEngine {
  public:
   using Options = EngineOptions;
+  using Snapshot = typename Fuser::Snapshot;
 
   FusionEngine(Fuser fuser, Options options)
-      : fuser_(std::move(fuser)),
-        options_(options),
-        buffer_(options.capacity),
-        clock_(options.clock) {}
+      : fuser_(std::move(fuser)), options_(options), clock_(options.clock) {
+    history_.resize(std::max<std::size_t>(options_.capacity, 2));
+    fuser_.save(base_);
+  }
 
-  // Queues a measurement. Returns Input when queued, or why it was dropped.
-  FuseResult push(Measurement m) {
+  // Fuses a measurement now (or re-fuses the horizon from its place); returns the result of
+  // its own fusion, or why it was dropped.
+  template <class Sink>
+  FuseResult push(Measurement m, Sink& sink) {
     if (!m.finite() || !valid_utime(m.utime)) return FuseResult::RejectedInvalid;
     switch (clock_.judge(m.utime, m.arrival, m.sensor)) {
       case DataClock::Verdict::Future:
@@ -63,100 +76,146 @@ class FusionEngine {
       case DataClock::Verdict::Accept:
         break;
     }
-    if (m.utime < fused_until_ || (m.utime == fused_until_ && fused_at_end_full())) {
-      return FuseResult::Late;
-    }
-    if (is_duplicate(m)) return FuseResult::Duplicate;
+    if (count_ == history_.size()) drop_oldest();  // full: the horizon shrinks
+    if (m.utime <= horizon_start_) return FuseResult::Late;
+    if (contains(m)) return FuseResult::Duplicate;
     m.order = next_order_++;
-    if (!buffer_.insert(m)) return FuseResult::Overflow;
     clock_.accept(m.utime, m.arrival);
     if (m.utime > newest_) newest_ = m.utime;
-    return FuseResult::Input;
+
+    const std::size_t at = insert_position(m);
+    if (at == count_) {  // in order: fuse now
+      sink.on_time(m.utime);
+      Entry& e = history_[slot(count_++)];
+      e.m = m;
+      record_ = UpdateRecord{};
+      fuser_.apply(e.m, record_);
+      fuser_.save(e.after);
+      ++fused_;
+    } else {  // late: back to the state before it, then everything from it on, in order
+      insert_at(at, m);
+      fuser_.restore(at == 0 ? base_ : history_[slot(at - 1)].after);
+      for (std::size_t i = at; i < count_; ++i) {
+        Entry& e = history_[slot(i)];
+        UpdateRecord& r = i == at ? record_ : replayed_;
+        r = UpdateRecord{};
+        fuser_.apply(e.m, r);
+        fuser_.save(e.after);
+      }
+      ++rewinds_;
+      refused_ += count_ - at - 1;
+    }
+    prune();
+    sink.on_record(record_, fused_until());
+    return record_.result;
   }
 
-  // Fuses every queued measurement older than newest data time - lag, in time order,
-  // calling on_record(const UpdateRecord&) after each. Returns how many were fused.
-  template <class OnRecord>
-  std::size_t advance(OnRecord&& on_record) {
-    if (newest_ == kNever) return 0;
-    return fuse_until(newest_ - options_.lag, on_record);
-  }
-
-  // Fuses everything queued (end of a log, or shutdown).
-  template <class OnRecord>
-  std::size_t flush(OnRecord&& on_record) {
-    return fuse_until(newest_, on_record);
-  }
-
-  // The newest measurement time accepted: the engine's notion of "now".
+  // The newest accepted measurement time: the engine's notion of "now".
   Utime newest() const { return newest_; }
+  // The time of the newest fused measurement: the fuser's state is at it.
+  Utime fused_until() const {
+    return count_ > 0 ? history_[slot(count_ - 1)].m.utime : horizon_start_;
+  }
+  std::size_t horizon_size() const { return count_; }
+  std::size_t capacity() const { return history_.size(); }
+  // Late arrivals that rewound the filter, and the measurements fused again for them.
+  std::int64_t rewinds() const { return rewinds_; }
+  std::int64_t refused() const { return refused_; }
   // Times the data clock jumped (confirmed by several sensors) and the engine restarted.
   std::int64_t clock_jumps() const { return clock_.jumps(); }
-  Utime fused_until() const { return fused_until_; }
-  std::size_t queued() const { return buffer_.size(); }
-  // The queued measurements, in fusion order (queued() of them).
-  const Measurement* pending() const { return buffer_.data(); }
   const Fuser& fuser() const { return fuser_; }
   Fuser& fuser() { return fuser_; }
 
  private:
-  template <class OnRecord>
-  std::size_t fuse_until(Utime until, OnRecord& on_record) {
-    std::size_t count = 0;
-    while (count < buffer_.size() && buffer_[count].utime <= until) {
-      const Measurement& m = buffer_[count];
-      record_ = UpdateRecord{};
-      fuser_.apply(m, record_);
-      remember_fused(m);
-      fused_until_ = m.utime;
-      on_record(record_);
-      ++count;
-    }
-    buffer_.pop_front(count);
-    return count;
+  struct Entry {
+    Measurement m;
+    Snapshot after;  // the fuser after m
+  };
+
+  // The history is a ring: index i (0 = oldest) lives in history_[slot(i)].
+  std::size_t slot(std::size_t i) const { return (head_ + i) % history_.size(); }
+
+  // Time order of fusion: (utime, sensor, id), arrival order breaking a tie of all three,
+  // so that the result does not depend on the order of arrival.
+  static bool earlier(const Measurement& a, const Measurement& b) {
+    if (a.utime != b.utime) return a.utime < b.utime;
+    if (a.sensor != b.sensor) return a.sensor < b.sensor;
+    if (a.id != b.id) return a.id < b.id;
+    return a.order < b.order;
   }
 
-  // A measurement already queued, or already fused at the last fused time (anything
-  // older is late anyway).
-  bool is_duplicate(const Measurement& m) const {
-    if (buffer_.contains(m)) return true;
-    if (m.utime != fused_until_) return false;
-    for (std::size_t i = 0; i < fused_at_end_count_; ++i) {
-      if (fused_at_end_[i].same_as(m)) return true;
+  // First index whose measurement is later than m (binary search over the ring).
+  std::size_t insert_position(const Measurement& m) const {
+    std::size_t lo = 0, hi = count_;
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (earlier(m, history_[slot(mid)].m)) {
+        hi = mid;
+      } else {
+        lo = mid + 1;
+      }
+    }
+    return lo;
+  }
+
+  // Whether the same measurement (MeasurementKey) is in the horizon already.
+  bool contains(const Measurement& m) const {
+    std::size_t lo = 0, hi = count_;
+    while (lo < hi) {  // first index with utime >= m.utime
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (history_[slot(mid)].m.utime < m.utime) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    for (std::size_t i = lo; i < count_ && history_[slot(i)].m.utime == m.utime; ++i) {
+      if (MeasurementKey::of(history_[slot(i)].m).same_as(m)) return true;
     }
     return false;
   }
 
-  // Keys of the measurements fused at the newest fused time. When more share one time
-  // than the list holds, the list saturates and further ones at that time are late.
-  bool fused_at_end_full() const { return fused_at_end_count_ == fused_at_end_.size(); }
-  void remember_fused(const Measurement& m) {
-    if (m.utime != fused_until_) fused_at_end_count_ = 0;
-    if (fused_at_end_count_ < fused_at_end_.size()) {
-      fused_at_end_[fused_at_end_count_++] = MeasurementKey::of(m);
-    }
+  void insert_at(std::size_t at, const Measurement& m) {
+    for (std::size_t i = count_; i > at; --i) history_[slot(i)].m = history_[slot(i - 1)].m;
+    history_[slot(at)].m = m;
+    ++count_;
   }
 
-  // After a confirmed jump of the data clock: nothing queued or fused before counts.
+  // The oldest entry leaves the horizon: its snapshot becomes the base to rewind to.
+  void drop_oldest() {
+    Entry& e = history_[slot(0)];
+    base_ = e.after;
+    horizon_start_ = e.m.utime;
+    head_ = slot(1);
+    --count_;
+  }
+
+  // Keeps the measurements of the last `lag` (and at least the newest one).
+  void prune() {
+    const Utime keep_from = saturating_sub(newest_, options_.lag);
+    while (count_ > 1 && history_[slot(0)].m.utime < keep_from) drop_oldest();
+  }
+
+  // After a confirmed jump of the data clock: nothing fused before counts.
   void restart() {
-    buffer_.clear();
     fuser_.reset();
+    fuser_.save(base_);
+    head_ = count_ = 0;
     newest_ = kNever;
-    fused_until_ = kNever;
-    fused_at_end_count_ = 0;
+    horizon_start_ = kNever;
   }
 
+  static constexpr Utime kNever = std::numeric_limits<Utime>::min();
   Fuser fuser_;
   Options options_;
-  TimeOrderedBuffer buffer_;
   DataClock clock_;
-  std::array<MeasurementKey, 64> fused_at_end_{};
-  std::size_t fused_at_end_count_ = 0;
-  UpdateRecord record_;
-  static constexpr Utime kNever = std::numeric_limits<Utime>::min();
+  std::vector<Entry> history_;  // capacity fixed at construction
+  std::size_t head_ = 0, count_ = 0;
+  Snapshot base_{};             // the fuser before history index 0
+  Utime horizon_start_ = kNever;  // measurements at or before it are late
   Utime newest_ = kNever;
-  Utime fused_until_ = kNever;
-  std::int64_t next_order_ = 0;
+  UpdateRecord record_, replayed_;
+  std::int64_t next_order_ = 0, fused_ = 0, rewinds_ = 0, refused_ = 0;
 };
 
 }  // namespace kfloc::estimator

@@ -85,6 +85,41 @@ class IndoorFuser {
   std::int64_t unassociated() const { return unassociated_; }
   std::int64_t ambiguous() const { return ambiguous_; }
 
+  // The latest odometry rate: extrapolation beyond the last interval uses it.
+  struct Rate {
+    models::OdometryIncrement per_second;  // ds/dt, dth/dt
+    Utime end = 0;
+    bool known = false;
+  };
+
+  // Everything apply() changes, for the engine's rewinds: fixed size, copied without
+  // allocating.
+  struct Snapshot {
+    Filter filter;
+    bool initialized = false;
+    Utime time = 0;
+    Rate rate;
+    std::int64_t resets = 0, unassociated = 0, ambiguous = 0;
+  };
+  void save(Snapshot& s) const {
+    s.filter = filter_;
+    s.initialized = initialized_;
+    s.time = time_;
+    s.rate = rate_;
+    s.resets = resets_;
+    s.unassociated = unassociated_;
+    s.ambiguous = ambiguous_;
+  }
+  void restore(const Snapshot& s) {
+    filter_ = s.filter;
+    initialized_ = s.initialized;
+    time_ = s.time;
+    rate_ = s.rate;
+    resets_ = s.resets;
+    unassociated_ = s.unassociated;
+    ambiguous_ = s.ambiguous;
+  }
+
   void apply(const Measurement& m, UpdateRecord& out) {
     out.sensor = m.sensor;
     out.kind = m.kind;
@@ -102,33 +137,13 @@ class IndoorFuser {
     }
   }
 
-  bool estimate_at(Utime t, Estimate& out) const { return estimate_at(t, nullptr, 0, out); }
-
-  // The estimate at t, predicted with the queued odometry (`pending`, n measurements in time
-  // order, not fused yet) where it covers (time(), t] and extrapolated beyond it; the fuser
-  // is not changed.
-  bool estimate_at(Utime t, const Measurement* pending, std::size_t n, Estimate& out) const {
+  // The estimate at t >= time(), extrapolated from the last odometry (its rate, with the
+  // extrapolation noise); the fuser is not changed.
+  bool estimate_at(Utime t, Estimate& out) const {
     if (!initialized_) return false;
     Filter copy = filter_;
-    Utime at = time_;
-    Rate rate = rate_;
-    for (std::size_t i = 0; i < n && at < t; ++i) {
-      const Measurement& m = pending[i];
-      if (m.kind != SensorKind::Odometry || !(m.aux > 0.0) || m.utime <= at) continue;
-      if (m.utime <= t) {
-        if (!odometry_step(copy, at, rate, m)) return false;
-        continue;
-      }
-      // The interval that ends after t, if it covers `at`: its rate up to t.
-      if (m.utime - to_utime(m.aux) <= at) {
-        const models::OdometryIncrement u = params_.process.from_wheels(m.z[2], m.z[3]);
-        const double fraction = to_seconds(t - at) / m.aux;
-        if (!predict(copy, {u.ds * fraction, u.dth * fraction}, t - at)) return false;
-        at = t;
-      }
-      break;
-    }
-    if (t > at && !predict(copy, extrapolation(rate, at, t), t - at)) return false;
+    const Utime at = time_;
+    if (t > at && !predict(copy, extrapolation(rate_, at, t), t - at)) return false;
     out.set_belief(t, copy);
     // Planar robot: z is 0 and known exactly (variance 0), heading is not a position.
     out.position = Eigen::Vector3d(copy.state()[0], copy.state()[1], 0.0);
@@ -162,12 +177,6 @@ class IndoorFuser {
   }
 
   // What the odometry has told: the latest interval's rate and the time it ended.
-  struct Rate {
-    models::OdometryIncrement per_second;  // ds/dt, dth/dt
-    Utime end = 0;
-    bool known = false;
-  };
-
   // Predicts `f` from `time` to the end of odometry interval m (aux = dt > 0) with the part
   // of its travel not yet covered, and takes its rate. False when P could not take the step
   // (the motion up to m.utime counts as accounted for all the same).

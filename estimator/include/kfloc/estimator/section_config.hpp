@@ -14,15 +14,15 @@
 
 namespace kfloc::estimator {
 
-// `lag` (s, default `default_lag`), `queue_capacity` and the `time` sanity settings of
-// the fusion engine (docs/models.md, "Time as input").
+// `lag` (s, default `default_lag`), `horizon_capacity` and the `time` sanity settings of
+// the fusion engine (docs/estimator-inputs.md).
 inline EngineOptions read_engine_options(const Config& section, double default_lag) {
   EngineOptions options;
   const double lag = section.get_nonnegative("lag", default_lag);
   if (lag > 10.0) section.fail("lag", "must be <= 10 s");
   options.lag = to_utime(lag);
-  const int capacity = section.get<int>("queue_capacity", 4096);
-  if (capacity < 16 || capacity > 1000000) section.fail("queue_capacity", "must be in [16, 1000000]");
+  const int capacity = section.get<int>("horizon_capacity", 1024);
+  if (capacity < 16 || capacity > 100000) section.fail("horizon_capacity", "must be in [16, 100000]");
   options.capacity = static_cast<std::size_t>(capacity);
   if (const auto time = section.optional_child("time")) {
     const double tolerance = time->get_positive("future_tolerance", 0.5);

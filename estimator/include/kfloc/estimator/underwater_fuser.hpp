@@ -70,6 +70,13 @@ class UnderwaterFuser {
     latest_range_.fill(Sample{});
   }
 
+  // A recent sample of a sensor, kept for initialisation.
+  struct Sample {
+    Utime utime = 0;
+    bool valid = false;
+    std::array<double, 3> z{};
+  };
+
   static std::vector<std::string> state_names() {
     std::vector<std::string> names = {"n", "e", "d", "u", "v", "w"};
     if constexpr (Process::kHasSensorErrors) {
@@ -83,6 +90,43 @@ class UnderwaterFuser {
   Utime time() const { return time_; }
   std::int64_t resets() const { return resets_; }
   const Filter& filter() const { return filter_; }
+
+  // Everything apply() changes, for the engine's rewinds: fixed size, copied without
+  // allocating.
+  struct Snapshot {
+    Filter filter;
+    models::Attitude input;
+    bool have_attitude = false, initialized = false;
+    Utime time = 0;
+    std::int64_t resets = 0;
+    int consecutive_range_rejections = 0;
+    Sample latest_dvl, latest_depth;
+    std::array<Sample, Params::kMaxBeacons> latest_range;
+  };
+  void save(Snapshot& s) const {
+    s.filter = filter_;
+    s.input = input_;
+    s.have_attitude = have_attitude_;
+    s.initialized = initialized_;
+    s.time = time_;
+    s.resets = resets_;
+    s.consecutive_range_rejections = consecutive_range_rejections_;
+    s.latest_dvl = latest_dvl_;
+    s.latest_depth = latest_depth_;
+    s.latest_range = latest_range_;
+  }
+  void restore(const Snapshot& s) {
+    filter_ = s.filter;
+    input_ = s.input;
+    have_attitude_ = s.have_attitude;
+    initialized_ = s.initialized;
+    time_ = s.time;
+    resets_ = s.resets;
+    consecutive_range_rejections_ = s.consecutive_range_rejections;
+    latest_dvl_ = s.latest_dvl;
+    latest_depth_ = s.latest_depth;
+    latest_range_ = s.latest_range;
+  }
 
   void apply(const Measurement& m, UpdateRecord& out) {
     out.sensor = m.sensor;
@@ -142,25 +186,13 @@ class UnderwaterFuser {
     }
   }
 
-  bool estimate_at(Utime t, Estimate& out) const { return estimate_at(t, nullptr, 0, out); }
-
-  // The estimate at t, predicted with the queued attitudes (`pending`, n measurements in
-  // time order, not fused yet) up to t, so that a turn within the fusion lag is followed;
-  // the fuser is not changed.
-  bool estimate_at(Utime t, const Measurement* pending, std::size_t n, Estimate& out) const {
+  // The estimate at t >= time(): the filter predicted with the attitude it holds; the
+  // fuser is not changed.
+  bool estimate_at(Utime t, Estimate& out) const {
     if (!initialized_) return false;
     Filter copy = filter_;
     Utime at = time_;
-    models::Attitude input = input_;
-    for (std::size_t i = 0; i < n && pending[i].utime <= t; ++i) {
-      const Measurement& m = pending[i];
-      if (m.kind != SensorKind::Attitude || m.utime < at) continue;
-      if (!predict(copy, at, m.utime, input)) return false;
-      input.roll = m.z[0];
-      input.pitch = m.z[1];
-      input.yaw = m.z[2];
-    }
-    if (!predict(copy, at, t, input)) return false;
+    if (!predict(copy, at, t, input_)) return false;
     out.set_belief(t, copy);
     out.position = copy.state().template head<3>();
     out.position_covariance = copy.covariance().template topLeftCorner<3, 3>();
@@ -175,11 +207,6 @@ class UnderwaterFuser {
   }
 
  private:
-  struct Sample {
-    Utime utime = 0;
-    bool valid = false;
-    std::array<double, 3> z{};
-  };
 
   const typename Params::Beacon* beacon_for(int sensor) const {
     for (const auto& b : params_.beacons) {
