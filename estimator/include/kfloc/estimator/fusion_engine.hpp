@@ -211,7 +211,7 @@ class FusionEngine {
   DataClock clock_;
   std::vector<Entry> history_;  // capacity fixed at construction
   std::size_t head_ = 0, count_ = 0;
-  Snapshot base_{};             // the fuser before history index 0
+  Snapshot base_;               // the fuser before history index 0
   Utime horizon_start_ = kNever;  // measurements at or before it are late
   Utime newest_ = kNever;
   UpdateRecord record_, replayed_;
