@@ -78,22 +78,31 @@ def run_spy(args):
     return run_until_stopped([lcm_spy_script()] + list(args), spy_environment(jar))
 
 
+_STOPPING, _CHILDREN = [], []
+
+
+def _forward(signum, frame):
+    _STOPPING.append(signum)
+    for c in _CHILDREN:
+        c.send_signal(signum)
+
+
+def catch_stop_signals():
+    """From the first moment of main(): a stop that comes while we start (a launcher's
+    short run on a loaded machine) is a clean stop, not a KeyboardInterrupt."""
+    import signal
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _forward)
+
+
 def run_until_stopped(argv, env):
     """Runs lcm-spy as a child and exits 0 when it ends because we were told to stop:
     the JVM itself answers SIGINT with code 1, and a launcher (scripts/launch) would
     count that as a failure."""
-    import signal
-    stopping, children = [], []
-
-    def forward(signum, frame):
-        stopping.append(signum)
-        for c in children:
-            c.send_signal(signum)
-
-    # Before the child starts: a stop that comes while it starts is still a stop (the
-    # handlers are not inherited across exec).
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, forward)
+    stopping, children = _STOPPING, _CHILDREN
+    catch_stop_signals()  # (again: the handlers are not inherited across exec)
+    if stopping:
+        return 0
     children.append(subprocess.Popen(argv, env=env))
     if stopping:
         children[0].send_signal(stopping[0])
@@ -198,6 +207,7 @@ def screenshot_inside(png, seconds=8.0):
 
 
 def main(argv):
+    catch_stop_signals()
     if argv[:1] == ["--screenshot"] and len(argv) == 2:
         from kfloc_py import netns
         for tool in ("Xvfb", "import"):
