@@ -62,6 +62,7 @@ EstimatorNode::EstimatorNode(std::unique_ptr<EstimatorCore> core, NodeOptions op
   est_msg_.filter = options_.name;
   est_msg_.algorithm = core_->algorithm();
   est_msg_.model = core_->model();
+  est_msg_.frame = core_->frame();
   est_msg_.state_names = core_->state_names();
   est_msg_.n = static_cast<int32_t>(est_msg_.state_names.size());
   est_msg_.state.assign(static_cast<std::size_t>(est_msg_.n), 0.0);
@@ -331,7 +332,11 @@ void EstimatorNode::publish_estimate(const Estimate& e, bool after_update) {
   est_msg_.after_update = after_update;
   for (int i = 0; i < 3; ++i) {
     est_msg_.position[i] = e.position[i];
-    for (int j = 0; j < 3; ++j) est_msg_.position_covariance[i][j] = e.position_covariance(i, j);
+    est_msg_.attitude[i] = e.attitude[i];
+    for (int j = 0; j < 3; ++j) {
+      est_msg_.position_covariance[i][j] = e.position_covariance(i, j);
+      est_msg_.attitude_covariance[i][j] = e.attitude_covariance(i, j);
+    }
   }
   for (int i = 0; i < est_msg_.n; ++i) {
     est_msg_.state[static_cast<std::size_t>(i)] = e.x[i];

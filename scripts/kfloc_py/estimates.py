@@ -36,6 +36,7 @@ class EstimateSeries:
     state_names: list
     state: np.ndarray | None  # (N, n) or None when n changes within the log
     cov: np.ndarray | None
+    attitude: np.ndarray | None = None  # (N, 3) roll, pitch, yaw the estimator published
     dropped_invalid: int = 0
     dropped_duplicate: int = 0
 
@@ -71,6 +72,7 @@ def load_estimates(ch: logread.Channel) -> EstimateSeries:
         state_names=names,
         state=np.array([m.state for m in ms], dtype=float) if same and names else None,
         cov=np.array([m.covariance for m in ms], dtype=float) if same and names else None,
+        attitude=np.array([m.attitude for m in ms], dtype=float),
         dropped_invalid=invalid, dropped_duplicate=len(ch.messages) - invalid - len(ms))
 
 

@@ -287,11 +287,8 @@ def export_tum(directory, log_index, doc, series, truth):
     files = {}
     for s in series:
         t = s.est.t[s.idx]
-        att = s.truth_at.attitude.copy()
-        meaning = estimates.state_meaning(s.est.state_names) or []
-        for j, (field, k, _) in enumerate(meaning):
-            if field == "attitude":
-                att[:, k] = s.est.state[s.idx, j]
+        # The orientation the estimator published (estimate_t.attitude).
+        att = s.est.attitude[s.idx].copy()
         tpath, epath = d / f"{prefix}truth_{s.name}.tum", d / f"{prefix}{s.name}.tum"
         tum.write(tpath, t, s.truth_at.position, s.truth_at.attitude)
         tum.write(epath, t, s.est.position[s.idx], att)

@@ -228,6 +228,7 @@ def estimator_channels(name="ekf", algorithm="ekf", sigma=(0.1, 0.2, 0.3), offse
             v = vb[i] + rng.normal(0, sv, 3)
             m.position = list(p)
             m.position_covariance = P[:3, :3].tolist()
+            m.frame, m.attitude = "ned", list(att[i])  # the AHRS input: the truth here
             m.state_names = ["n", "e", "d", "u", "v", "w"] + list(extra_states)
             m.n = len(m.state_names)
             m.state = list(np.concatenate([p, v, np.zeros(len(extra_states))]))

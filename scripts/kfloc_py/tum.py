@@ -7,9 +7,9 @@ pairs every estimate with the truth it was evaluated against and
 `evo_ape tum truth.tum est.tum` reproduces our position RMSE (evo's default pose
 relation is the translation part; no alignment unless -a is given).
 
-An estimator whose state has no attitude (the underwater filter estimates position
-and body velocity; attitude comes from the AHRS) gets the truth's orientation in its
-file: it keeps the files valid SE(3) poses and does not enter the translation RMSE.
+Each estimate's orientation is the attitude it published (estimate_t.attitude: under
+water the AHRS attitude the filter holds, indoors the heading state), so evo's rotation
+error (`evo_ape tum -r angle_deg`) measures what a user of the estimate would get.
 """
 from __future__ import annotations
 

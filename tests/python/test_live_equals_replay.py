@@ -36,8 +36,16 @@ def test_a_live_run_and_its_replay_publish_the_same_bytes(build_dir, tmp_path):
     assert launch.returncode == 0, launch.stdout + launch.stderr
     log = out / "run.lcmlog"
     sensors = read(log, ("SENSOR_",))
-    # Lossless: every sensor's seq runs without a gap the driver did not annotate.
     assert sum(len(v) for v in sensors.values()) > 2000
+    # The comparison needs the log to hold what the estimators heard: every sample instant
+    # in it, published or annotated by its driver (a loaded machine can make the logger
+    # miss packets; then this says so instead of reporting a difference).
+    noise = read(log, ("SIM_NOISE_",))
+    for channel, messages in sensors.items():
+        seqs = {int.from_bytes(m[16:24], "big", signed=True) for m in messages}
+        seqs |= {int.from_bytes(m[16:24], "big", signed=True)
+                 for m in noise.get("SIM_NOISE_" + channel[len("SENSOR_"):], [])}
+        assert len(seqs) == max(seqs) - min(seqs) + 1, f"the logger lost {channel} packets"
     replayed = tmp_path / "replay.lcmlog"
     subprocess.run([str(build_dir / "bin" / "kfloc-replay"), "--config",
                     str(ROOT / "config" / "underwater.yaml"), "--in", str(log), "--out",
@@ -54,4 +62,5 @@ def test_a_live_run_and_its_replay_publish_the_same_bytes(build_dir, tmp_path):
         n = min(len(a), len(b) - start)
         assert n > 0.95 * len(a), (channel, n, len(a))
         first_diff = next((i for i in range(n) if a[i] != b[start + i]), None)
-        assert first_diff is None, f"{channel}: message {first_diff} of {n} differs"
+        assert first_diff is None, (f"{channel}: message {first_diff} of {n} differs "
+                                    f"(live {len(a)}, replayed {len(b)}, offset {start})")

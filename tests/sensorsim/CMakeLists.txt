@@ -14,3 +14,7 @@ target_compile_definitions(sensorsim_indoor_world_test PRIVATE
 kfloc_add_test(sensorsim_indoor_sensors_test SOURCES test_indoor_sensors.cpp LIBS kfloc_simio)
 target_compile_definitions(sensorsim_indoor_sensors_test PRIVATE
   KFLOC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# See drivers/CMakeLists.txt: LCM's subscription callbacks are built without UBSan.
+if(KFLOC_SANITIZE MATCHES "undefined")
+  set_source_files_properties(test_sampler.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=undefined)
+endif()

@@ -41,6 +41,7 @@ class EngineCore final : public EstimatorCore {
   const std::vector<std::string>& state_names() const override { return names_; }
   const std::vector<SensorSpec>& sensors() const override { return sensors_; }
   const std::string& model() const override { return model_; }
+  const char* frame() const override { return Fuser::frame(); }
   const std::string& algorithm() const override { return algorithm_; }
 
   const FusionEngine<Fuser>& engine() const { return engine_; }

@@ -47,6 +47,8 @@ class EstimatorCore {
   virtual const std::vector<std::string>& state_names() const = 0;
   virtual const std::vector<SensorSpec>& sensors() const = 0;
   virtual const std::string& model() const = 0;
+  // The world frame of position and attitude ("ned" or "floor", docs/messages.md).
+  virtual const char* frame() const = 0;
   virtual const std::string& algorithm() const = 0;
 };
 

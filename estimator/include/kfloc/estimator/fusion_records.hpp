@@ -52,9 +52,12 @@ struct Estimate {
       Eigen::Matrix<double, kMaxState, kMaxState>::Zero();
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
+  // Roll, pitch, yaw the model uses (an input or estimated states) and their covariance.
+  Eigen::Vector3d attitude = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d attitude_covariance = Eigen::Matrix3d::Zero();
 
   // utime, n, x and P from a filter's belief at t (the unused tail zeroed); the position
-  // fields are the model's to fill.
+  // and attitude fields are the model's to fill.
   template <class Filter>
   void set_belief(Utime t, const Filter& f) {
     constexpr int N = Filter::N;

@@ -73,6 +73,7 @@ class IndoorFuser {
         params_(std::move(params)),
         gate_(params_.gate_probability) {}
 
+  static const char* frame() { return "floor"; }
   static std::vector<std::string> state_names() { return {"x", "y", "theta"}; }
 
   bool initialized() const { return initialized_; }
@@ -150,6 +151,10 @@ class IndoorFuser {
     out.position_covariance.setZero();
     out.position_covariance.template topLeftCorner<2, 2>() =
         copy.covariance().template topLeftCorner<2, 2>();
+    // Level on the floor: roll and pitch 0 and known; yaw is the heading state.
+    out.attitude = Eigen::Vector3d(0.0, 0.0, copy.state()[2]);
+    out.attitude_covariance.setZero();
+    out.attitude_covariance(2, 2) = copy.covariance()(2, 2);
     return true;
   }
 

@@ -77,6 +77,8 @@ class UnderwaterFuser {
     std::array<double, 3> z{};
   };
 
+  static const char* frame() { return "ned"; }
+
   static std::vector<std::string> state_names() {
     std::vector<std::string> names = {"n", "e", "d", "u", "v", "w"};
     if constexpr (Process::kHasSensorErrors) {
@@ -196,6 +198,9 @@ class UnderwaterFuser {
     out.set_belief(t, copy);
     out.position = copy.state().template head<3>();
     out.position_covariance = copy.covariance().template topLeftCorner<3, 3>();
+    // The AHRS attitude the process model holds: an input, taken as known.
+    out.attitude = Eigen::Vector3d(input_.roll, input_.pitch, input_.yaw);
+    out.attitude_covariance.setZero();
     return true;
   }
 
