@@ -466,7 +466,9 @@ estimator_status_t EstimatorNode::status() const {
     msg.message = "waiting for data to initialise";
   } else if (!converged()) {
     msg.health = estimator_status_t::HEALTH_INITIALIZING;
-    msg.message = "converging: position sigma " + fmt::format("{:.3f}", position_sigma_) + " m";
+    msg.message = position_sigma_ > 0.0
+                      ? fmt::format("converging: position sigma {:.3f} m", position_sigma_)
+                      : std::string("converging: no update fused since initialisation");
   } else if (!stale_names.empty()) {
     msg.health = estimator_status_t::HEALTH_DEGRADED;
     msg.message = "stale: " + stale_names;
