@@ -3,8 +3,10 @@
 // own reason and leaves the estimates exactly as the run without it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "kfloc/estimator_status_t.hpp"
 #include "node_messages.hpp"
@@ -310,6 +312,52 @@ TEST(EstimatorNodeFaults, AStartedEstimatorReportsInitialisingUntilConverged) {
   EXPECT_TRUE(initialising_seen);
   EXPECT_TRUE(ok_seen);
   EXPECT_FALSE(ok_before_converged);
+}
+
+}  // namespace
+}  // namespace kfloc::estimator
+
+namespace kfloc::estimator {
+namespace {
+
+// Every EST stream is non-decreasing in utime on every path: late arrivals that rewind the
+// filter, and a re-initialisation after the filter lost the track (forced here by ranges
+// 20 m off for long enough that the fuser resets).
+TEST(EstimatorNodeFaults, EstimatesNeverGoBackInTimeThroughRewindsAndResets) {
+  const auto data = testing::make_dataset(40.0, 32);
+  auto messages = testing::as_messages(data);
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<Utime> delay(0, 250000);
+  std::vector<std::pair<Utime, testing::Message>> arrivals;
+  for (std::size_t i = 0; i < messages.size(); ++i) {
+    Message m = messages[i];
+    const Utime t = data.measurements[i].utime;
+    if (data.measurements[i].kind == SensorKind::Range && t > 15000000 && t < 22000000) {
+      range_t r;
+      r.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size()));
+      r.range += 20.0;  // the track is lost: every range rejected
+      m = encode(m.channel, r);
+    }
+    arrivals.push_back({t + delay(rng), m});
+  }
+  std::stable_sort(arrivals.begin(), arrivals.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  NodeRun run({});
+  for (const auto& a : arrivals) run.feed(a.second);
+  EXPECT_GE(run.node->core().resets(), 1) << "the test must exercise a re-initialisation";
+  EXPECT_GT(run.node->core().rewinds(), 1000);
+  Utime last = std::numeric_limits<Utime>::min();
+  int estimates = 0, back = 0;
+  for (const auto& m : run.pub.messages) {
+    if (m.channel != "EST_EKF") continue;
+    estimate_t e;
+    e.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size()));
+    back += e.utime < last;
+    last = std::max(last, e.utime);
+    ++estimates;
+  }
+  EXPECT_GT(estimates, 3000);
+  EXPECT_EQ(back, 0);
 }
 
 }  // namespace
