@@ -72,14 +72,16 @@ int main(int argc, char** argv) {
       if (kfloc::monotonic_utime() - last_log > 10000000) {
         last_log = kfloc::monotonic_utime();
         const auto& c = node.counters();
-        spdlog::info("received {} fused {} rejected {} late {} invalid {} malformed {}",
-                     c.received, c.fused, c.rejected, c.late, c.invalid, c.malformed);
+        spdlog::info("received {} fused {} rejected {} late {} future {} duplicate {} invalid {} "
+                     "malformed {}", c.received, c.fused, c.rejected, c.late, c.future,
+                     c.duplicate, c.invalid, c.malformed);
       }
     }
     node.flush();
     const auto& c = node.counters();
-    spdlog::info("stopping: received {} fused {} rejected {} late {} invalid {} malformed {}",
-                 c.received, c.fused, c.rejected, c.late, c.invalid, c.malformed);
+    spdlog::info("stopping: received {} fused {} rejected {} late {} future {} duplicate {} "
+                 "invalid {} malformed {}", c.received, c.fused, c.rejected, c.late, c.future,
+                 c.duplicate, c.invalid, c.malformed);
     return 0;
   });
 }
