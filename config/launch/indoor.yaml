@@ -13,18 +13,26 @@ processes:
     command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ekf,
               --section, estimator_ekf_fixed, --name, ekf_fixed]
     restart: on-failure
+    # No status (2 Hz of data time) for 10 wall s: hung, killed, restarted (--speed >= 0.1).
+    heartbeat: {channel: STATUS_EKF_FIXED, timeout: 10.0}
   - name: ekf_adaptive
     command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ekf,
               --section, estimator_ekf_adaptive, --name, ekf_adaptive]
     restart: on-failure
+    # No status (2 Hz of data time) for 10 wall s: hung, killed, restarted (--speed >= 0.1).
+    heartbeat: {channel: STATUS_EKF_ADAPTIVE, timeout: 10.0}
   - name: ukf_adaptive
     command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ukf,
               --section, estimator_ukf_adaptive, --name, ukf_adaptive]
     restart: on-failure
+    # No status (2 Hz of data time) for 10 wall s: hung, killed, restarted (--speed >= 0.1).
+    heartbeat: {channel: STATUS_UKF_ADAPTIVE, timeout: 10.0}
   - name: ekf_diag
     command: [kfloc-estimator, --config, "${config_dir}/indoor.yaml", --filter, ekf,
               --section, estimator_ekf_adaptive_diagonal, --name, ekf_diag]
     restart: on-failure
+    # No status (2 Hz of data time) for 10 wall s: hung, killed, restarted (--speed >= 0.1).
+    heartbeat: {channel: STATUS_EKF_DIAG, timeout: 10.0}
   - name: simulator
     # --start-delay: wall seconds before t = 0, so that drivers and estimators are subscribed.
     command: [kfloc-simulator, --config, "${config_dir}/indoor.yaml", --speed, "${speed}",

@@ -8,9 +8,13 @@ processes:
   - name: ekf
     command: [kfloc-estimator, --config, "${config_dir}/underwater.yaml", --filter, ekf, --name, ekf]
     restart: on-failure
+    # No status (2 Hz of data time) for 10 wall s: hung, killed, restarted (--speed >= 0.1).
+    heartbeat: {channel: STATUS_EKF, timeout: 10.0}
   - name: ukf
     command: [kfloc-estimator, --config, "${config_dir}/underwater.yaml", --filter, ukf, --name, ukf]
     restart: on-failure
+    # No status (2 Hz of data time) for 10 wall s: hung, killed, restarted (--speed >= 0.1).
+    heartbeat: {channel: STATUS_UKF, timeout: 10.0}
   - name: simulator
     # --start-delay: wall seconds before t = 0, so that drivers and estimators are subscribed.
     command: [kfloc-simulator, --config, "${config_dir}/underwater.yaml", --speed, "${speed}",

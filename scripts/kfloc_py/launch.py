@@ -188,7 +188,8 @@ class Launcher:
             else self.console.line(name, line))
         self.procs = [make(p.name, argv, env, required=p.required, restart=p.restart,
                            max_restarts=p.max_restarts, restart_delay=p.restart_delay,
-                           ends_run=p.ends_run)
+                           ends_run=p.ends_run, heartbeat_channel=p.heartbeat_channel,
+                           heartbeat_timeout=p.heartbeat_timeout)
                       for p, argv, env in run.processes]
 
     # --- messages -------------------------------------------------------------------
@@ -288,6 +289,11 @@ class Launcher:
             for p in self.procs + [self.logger]:
                 if p.poll(now):
                     self._on_exit(p, now)
+            for p in self.procs:
+                if p.hung(now, self.rates.last_seen.get(p.heartbeat_channel)):
+                    self.say(p.name, f"no {p.heartbeat_channel} for more than "
+                                     f"{p.heartbeat_timeout:g} s: hung, killed")
+                    p.kill_hung()
             if self.stop_reason is None and self.logger.finished:
                 self.logger_lost = True
                 self._begin_stop("lcm-logger exited: the log is incomplete", now)

@@ -47,6 +47,8 @@ class ProcessSpec:
     max_restarts: int = 5
     restart_delay: float = 1.0  # first back-off, doubles per consecutive failure
     ends_run: bool = False
+    heartbeat_channel: Optional[str] = None  # silence on it longer than the timeout: hung
+    heartbeat_timeout: float = 0.0           # wall seconds
     line: int = 0               # where the entry starts in the file, for messages
 
 
@@ -189,7 +191,8 @@ def config_dir_of(path):
 TOP_KEYS = ("defaults", "environment", "processes")
 DEFAULT_KEYS = ("speed", "duration", "grace_period")
 PROCESS_KEYS = ("name", "command", "args_extra", "environment", "required", "restart",
-                "max_restarts", "restart_delay", "ends_run", "enabled")
+                "max_restarts", "restart_delay", "ends_run", "enabled", "heartbeat")
+HEARTBEAT_KEYS = ("channel", "timeout")
 
 
 def read_defaults(path):
@@ -287,6 +290,12 @@ def load(path, variables, extra_args=None):
                                                0.0, inclusive=False)
         if "ends_run" in entries:
             spec.ends_run = reader.boolean(entries["ends_run"], f"{key}.ends_run")
+        if "heartbeat" in entries:
+            hb = reader.mapping(entries["heartbeat"], f"{key}.heartbeat", HEARTBEAT_KEYS,
+                                required=HEARTBEAT_KEYS)
+            spec.heartbeat_channel = reader.word(hb["channel"], f"{key}.heartbeat.channel")
+            spec.heartbeat_timeout = reader.number(hb["timeout"], f"{key}.heartbeat.timeout",
+                                                   0.0, inclusive=False)
         enabled = reader.boolean(entries["enabled"], f"{key}.enabled") \
             if "enabled" in entries else True
         if enabled:

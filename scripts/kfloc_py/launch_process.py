@@ -29,7 +29,8 @@ STATE_DONE = "done"          # will not run again
 class ManagedProcess:
     def __init__(self, name, argv, env, log_path, *, required=True, restart="never",
                  max_restarts=5, restart_delay=1.0, ends_run=False, on_line=None,
-                 on_event=None, clock=time.monotonic):
+                 on_event=None, clock=time.monotonic, heartbeat_channel=None,
+                 heartbeat_timeout=0.0):
         self.name = name
         self.argv = list(argv)
         self.env = dict(env)
@@ -39,6 +40,9 @@ class ManagedProcess:
         self.max_restarts = max_restarts
         self.restart_delay = restart_delay
         self.ends_run = ends_run
+        self.heartbeat_channel = heartbeat_channel
+        self.heartbeat_timeout = heartbeat_timeout
+        self.hangs = 0               # times killed for a silent heartbeat channel
         self.on_line = on_line or (lambda name, line: None)
         self.on_event = on_event or (lambda name, message: None)
         self.clock = clock
@@ -177,6 +181,20 @@ class ManagedProcess:
             self.stop_deadline = now + grace_period
             self._signal_group(signal.SIGINT)
 
+    def hung(self, now, last_heard):
+        """True when the heartbeat channel has been silent for longer than its timeout
+        (counted from the later of this start and the channel's last message)."""
+        if self.state != STATE_RUNNING or not self.heartbeat_channel or self.stop_requested:
+            return False
+        since = max(self.started_at or now, last_heard or 0.0)
+        return now - since > self.heartbeat_timeout
+
+    def kill_hung(self):
+        """SIGKILL to a hung process: its exit then goes through the restart policy like
+        a crash."""
+        self.hangs += 1
+        self._signal_group(signal.SIGKILL)
+
     def kill_now(self):
         if self.state == STATE_STOPPING:
             self.stop_deadline = 0.0
@@ -228,6 +246,7 @@ class ManagedProcess:
             "exit_code": self.exit_codes[-1] if self.exit_codes else None,
             "gave_up": self.gave_up,
             "config_error": self.config_error,
+            "hangs": self.hangs,
             "killed": self.killed,
             "stopped_by_launcher": self.stop_requested and bool(self.exit_codes),
             "failed": self.failed,

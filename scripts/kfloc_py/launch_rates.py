@@ -5,6 +5,7 @@ rates are differences of the counts over a short sliding window, so the status s
 the rate of the last seconds rather than the average since start.
 """
 import collections
+import time
 
 # Every new UDP LCM instance sends one of these to itself; it is not run traffic.
 SELF_TEST_CHANNEL = "LCM_SELF_TEST"
@@ -16,10 +17,12 @@ class RateCounter:
         self.counts = collections.Counter()  # messages per channel since start
         self.bytes = collections.Counter()
         self._snapshots = collections.deque()  # (time, copy of counts)
+        self.last_seen = {}  # channel: time.monotonic() of its newest message
 
     def count(self, channel, size):
         self.counts[channel] += 1
         self.bytes[channel] += size
+        self.last_seen[channel] = time.monotonic()
 
     def sample(self, now):
         """Records the counts at `now`; call it at the status rate."""

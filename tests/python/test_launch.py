@@ -252,6 +252,31 @@ def test_an_estimator_with_a_config_error_fails_the_launch_in_two_seconds(env, t
     assert data["duration_s"] < 2.0, data["duration_s"]
 
 
+def test_a_process_silent_on_its_heartbeat_channel_is_killed_and_restarted(env, tmp_path):
+    state = tmp_path / "hung-once"
+    path = write_launch(tmp_path, f"""\
+        defaults: {{grace_period: 1}}
+        processes:
+          - name: steady
+            command: {FAKE}, --channel, A]
+          - name: stuck
+            command: ["${{python}}", "-c", "import pathlib, subprocess, sys; s = pathlib.Path('{state}'); first = not s.exists(); s.write_text('x'); sys.exit(subprocess.call([sys.executable, '${{root}}/tests/fixtures/launch/fake_process.py', '--channel', 'HB'] + (['--hang-after', '0.5'] if first else [])))"]
+            restart: on-failure
+            restart_delay: 0.1
+            heartbeat: {{channel: HB, timeout: 0.6}}
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 4)
+    assert result.returncode == 0, result.stdout
+    stuck = summary(out)["by_name"]["stuck"]
+    # Hung once (alive but silent): killed after the timeout, restarted, then healthy.
+    assert stuck["hangs"] == 1 and stuck["restarts"] == 1, stuck
+    assert stuck["exit_codes"][0] == -9, stuck
+    assert "no HB for more than 0.6 s: hung, killed" in result.stdout
+    messages = summary(out)["messages"]
+    assert messages.get("HB", 0) > 20
+
+
 def test_optional_failure_does_not_fail_the_run(env, tmp_path):
     path = write_launch(tmp_path, f"""\
         processes:
