@@ -13,3 +13,6 @@ target_include_directories(kfloc_common PUBLIC
 target_link_libraries(kfloc_common
   PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11 lcm kfloc_lcmtypes
   PRIVATE kfloc_warnings)
+# Every process answers --version with the project's version.
+set_source_files_properties(src/process.cpp PROPERTIES
+  COMPILE_DEFINITIONS "KFLOC_VERSION=\"${PROJECT_VERSION}\"")

@@ -43,3 +43,22 @@ kfloc_python_env() {
   export PATH="$KFLOC_BUILD/bin:$KFLOC_VENV/bin:$PATH"
   export KFLOC_ROOT KFLOC_BUILD
 }
+
+# --help without side effects. `kfloc_help "$@"` prints the script's leading comment and
+# exits 0 when -h or --help is among the arguments. `kfloc_help_python "$@"` leaves the help
+# to the Python tool's own argparse when the environment is ready (nothing to install or
+# build first), and prints the comment otherwise.
+kfloc_wants_help() {
+  local a
+  for a in "$@"; do [[ "$a" == "-h" || "$a" == "--help" ]] && return 0; done
+  return 1
+}
+kfloc_print_header() { sed -n '2,/^[^#]/{/^#/s/^# \{0,1\}//p}' "$0"; }
+kfloc_help() {
+  if kfloc_wants_help "$@"; then kfloc_print_header; exit 0; fi
+}
+kfloc_help_python() {
+  if kfloc_wants_help "$@" && { [[ ! -x "$KFLOC_PYTHON" ]] || [[ ! -d "$KFLOC_BUILD/lcmtypes/kfloc" ]]; }; then
+    kfloc_print_header; exit 0
+  fi
+}

@@ -45,12 +45,14 @@ def test_a_bad_config_exits_2_naming_file_line_and_key(build_dir, tmp_path, argv
     assert re.search(re.escape(str(config)) + r":\d+: .*'" + re.escape(key) + "'", output), output
 
 
-def test_bad_arguments_exit_2_and_help_exits_0(build_dir):
+def test_bad_arguments_exit_2_help_and_version_exit_0(build_dir):
     for binary in ("kfloc-simulator", "kfloc-driver", "kfloc-estimator", "kfloc-replay",
                    "kfloc-batch-generate"):
         path = str(build_dir / "bin" / binary)
         assert subprocess.run([path, "--no-such-option"], capture_output=True).returncode == 2
         assert subprocess.run([path, "--help"], capture_output=True).returncode == 0
+        version = subprocess.run([path, "--version"], capture_output=True, text=True)
+        assert version.returncode == 0 and version.stdout.startswith("kfloc "), version
 
 
 def test_replay_refuses_an_input_that_is_not_an_lcm_log(build_dir, tmp_path):
@@ -60,3 +62,14 @@ def test_replay_refuses_an_input_that_is_not_an_lcm_log(build_dir, tmp_path):
                              str(tmp_path / "out.lcmlog")], capture_output=True, text=True)
     assert result.returncode == 2
     assert "not an lcm-log file" in result.stdout + result.stderr
+
+
+def test_every_script_answers_help_without_running(root):
+    """--help prints the usage and exits 0 without set-up, build or a run (each would take
+    minutes: a run that slipped through would time out here)."""
+    for script in ("setup", "test", "demo", "spy", "launch", "evaluate", "verify-sensors",
+                   "montecarlo", "indoor-experiments", "golden-update", "fuzz"):
+        result = subprocess.run([str(root / "scripts" / script), "--help"], capture_output=True,
+                                text=True, timeout=20)
+        assert result.returncode == 0, (script, result.stderr)
+        assert result.stdout.strip(), script
