@@ -18,6 +18,12 @@ option(KFLOC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(KFLOC_WERROR "Treat warnings as errors" OFF)
 # e.g. address,undefined: scripts/test builds and runs every test once that way (build-asan/).
 set(KFLOC_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...), empty: none")
+# scripts/fuzz: libFuzzer harnesses (clang); every library gets libFuzzer's coverage
+# instrumentation, so that the fuzzer sees the code it drives, not only the harness.
+option(KFLOC_FUZZ "Build the fuzz harnesses for libFuzzer (clang only)" OFF)
+if(KFLOC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(KFLOC_SANITIZE)
   add_compile_options(-fsanitize=${KFLOC_SANITIZE} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)

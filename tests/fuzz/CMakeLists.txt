@@ -1,14 +1,12 @@
 # Fuzz harnesses (LLVMFuzzerTestOneInput). Here each is built with a small main that runs
 # it over the committed corpus and the inputs that once crashed: a regression test in every
 # build. scripts/fuzz builds them with clang and -fsanitize=fuzzer and fuzzes (KFLOC_FUZZ).
-option(KFLOC_FUZZ "Build the fuzz harnesses for libFuzzer (clang only)" OFF)
 
 function(kfloc_add_fuzz name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   if(KFLOC_FUZZ)
     add_executable(fuzz_${name} ${ARG_SOURCES})
-    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_${name} PRIVATE ${ARG_LIBS})
     target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/estimator)
