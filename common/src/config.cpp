@@ -11,14 +11,19 @@ namespace kfloc {
 namespace {
 
 // yaml-cpp keeps both entries of a key given twice and answers lookups with the first:
-// the second would be silently ignored, so it is an error naming both lines.
+// the second would be silently ignored, so it is an error naming both lines. Keys must be
+// plain names (the readers take them as strings).
 void check_duplicate_keys(const YAML::Node& node, const std::string& origin,
                           const std::string& path) {
   if (node.IsMap()) {
     std::map<std::string, int> lines;
     for (const auto& entry : node) {
-      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : YAML::Dump(entry.first);
       const int line = entry.first.Mark().line + 1;
+      if (!entry.first.IsScalar()) {  // `? {a: 1}: x`: YAML allows it, a config has no use
+        throw ConfigError(origin + ":" + std::to_string(line) + ": a key under '" + path +
+                          "' is a mapping or a list, not a name");
+      }
+      const std::string key = entry.first.Scalar();
       const std::string full = path.empty() ? key : path + "." + key;
       const auto [it, inserted] = lines.emplace(key, line);
       if (!inserted) {

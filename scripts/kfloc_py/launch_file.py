@@ -314,9 +314,12 @@ def load(path, variables, extra_args=None):
 def _compose(path):
     reader = _Reader(path)
     try:
-        text = pathlib.Path(path).read_text()
+        text = pathlib.Path(path).read_text(encoding="utf-8")
     except OSError as error:
         raise LaunchFileError(path, None, None, f"cannot read: {error.strerror}") from None
+    except UnicodeDecodeError as error:  # found by fuzzing: a binary file
+        raise LaunchFileError(path, None, None,
+                              f"not UTF-8 text (byte {error.start}): not a launch file") from None
     try:
         root = yaml.compose(text)
     except yaml.YAMLError as error:

@@ -107,6 +107,12 @@ def run_until_stopped(argv, env):
     if stopping:
         children[0].send_signal(stopping[0])
     code = children[0].wait()
+    # The stop that ended the child reached us in the same instant, but the interpreter
+    # runs our handler only between bytecodes, possibly after wait() returned: give it a
+    # moment before taking the child's code (the JVM's 1) as a failure.
+    deadline = time.monotonic() + 0.2
+    while not stopping and time.monotonic() < deadline:
+        time.sleep(0.01)
     return 0 if stopping else code
 
 
