@@ -66,7 +66,10 @@ _constructor = yaml.constructor.SafeConstructor()
 
 
 def _value(node):
-    return _constructor.construct_object(node, deep=True)
+    try:
+        return _constructor.construct_object(node, deep=True)
+    except yaml.YAMLError:  # found by fuzzing: a scalar with no safe type ('=') is its text
+        return node.value if isinstance(node, yaml.ScalarNode) else None
 
 
 class _Reader:
