@@ -2,6 +2,7 @@
 // Reads typed values off a fuzzer's byte string; past the end it gives zeros, so every
 // input, however short, is a valid sequence of values.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -35,7 +36,9 @@ class FuzzReader {
   }
 
   std::string bytes(std::size_t max) {
-    const std::size_t n = std::min<std::size_t>(take<std::uint8_t>() % (max + 1), size_ - std::min(pos_, size_));
+    // The length first: it moves pos_, and the bound below must see where it moved.
+    const std::size_t wanted = take<std::uint8_t>() % (max + 1);
+    const std::size_t n = std::min(wanted, size_ - std::min(pos_, size_));
     std::string out(reinterpret_cast<const char*>(data_ + pos_), n);
     pos_ += n;
     return out;
