@@ -98,7 +98,7 @@ void EstimatorNode::on_message(const std::string& channel, const void* data, int
     if (decode_into(static_cast<int>(i), data, size, arrival_wall)) break;
   }
   if (!matched) ++counters_.unknown_channel;
-  publish_periodic();
+  publish_status_if_due();
   const double latency = to_seconds(monotonic_utime() - started);
   latency_sum_ += latency;
   latency_max_ = std::max(latency_max_, latency);
@@ -251,9 +251,6 @@ bool EstimatorNode::push(const Measurement& m) {
       ++state.duplicate;
       ++counters_.duplicate;
       break;
-    case FuseResult::Overflow:
-      ++counters_.overflow;
-      break;
     default:  // refused at the door: non-finite, or a time out of range
       count_invalid(state);
   }
@@ -392,7 +389,7 @@ bool EstimatorNode::status_changed() const {
 }
 
 // Status at its own ticks of the data clock, and at once when something changed.
-void EstimatorNode::publish_periodic() {
+void EstimatorNode::publish_status_if_due() {
   const Utime now = core_->newest();
   if (!valid_utime(now)) return;  // nothing accepted yet
   const Utime status_period = period_us(options_.status_rate);
@@ -479,6 +476,6 @@ estimator_status_t EstimatorNode::status() const {
   return msg;
 }
 
-void EstimatorNode::flush() { publish_periodic(); }
+void EstimatorNode::flush() { publish_status_if_due(); }
 
 }  // namespace kfloc::estimator

@@ -99,8 +99,7 @@ def run_until_stopped(argv, env):
     """Runs lcm-spy as a child and exits 0 when it ends because we were told to stop:
     the JVM itself answers SIGINT with code 1, and a launcher (scripts/launch) would
     count that as a failure."""
-    stopping, children = _STOPPING, _CHILDREN
-    catch_stop_signals()  # (again: the handlers are not inherited across exec)
+    stopping, children = _STOPPING, _CHILDREN  # main() installed the handlers first thing
     if stopping:
         return 0
     children.append(subprocess.Popen(argv, env=env))

@@ -51,7 +51,7 @@ class EstimatorNode final : private RecordSink {
 
   struct Counters {
     std::int64_t received = 0, malformed = 0, unknown_channel = 0, invalid = 0, late = 0,
-                 future = 0, duplicate = 0, out_of_range = 0, overflow = 0, fused = 0,
+                 future = 0, duplicate = 0, out_of_range = 0, fused = 0,
                  rejected = 0;
   };
   const Counters& counters() const { return counters_; }
@@ -80,7 +80,7 @@ class EstimatorNode final : private RecordSink {
   // Whether a sensor turned stale or recovered, the filter (re)initialised or the data
   // clock jumped since the last status: then a status goes out at once.
   bool status_changed() const;
-  void publish_periodic();
+  void publish_status_if_due();
   void publish_status();
   void publish_estimate(const Estimate& e, bool after_update);
   bool converged() const;

@@ -81,29 +81,24 @@ class FusionEngine {
     if (contains(m)) return FuseResult::Duplicate;
     m.order = next_order_++;
     clock_.accept(m.utime, m.arrival);
-    if (m.utime > newest_) newest_ = m.utime;
 
+    // In order, m is fused now; late, the fuser goes back to the state before it and
+    // fuses it and everything after it again, in order.
     const std::size_t at = insert_position(m);
-    if (at == count_) {  // in order: fuse now
-      sink.on_time(m.utime);
-      Entry& e = history_[slot(count_++)];
-      e.m = m;
-      record_ = UpdateRecord{};
-      fuser_.apply(e.m, record_);
-      fuser_.save(e.after);
-      ++fused_;
-    } else {  // late: back to the state before it, then everything from it on, in order
-      insert_at(at, m);
+    const bool late = at < count_;
+    if (!late) sink.on_time(m.utime);
+    insert_at(at, m);
+    if (late) {
       fuser_.restore(at == 0 ? base_ : history_[slot(at - 1)].after);
-      for (std::size_t i = at; i < count_; ++i) {
-        Entry& e = history_[slot(i)];
-        UpdateRecord& r = i == at ? record_ : replayed_;
-        r = UpdateRecord{};
-        fuser_.apply(e.m, r);
-        fuser_.save(e.after);
-      }
       ++rewinds_;
       refused_ += count_ - at - 1;
+    }
+    for (std::size_t i = at; i < count_; ++i) {
+      Entry& e = history_[slot(i)];
+      UpdateRecord& r = i == at ? record_ : replayed_;
+      r = UpdateRecord{};
+      fuser_.apply(e.m, r);
+      fuser_.save(e.after);
     }
     prune();
     sink.on_record(record_, fused_until());
@@ -111,13 +106,11 @@ class FusionEngine {
   }
 
   // The newest accepted measurement time: the engine's notion of "now".
-  Utime newest() const { return newest_; }
+  Utime newest() const { return clock_.started() ? clock_.now() : kNever; }
   // The time of the newest fused measurement: the fuser's state is at it.
   Utime fused_until() const {
     return count_ > 0 ? history_[slot(count_ - 1)].m.utime : horizon_start_;
   }
-  std::size_t horizon_size() const { return count_; }
-  std::size_t capacity() const { return history_.size(); }
   // Late arrivals that rewound the filter, and the measurements fused again for them.
   std::int64_t rewinds() const { return rewinds_; }
   std::int64_t refused() const { return refused_; }
@@ -192,7 +185,7 @@ class FusionEngine {
 
   // Keeps the measurements of the last `lag` (and at least the newest one).
   void prune() {
-    const Utime keep_from = saturating_sub(newest_, options_.lag);
+    const Utime keep_from = saturating_sub(newest(), options_.lag);
     while (count_ > 1 && history_[slot(0)].m.utime < keep_from) drop_oldest();
   }
 
@@ -201,7 +194,6 @@ class FusionEngine {
     fuser_.reset();
     fuser_.save(base_);
     head_ = count_ = 0;
-    newest_ = kNever;
     horizon_start_ = kNever;
   }
 
@@ -213,9 +205,8 @@ class FusionEngine {
   std::size_t head_ = 0, count_ = 0;
   Snapshot base_;               // the fuser before history index 0
   Utime horizon_start_ = kNever;  // measurements at or before it are late
-  Utime newest_ = kNever;
   UpdateRecord record_, replayed_;
-  std::int64_t next_order_ = 0, fused_ = 0, rewinds_ = 0, refused_ = 0;
+  std::int64_t next_order_ = 0, rewinds_ = 0, refused_ = 0;
 };
 
 }  // namespace kfloc::estimator

@@ -20,7 +20,6 @@ enum class FuseResult : std::uint8_t {
   Late,             // older than the fusion horizon: dropped
   Future,           // further ahead of the estimator's now than time allows: dropped
   Duplicate,        // the same measurement (sensor, utime, seq) was taken already: dropped
-  Overflow,         // buffer full: dropped
 };
 
 struct UpdateRecord {
