@@ -110,6 +110,13 @@ void EstimatorNode::count_invalid(SensorState& state) {
   ++counters_.invalid;
 }
 
+// Invalid with a reason of its own: finite, but outside the sensor's physical limits.
+void EstimatorNode::count_out_of_range(SensorState& state) {
+  count_invalid(state);
+  ++state.out_of_range;
+  ++counters_.out_of_range;
+}
+
 // Decodes a message for sensor `index`; false if it is not that sensor's (a range channel
 // shared by beacons carries other ids), true once handled (pushed or counted as dropped).
 bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arrival) {
@@ -193,9 +200,12 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
           o.part = part++;
           o.z[0] = obs.range;
           o.z[1] = obs.bearing;
-          if (!o.finite() || !within_limits(spec, o)) {
+          if (!o.finite()) {
             count_invalid(state);
-            if (o.finite()) ++state.out_of_range, ++counters_.out_of_range;
+            continue;
+          }
+          if (!within_limits(spec, o)) {
+            count_out_of_range(state);
             continue;
           }
           push(o);
@@ -215,9 +225,7 @@ bool EstimatorNode::decode_into(int index, const void* data, int size, Utime arr
   // Non-finite values are the engine's to count; finite ones outside the physical limits
   // are invalid with a reason of their own.
   if (m.finite() && (!plausible || !within_limits(spec, m))) {
-    count_invalid(state);
-    ++state.out_of_range;
-    ++counters_.out_of_range;
+    count_out_of_range(state);
     return true;
   }
   push(m);
@@ -232,7 +240,6 @@ bool EstimatorNode::push(const Measurement& m) {
   accepted_ = false;
   const FuseResult result = core_->push(m, *this);
   if (accepted_) {  // the engine took it (on_record ran): whatever the fuser made of it
-    if (core_->clock_jumps() != jumps_seen_) start_new_time_base();
     state.seen = true;
     state.last_utime = std::max(state.last_utime, m.utime);
     state.last_heard = core_->newest();
@@ -262,6 +269,8 @@ bool EstimatorNode::push(const Measurement& m) {
 // measurement: so they follow measurement time (replay matches live) and never run ahead
 // of the fused estimates. Catching up is bounded: after a gap the ticks resume from now.
 void EstimatorNode::on_time(Utime t) {
+  // After a confirmed clock jump the engine starts empty, so the measurement that made it
+  // is fused in order and this is the first call on the new time base.
   if (core_->clock_jumps() != jumps_seen_) start_new_time_base();
   const Utime period = period_us(options_.publish_rate);
   if (period <= 0) return;

@@ -75,6 +75,7 @@ class EstimatorNode final : private RecordSink {
   bool decode_into(int sensor, const void* data, int size, Utime arrival);
   bool push(const Measurement& m);
   void count_invalid(SensorState& state);
+  void count_out_of_range(SensorState& state);
   bool is_stale(std::size_t sensor, Utime now) const;
   void start_new_time_base();
   // Whether a sensor turned stale or recovered, the filter (re)initialised or the data
