@@ -52,10 +52,12 @@ target_compile_options(kfloc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
   $<$<BOOL:${KFLOC_WERROR}>:-Werror>)
 
 add_subdirectory(lcmtypes)
+# Layers from the bottom up (docs/architecture.md); no folder includes from one above it.
 add_subdirectory(common)
+add_subdirectory(scenario)
+add_subdirectory(sensors)
 add_subdirectory(estimator)
-add_subdirectory(drivers)
-add_subdirectory(simulator)
+add_subdirectory(apps)
 
 if(KFLOC_BUILD_TESTS)
   enable_testing()

@@ -1,11 +1,15 @@
-# Runtime code shared by every process: config, logging, clocks, signals, LCM helpers.
+# Runtime code shared by every process and layer: config loading with validation, logging,
+# clocks, signals, process options, LCM helpers, real-time settings, YAML emitting, angles.
 add_library(kfloc_common
   src/config.cpp
   src/logging.cpp
   src/shutdown.cpp
   src/clock.cpp
   src/process.cpp
-  src/lcm_io.cpp)
+  src/lcm_io.cpp
+  src/realtime.cpp
+  src/yaml_emit.cpp
+  src/angles.cpp)
 add_library(kfloc::common ALIAS kfloc_common)
 target_include_directories(kfloc_common PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,5 +1,6 @@
-# Estimator: the filter core and models (filter/, Eigen only), the fusion engine (header
-# templates + the model registry), the message node and the processes.
+# Estimator, beside the sensors (it reads only their messages): the filter core and models
+# (filter/, Eigen only), the fusion engine (header templates + the model registry) and the
+# message node.
 add_subdirectory(filter)
 
 add_library(kfloc_estimator
@@ -7,7 +8,6 @@ add_library(kfloc_estimator
   src/make_estimator.cpp
   src/underwater_estimator.cpp
   src/indoor_estimator.cpp
-  src/realtime.cpp
   src/sensor_kind.cpp)
 add_library(kfloc::estimator ALIAS kfloc_estimator)
 target_include_directories(kfloc_estimator PUBLIC
@@ -15,9 +15,3 @@ target_include_directories(kfloc_estimator PUBLIC
 target_link_libraries(kfloc_estimator
   PUBLIC kfloc_filter kfloc_common kfloc_lcmtypes
   PRIVATE kfloc_warnings)
-
-add_executable(kfloc-estimator src/estimator_main.cpp)
-target_link_libraries(kfloc-estimator PRIVATE kfloc_estimator kfloc_warnings)
-add_executable(kfloc-replay src/replay_main.cpp)
-target_link_libraries(kfloc-replay PRIVATE kfloc_estimator kfloc_warnings)
-install(TARGETS kfloc-estimator kfloc-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

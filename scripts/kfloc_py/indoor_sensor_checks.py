@@ -1,7 +1,7 @@
 """Generator verification of the indoor sensors (issue 6): wheel odometry and the laser
 range finder, from a log alone and the resolved scenario it carries (SIM_SCENARIO).
 
-Odometry (drivers/include/kfloc/sensors/wheel_odometry.hpp): per message and wheel the
+Odometry (sensors/include/kfloc/sensors/wheel_odometry.hpp): per message and wheel the
 encoder travel is  delta = d / (1 + e) + n + slip + tick error, n ~ N(0, k^2 |d|) with
 correlation rho between the wheels. Checked on the intervals without slip:
   wheel scale     sum(delta sign d) / sum(|d|) against 1 / (1 + e)  (weighted LS)
@@ -9,7 +9,7 @@ correlation rho between the wheels. Checked on the intervals without slip:
   correlation     corr(u_l, u_r) against rho (Fisher z interval)
   slip rate       slips against sum of p0 + p_turn |omega| (Poisson-binomial, normal)
   clean vs truth  (d_l + d_r) / 2 and (d_r - d_l) / b_true against the truth's motion
-LRF (drivers/include/kfloc/sensors/lrf.hpp): visibility is recomputed here from the
+LRF (sensors/include/kfloc/sensors/lrf.hpp): visibility is recomputed here from the
 truth, the walls and the field of view (an independent implementation of the line of
 sight), and then
   miss rate       1 - detected / visible (binomial), no detection of a hidden landmark

@@ -79,7 +79,7 @@ def _noise_covariance(spec: dict) -> np.ndarray | None:
 
 def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
     """One sensor section as the drivers write it into the resolved scenario
-    (drivers/src/sensor_params.cpp `to_yaml`, docs/sensors.md)."""
+    (scenario/src/sensor_params.cpp `to_yaml`, docs/sensors.md)."""
     noise = _get(spec, "noise", default={}) or {}
     cov = _noise_covariance(spec)
     n = cov.shape[0] if cov is not None else len(_get(spec, "channels", default=[0]))

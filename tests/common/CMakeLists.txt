@@ -1,4 +1,4 @@
-kfloc_add_test(kfloc_common_tests
+kfloc_add_test(common kfloc_common_test
   SOURCES config_test.cpp clock_test.cpp lcm_decode_test.cpp
   LIBS kfloc_common kfloc_lcmtypes)
 

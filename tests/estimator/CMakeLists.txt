@@ -1,12 +1,12 @@
-kfloc_add_test(kfloc_estimator_tests
+kfloc_add_test(estimator kfloc_estimator_test
   SOURCES fusion_engine_test.cpp underwater_fuser_test.cpp estimator_node_test.cpp
           estimator_node_faults_test.cpp data_clock_test.cpp
   LIBS kfloc_estimator)
-kfloc_add_test(kfloc_estimator_indoor_tests
+kfloc_add_test(estimator kfloc_estimator_indoor_test
   SOURCES indoor_fuser_test.cpp
   LIBS kfloc_estimator)
 # Its own binary: it replaces operator new and malloc to count allocations.
-kfloc_add_test(kfloc_estimator_alloc_test
+kfloc_add_test(estimator kfloc_estimator_alloc_test
   SOURCES engine_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS kfloc_estimator)
 target_include_directories(kfloc_estimator_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -5,7 +5,7 @@
 // offset by 10 ms from the odometry grid (so landmark updates fall inside odometry intervals),
 // range-bearing noise sigma_r = 0.02 + 0.01 d, sigma_b = 0.5 deg, correlation 0.3, 270 deg
 // field of view, 15 m range, optional false detections and dropped odometry messages.
-// Not the sensor simulation (drivers/): only enough to exercise the fusion.
+// Not the sensor simulation (sensors/): only enough to exercise the fusion.
 
 #include <cmath>
 #include <random>

@@ -3,7 +3,7 @@
 // circle at constant depth, four beacons, and the measurements the drivers would send
 // (AHRS 100 Hz, DVL 5 Hz, depth 50 Hz, ranges 10 Hz each), exact times, Gaussian noise,
 // optionally outliers and an error common to every range (a sound-speed error).
-// Not the sensor simulation (drivers/): only enough to exercise the fusion.
+// Not the sensor simulation (sensors/): only enough to exercise the fusion.
 
 #include <cmath>
 #include <random>

@@ -1,12 +1,13 @@
 #pragma once
-// Thin LCM helpers: open a connection or fail loudly, decode without trusting the
-// sender (a malformed message is counted and dropped, never thrown at the caller),
-// and wait for traffic while still noticing a shutdown request.
+// Thin LCM helpers: open a connection or fail loudly, encode, decode without trusting the
+// sender (a malformed message is counted and dropped, never thrown at the caller), and wait for traffic while still noticing a shutdown request.
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace kfloc {
 
@@ -26,6 +27,14 @@ template <typename T>
 bool decode(const lcm::ReceiveBuffer& rbuf, T& msg) {
   return msg.decode(rbuf.data, 0, static_cast<int>(rbuf.data_size)) ==
          static_cast<int>(rbuf.data_size);
+}
+
+// The LCM encoding of any generated message type.
+template <typename T>
+std::vector<std::uint8_t> encode(const T& msg) {
+  std::vector<std::uint8_t> bytes(static_cast<size_t>(msg.getEncodedSize()));
+  msg.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
+  return bytes;
 }
 
 // Handles LCM traffic for up to `timeout_ms`; returns false on an LCM error.

@@ -1,0 +1,12 @@
+# Every process: one <name>_main.cpp per executable kfloc-<name>, on top of the layers.
+add_executable(kfloc-simulator simulator_main.cpp)
+target_link_libraries(kfloc-simulator PRIVATE kfloc_scenario kfloc_warnings)
+add_executable(kfloc-driver driver_main.cpp)
+target_link_libraries(kfloc-driver PRIVATE kfloc_sensors_lcm kfloc_warnings)
+add_executable(kfloc-batch-generate batch_generate_main.cpp)
+target_link_libraries(kfloc-batch-generate PRIVATE kfloc_sensors_lcm kfloc_warnings)
+add_executable(kfloc-estimator estimator_main.cpp)
+target_link_libraries(kfloc-estimator PRIVATE kfloc_estimator kfloc_warnings)
+add_executable(kfloc-replay replay_main.cpp)
+target_link_libraries(kfloc-replay PRIVATE kfloc_estimator kfloc_warnings)
+install(TARGETS kfloc-estimator kfloc-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,87 @@
+// kfloc-estimator: the real-time fusion process. Subscribes the sensor channels named in
+// the scenario's `estimator` section and publishes EST_/STATUS_/INNOV_<NAME>.
+#include <lcm/lcm-cpp.hpp>
+#include <spdlog/spdlog.h>
+
+#include "kfloc/common/config.hpp"
+#include "kfloc/common/lcm_io.hpp"
+#include "kfloc/common/process.hpp"
+#include "kfloc/common/realtime.hpp"
+#include "kfloc/common/shutdown.hpp"
+#include "kfloc/estimator/estimator_node.hpp"
+
+namespace {
+
+class LcmPublisher final : public kfloc::estimator::Publisher {
+ public:
+  explicit LcmPublisher(lcm::LCM& lcm) : lcm_(lcm) {}
+  void publish(const std::string& channel, const void* data, int size) override {
+    lcm_.publish(channel, data, static_cast<unsigned>(size));
+  }
+
+ private:
+  lcm::LCM& lcm_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"kfloc-estimator: real-time EKF/UKF fusion of the sensor channels"};
+  kfloc::ProcessOptions common;
+  kfloc::add_process_options(app, common);
+  std::string config_path, algorithm = "ekf", name, section = "estimator";
+  kfloc::RealtimeOptions rt;
+  app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
+      ->required()->check(CLI::ExistingFile);
+  app.add_option("--filter", algorithm, "ekf or ukf")->check(CLI::IsMember({"ekf", "ukf"}));
+  app.add_option("--name", name, "instance name: channels EST_<NAME>, ... (default: --filter)");
+  app.add_option("--section", section, "the scenario's estimator section to use")
+      ->capture_default_str();
+  app.add_option("--rt-priority", rt.priority, "SCHED_FIFO priority 1..99 (0: off)")
+      ->check(CLI::Range(0, 99));
+  app.add_option("--cpu", rt.cpus, "pin to these CPUs (repeatable)");
+  app.add_flag("--mlock", rt.lock_memory, "lock all memory (no page faults at run time)");
+
+  return kfloc::run_process("kfloc-estimator", app, common, argc, argv, [&] {
+    if (name.empty()) name = algorithm;
+    const auto scenario = kfloc::Config::load(config_path);
+    auto core = kfloc::estimator::make_estimator(scenario, algorithm, section);
+    const auto options = kfloc::estimator::read_node_options(scenario.child(section), name);
+    scenario.child(section).finish();
+
+    auto lcm = kfloc::open_lcm(common.lcm_url);
+    LcmPublisher publisher(*lcm);
+    kfloc::estimator::EstimatorNode node(std::move(core), options, publisher);
+    for (const auto& channel : node.channels()) {
+      lcm->subscribeFunction(channel, +[](const lcm::ReceiveBuffer* rbuf,
+                                          const std::string& chan,
+                                          kfloc::estimator::EstimatorNode* n) {
+        n->on_message(chan, rbuf->data, static_cast<int>(rbuf->data_size), rbuf->recv_utime);
+      }, &node);
+    }
+    for (const auto& warning : kfloc::apply_realtime(rt)) spdlog::warn("{}", warning);
+    spdlog::info("{} ({}) listening on {} channels", name, algorithm, node.channels().size());
+
+    kfloc::Utime last_log = kfloc::monotonic_utime();
+    while (!kfloc::shutdown_requested()) {
+      if (!kfloc::handle_for(*lcm, 100)) {
+        if (kfloc::shutdown_requested()) break;
+        spdlog::error("LCM receive failed");
+        return 1;
+      }
+      if (kfloc::monotonic_utime() - last_log > 10000000) {
+        last_log = kfloc::monotonic_utime();
+        const auto& c = node.counters();
+        spdlog::info("received {} fused {} rejected {} late {} future {} duplicate {} invalid {} "
+                     "malformed {}", c.received, c.fused, c.rejected, c.late, c.future,
+                     c.duplicate, c.invalid, c.malformed);
+      }
+    }
+    node.flush();
+    const auto& c = node.counters();
+    spdlog::info("stopping: received {} fused {} rejected {} late {} future {} duplicate {} "
+                 "invalid {} malformed {}", c.received, c.fused, c.rejected, c.late, c.future,
+                 c.duplicate, c.invalid, c.malformed);
+    return 0;
+  });
+}
