@@ -1,9 +1,13 @@
 # Estimator, beside the sensors (it reads only their messages): the filter core and models
 # (filter/, Eigen only), the fusion engine (header templates + the model registry) and the
-# message node.
+# message node (decoding, counting, publishing, status).
 add_subdirectory(filter)
 
 add_library(kfloc_estimator
+  src/message_decoder.cpp
+  src/input_counters.cpp
+  src/output_publisher.cpp
+  src/status_reporter.cpp
   src/estimator_node.cpp
   src/make_estimator.cpp
   src/underwater_estimator.cpp

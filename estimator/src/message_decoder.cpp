@@ -1,0 +1,133 @@
+#include "kfloc/estimator/message_decoder.hpp"
+
+#include "kfloc/ahrs_t.hpp"
+#include "kfloc/depth_t.hpp"
+#include "kfloc/dvl_t.hpp"
+#include "kfloc/lrf_scan_t.hpp"
+#include "kfloc/range_t.hpp"
+#include "kfloc/wheel_odometry_t.hpp"
+
+namespace kfloc::estimator {
+namespace {
+
+template <typename T>
+bool decode_exact(const void* data, int size, T& msg) {
+  return msg.decode(data, 0, size) == size;
+}
+
+// Each takes the message's header fields into `m` (sensor, kind, dim and arrival are set)
+// and adds its measurements to out.parts.
+using DecodeFn = Decoded (*)(const SensorSpec&, const void*, int, Measurement&, DecodedMessage&);
+
+Decoded decode_ahrs(const SensorSpec&, const void* data, int size, Measurement& m,
+                    DecodedMessage& out) {
+  ahrs_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  for (int k = 0; k < 3; ++k) {
+    m.z[static_cast<std::size_t>(k)] = msg.attitude[k];
+    m.z[static_cast<std::size_t>(k + 3)] = msg.angular_rate[k];
+  }
+  out.parts.push_back(m);
+  return Decoded::Ok;
+}
+
+Decoded decode_dvl(const SensorSpec&, const void* data, int size, Measurement& m,
+                   DecodedMessage& out) {
+  dvl_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  if (!msg.bottom_lock) return Decoded::NoFix;  // no valid velocity without bottom lock
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  for (int k = 0; k < 3; ++k) m.z[static_cast<std::size_t>(k)] = msg.velocity[k];
+  out.parts.push_back(m);
+  return Decoded::Ok;
+}
+
+Decoded decode_depth(const SensorSpec&, const void* data, int size, Measurement& m,
+                     DecodedMessage& out) {
+  depth_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  m.z[0] = msg.depth;
+  out.parts.push_back(m);
+  return Decoded::Ok;
+}
+
+// All beacons may share one channel: a range of another beacon is not this sensor's.
+Decoded decode_range(const SensorSpec& spec, const void* data, int size, Measurement& m,
+                     DecodedMessage& out) {
+  range_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  if (msg.beacon_id != spec.id) return Decoded::OtherSensor;
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  m.id = msg.beacon_id;
+  m.z[0] = msg.range;
+  out.parts.push_back(m);
+  return Decoded::Ok;
+}
+
+// z = {velocity, yaw_rate, delta_left, delta_right}, aux = the interval dt (s).
+Decoded decode_odometry(const SensorSpec&, const void* data, int size, Measurement& m,
+                        DecodedMessage& out) {
+  wheel_odometry_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  m.z = {msg.velocity, msg.yaw_rate, msg.delta_left, msg.delta_right, 0.0, 0.0};
+  m.aux = msg.dt;
+  out.plausible = msg.dt >= 0.0 && msg.dt <= kMaxOdometryInterval;
+  out.parts.push_back(m);
+  return Decoded::Ok;
+}
+
+// One measurement per observation: z = {range, bearing}, id = landmark id (-1: unknown).
+Decoded decode_lrf(const SensorSpec&, const void* data, int size, Measurement& m,
+                   DecodedMessage& out) {
+  lrf_scan_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  int part = 0;
+  for (const auto& obs : msg.observations) {
+    Measurement& o = out.parts.emplace_back(m);
+    o.id = obs.landmark_id;
+    o.part = part++;
+    o.z[0] = obs.range;
+    o.z[1] = obs.bearing;
+  }
+  return Decoded::Ok;
+}
+
+DecodeFn decoder_of(SensorKind kind) {
+  switch (kind) {
+    case SensorKind::Attitude: return decode_ahrs;
+    case SensorKind::Velocity: return decode_dvl;
+    case SensorKind::Depth: return decode_depth;
+    case SensorKind::Range: return decode_range;
+    case SensorKind::Odometry: return decode_odometry;
+    case SensorKind::Landmark: return decode_lrf;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void decode_message(const SensorSpec& spec, int sensor, const void* data, int size,
+                    Utime arrival, DecodedMessage& out) {
+  out.parts.clear();
+  out.plausible = true;
+  Measurement m;
+  m.sensor = sensor;
+  m.kind = spec.kind;
+  m.arrival = arrival;
+  m.dim = dimension(spec.kind);
+  const DecodeFn decode = decoder_of(spec.kind);
+  out.outcome = decode != nullptr ? decode(spec, data, size, m, out) : Decoded::Malformed;
+  if (out.outcome != Decoded::Ok) out.parts.clear();
+}
+
+}  // namespace kfloc::estimator
