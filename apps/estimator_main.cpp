@@ -71,17 +71,11 @@ int main(int argc, char** argv) {
       }
       if (kfloc::monotonic_utime() - last_log > 10000000) {
         last_log = kfloc::monotonic_utime();
-        const auto& c = node.counters();
-        spdlog::info("received {} fused {} rejected {} late {} future {} duplicate {} invalid {} "
-                     "malformed {}", c.received, c.fused, c.rejected, c.late, c.future,
-                     c.duplicate, c.invalid, c.malformed);
+        spdlog::info("{}", to_string(node.counters()));
       }
     }
     node.flush();
-    const auto& c = node.counters();
-    spdlog::info("stopping: received {} fused {} rejected {} late {} future {} duplicate {} "
-                 "invalid {} malformed {}", c.received, c.fused, c.rejected, c.late, c.future,
-                 c.duplicate, c.invalid, c.malformed);
+    spdlog::info("stopping: {}", to_string(node.counters()));
     return 0;
   });
 }

@@ -97,10 +97,8 @@ int main(int argc, char** argv) {
     }
     for (auto& node : nodes) node->flush();
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const auto& c = nodes[i]->counters();
-      spdlog::info("{}: fused {} rejected {} late {} future {} duplicate {} invalid {} malformed {}",
-                   names.empty() ? filters[i] : names[i], c.fused, c.rejected, c.late, c.future,
-                   c.duplicate, c.invalid, c.malformed);
+      spdlog::info("{}: {}", names.empty() ? filters[i] : names[i],
+                   kfloc::estimator::to_string(nodes[i]->counters()));
     }
     spdlog::info("replayed {} events from {} into {}", events, in_path, out_path);
     return 0;

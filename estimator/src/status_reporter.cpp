@@ -134,6 +134,8 @@ estimator_status_t StatusReporter::status(std::int64_t seq) const {
     a.rejected_future = c.future;
     a.rejected_duplicate = c.duplicate;
     a.rejected_out_of_range = c.out_of_range;
+    a.rejected_unknown_id = c.unknown_id;
+    a.rejected_numeric = c.numeric;
     a.last_fused_utime = s.last_fused;
     a.stale = !valid_utime(now) || is_stale(i, now);
     if (a.stale) stale_names += (stale_names.empty() ? "" : ", ") + spec.name;

@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
   aid.fused = true;
   aid.fused_count = 100;
   aid.rejected_gate = 2;
+  aid.rejected_unknown_id = 3;
+  aid.rejected_numeric = 1;
   aid.last_fused_utime = 10;
   aid.stale = true;
 

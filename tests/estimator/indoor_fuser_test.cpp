@@ -18,7 +18,7 @@ struct RunResult {
   double max_error = 0.0;
   double mean_nees = 0.0;   // full state [x, y, theta], 3 dof
   int samples = 0;
-  int fused = 0, rejected_gate = 0, invalid = 0;
+  int fused = 0, rejected_gate = 0, unassociated = 0;
 };
 
 // Error statistics of the posteriors after each fused landmark update, after a 10 s warm-up.
@@ -28,7 +28,7 @@ class Scorer final : public RecordSink {
   void on_record(const UpdateRecord& r, const Estimate* post) override {
     if (r.result == FuseResult::Fused) ++result.fused;
     if (r.result == FuseResult::RejectedGate) ++result.rejected_gate;
-    if (r.result == FuseResult::RejectedInvalid) ++result.invalid;
+    if (r.result == FuseResult::RejectedUnknownId) ++result.unassociated;
     if (post == nullptr || post->utime < 10000000) return;
     const auto truth = testing::indoor_truth_at(data_, post->utime);
     Eigen::Vector3d e(post->x[0] - truth.x, post->x[1] - truth.y,
@@ -106,7 +106,7 @@ TEST_P(IndoorFuserTest, NearestNeighbourAssociationWithoutIds) {
   // In "id" mode, observations without an id cannot be associated: all dropped.
   const RunResult c = run(GetParam(), "id", without);
   EXPECT_EQ(c.fused, 0);
-  EXPECT_EQ(c.invalid, without.observations);
+  EXPECT_EQ(c.unassociated, without.observations);
 }
 
 TEST_P(IndoorFuserTest, FalseDetectionsAreGatedOut) {
@@ -134,7 +134,7 @@ TEST_P(IndoorFuserTest, FalseDetectionsAreGatedOut) {
   ids_opt.false_rate = 2.0;
   const auto with_ids = testing::make_indoor_dataset(120.0, 33, ids_opt);
   const RunResult ri = run(GetParam(), "id", with_ids);
-  EXPECT_EQ(ri.invalid, with_ids.false_detections);
+  EXPECT_EQ(ri.unassociated, with_ids.false_detections);
 }
 
 TEST_P(IndoorFuserTest, NoiseFreeDataIsTrackedExactlyAcrossLandmarkUpdatesAndLostOdometry) {

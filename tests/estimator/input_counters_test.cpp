@@ -1,6 +1,6 @@
-// Counting: every way a message can end is counted once, for its sensor and in total, and
-// the per-sensor invalid count includes what has a reason of its own (out of range,
-// malformed) as STATUS_<name> documents (docs/estimator-inputs.md).
+// Counting: every way a message can end is counted once under its own reason, for its sensor
+// and in total; the per-sensor invalid count includes the invalid inputs that have a reason of
+// their own (out of range, malformed) as STATUS_<name> documents (docs/estimator-inputs.md).
 #include <gtest/gtest.h>
 
 #include "kfloc/estimator/input_counters.hpp"
@@ -53,13 +53,23 @@ TEST(InputCounters, WhatTheFuserMadeOfAMeasurement) {
   c.processed(record(0, FuseResult::Fused));
   c.processed(record(0, FuseResult::Fused));
   c.processed(record(0, FuseResult::RejectedGate));
-  c.processed(record(0, FuseResult::RejectedInvalid));  // a filter failure, state kept
+  c.processed(record(0, FuseResult::RejectedInvalid));  // e.g. a kind the model does not take
+  c.processed(record(0, FuseResult::RejectedUnknownId));
+  c.processed(record(0, FuseResult::RejectedUnknownId));
+  c.processed(record(0, FuseResult::RejectedNumeric));
   c.processed(record(0, FuseResult::Input));
   c.processed(record(0, FuseResult::Initialising));
   EXPECT_EQ(c.sensor(0).fused, 2);
   EXPECT_EQ(c.sensor(0).rejected_gate, 1);
   EXPECT_EQ(c.sensor(0).invalid, 1);
+  EXPECT_EQ(c.sensor(0).unknown_id, 2);
+  EXPECT_EQ(c.sensor(0).numeric, 1);
   EXPECT_EQ(c.totals().fused, 2);
   EXPECT_EQ(c.totals().rejected, 1);
   EXPECT_EQ(c.totals().invalid, 1);
+  EXPECT_EQ(c.totals().unknown_id, 2);
+  EXPECT_EQ(c.totals().numeric, 1);
+  EXPECT_EQ(to_string(c.totals()),
+            "received 0 fused 2 rejected 1 late 0 future 0 duplicate 0 invalid 1 "
+            "(out of range 0, malformed 0) unknown id 2 numeric 1");
 }

@@ -46,8 +46,8 @@ def test_python_decodes_cpp_messages(samples):
     assert status.health == kfloc.estimator_status_t.HEALTH_DEGRADED
     assert status.message == "range3 stale"
     aid = status.sensors[0]
-    assert (aid.sensor, aid.nz, aid.fused_count, aid.rejected_gate, aid.stale) == (
-        "range3", 1, 100, 2, True)
+    assert (aid.sensor, aid.nz, aid.fused_count, aid.rejected_gate, aid.rejected_unknown_id,
+            aid.rejected_numeric, aid.stale) == ("range3", 1, 100, 2, 3, 1, True)
     assert list(aid.innovation_variance) == [0.0125]
 
 

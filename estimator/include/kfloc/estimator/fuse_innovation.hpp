@@ -11,8 +11,10 @@ template <class Filter, int N, int M>
 void fuse_innovation(Filter& filter, const filter::Innovation<N, M>& inn, UpdateRecord& out) {
   out.nz = M;
   out.measurement.template head<M>() = inn.z;
-  if (!inn.valid()) {
-    out.result = FuseResult::RejectedInvalid;
+  if (!inn.valid()) {  // a non-finite z or R is invalid input; a failed inversion numeric
+    out.result = inn.status == filter::InnovationStatus::RejectedInvalid
+                     ? FuseResult::RejectedInvalid
+                     : FuseResult::RejectedNumeric;
     return;
   }
   out.innovation.template head<M>() = inn.nu;
@@ -24,7 +26,7 @@ void fuse_innovation(Filter& filter, const filter::Innovation<N, M>& inn, Update
     return;
   }
   out.result = filter.correct(inn) == filter::UpdateStatus::Fused ? FuseResult::Fused
-                                                                  : FuseResult::RejectedInvalid;
+                                                                  : FuseResult::RejectedNumeric;
 }
 
 }  // namespace kfloc::estimator

@@ -14,7 +14,9 @@ constexpr int kMaxState = 11;
 enum class FuseResult : std::uint8_t {
   Fused,
   RejectedGate,     // chi-square test failed (an outlier)
-  RejectedInvalid,  // non-finite value, or a filter failure (state kept)
+  RejectedInvalid,  // invalid input: non-finite, time out of range, a kind the model does not take
+  RejectedUnknownId,  // no such beacon or landmark, or no landmark it could be associated with
+  RejectedNumeric,  // the filter could not use it: numeric failure (state kept)
   Input,            // an input (attitude, odometry) taken by the process model
   Initialising,     // used to initialise the filter, or waiting for enough data
   Late,             // older than the fusion horizon: dropped

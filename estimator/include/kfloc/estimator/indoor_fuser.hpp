@@ -174,11 +174,11 @@ class IndoorFuser {
     }
     const Utime start = m.utime - to_utime(dt);
     if (!initialized_ && !initialize(start)) {
-      out.result = FuseResult::RejectedInvalid;
+      out.result = FuseResult::RejectedNumeric;
       return;
     }
     out.result = odometry_step(filter_, time_, rate_, m) ? FuseResult::Input
-                                                         : FuseResult::RejectedInvalid;
+                                                         : FuseResult::RejectedNumeric;
   }
 
   // What the odometry has told: the latest interval's rate and the time it ended.
@@ -208,12 +208,12 @@ class IndoorFuser {
 
   void apply_landmark(const Measurement& m, UpdateRecord& out) {
     if (!initialized_ && !initialize(m.utime)) {
-      out.result = FuseResult::RejectedInvalid;
+      out.result = FuseResult::RejectedNumeric;
       return;
     }
     if (m.utime > time_) {
       if (!predict(filter_, extrapolation(rate_, time_, m.utime), m.utime - time_)) {
-        out.result = FuseResult::RejectedInvalid;
+        out.result = FuseResult::RejectedNumeric;
         return;
       }
       time_ = m.utime;
@@ -223,7 +223,7 @@ class IndoorFuser {
       const models::RangeBearing* lm = landmark_by_id(m.id);
       if (lm == nullptr) {
         ++unassociated_;
-        out.result = FuseResult::RejectedInvalid;
+        out.result = FuseResult::RejectedUnknownId;
         return;
       }
       const auto R = params_.lrf_noise.covariance_for(*lm, filter_.state());
@@ -232,14 +232,14 @@ class IndoorFuser {
     }
     if (params_.association == AssociationMode::Id || params_.landmarks.empty()) {
       ++unassociated_;
-      out.result = FuseResult::RejectedInvalid;
+      out.result = FuseResult::RejectedUnknownId;
       return;
     }
     const auto a = models::nearest_landmark(filter_, params_.landmarks.data(),
                                             params_.landmarks.size(), z, params_.lrf_noise, gate_);
     if (a.best < 0) {
       ++unassociated_;
-      out.result = FuseResult::RejectedInvalid;
+      out.result = FuseResult::RejectedUnknownId;
       return;
     }
     if (a.in_gate > 1) ++ambiguous_;

@@ -4,21 +4,28 @@
 // to the process's log lines.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "kfloc/estimator/fusion_records.hpp"
 
 namespace kfloc::estimator {
 
+// The reasons are distinct (docs/estimator-inputs.md): invalid input (of which out of range),
+// late, future, duplicate, unknown beacon or landmark, numeric failure, the gate.
 struct SensorCounts {
   std::int64_t received = 0, fused = 0, rejected_gate = 0, invalid = 0, late = 0, future = 0,
-               duplicate = 0, out_of_range = 0;
+               duplicate = 0, out_of_range = 0, unknown_id = 0, numeric = 0;
 };
 
 struct TotalCounts {
   std::int64_t received = 0, malformed = 0, unknown_channel = 0, invalid = 0, late = 0,
-               future = 0, duplicate = 0, out_of_range = 0, fused = 0, rejected = 0;
+               future = 0, duplicate = 0, out_of_range = 0, unknown_id = 0, numeric = 0,
+               fused = 0, rejected = 0;
 };
+
+// One line for the process log: "received 10 fused 8 rejected 1 ...".
+std::string to_string(const TotalCounts& c);
 
 class InputCounters {
  public:
@@ -34,7 +41,7 @@ class InputCounters {
     ++totals_.malformed;
     ++of(sensor).invalid;
   }
-  // A value that cannot be used: non-finite, a time out of range, no fix, a filter failure.
+  // Invalid input: non-finite, a time out of range, no fix.
   void invalid(int sensor) {
     ++of(sensor).invalid;
     ++totals_.invalid;

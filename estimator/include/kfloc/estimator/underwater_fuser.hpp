@@ -151,7 +151,7 @@ class UnderwaterFuser {
       return;
     }
     if (!predict_to(m.utime)) {
-      out.result = FuseResult::RejectedInvalid;
+      out.result = FuseResult::RejectedNumeric;
       reset();
       return;
     }
@@ -170,7 +170,7 @@ class UnderwaterFuser {
       case SensorKind::Range: {
         const auto* beacon = beacon_for(m.sensor);
         if (beacon == nullptr) {
-          out.result = FuseResult::RejectedInvalid;
+          out.result = FuseResult::RejectedUnknownId;
           return;
         }
         const filter::Vector<1> z(m.z[0]);
