@@ -11,6 +11,7 @@
 #include "kfloc/common/process.hpp"
 #include "kfloc/common/shutdown.hpp"
 #include "kfloc/estimator/estimator_node.hpp"
+#include "kfloc/estimator/input_replay.hpp"
 
 namespace {
 
@@ -33,6 +34,58 @@ class LogPublisher final : public kfloc::estimator::Publisher {
   int64_t timestamp_ = 0;
 };
 
+using Nodes = std::vector<std::unique_ptr<kfloc::estimator::EstimatorNode>>;
+
+// Every node sees the log's events in the order lcm-logger wrote them.
+std::int64_t replay_in_log_order(lcm::LogFile& in, Nodes& nodes,
+                                 const std::vector<std::set<std::string>>& subscribed,
+                                 LogPublisher& publisher, bool estimates_only) {
+  std::int64_t events = 0;
+  while (const lcm::LogEvent* event = in.readNextEvent()) {
+    if (kfloc::shutdown_requested()) break;
+    publisher.set_timestamp(event->timestamp);
+    if (!estimates_only) publisher.publish(event->channel, event->data, event->datalen);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      if (!subscribed[i].count(event->channel)) continue;
+      nodes[i]->on_message(event->channel, event->data, event->datalen, event->timestamp);
+    }
+    ++events;
+  }
+  for (auto& node : nodes) node->flush();
+  return events;
+}
+
+// Each node sees its inputs in the order the live estimator of its name received them.
+std::int64_t replay_following_inputs(lcm::LogFile& in, Nodes& nodes, LogPublisher& publisher,
+                                     bool estimates_only) {
+  std::vector<kfloc::estimator::LoggedEvent> log;
+  while (const lcm::LogEvent* e = in.readNextEvent()) {
+    const auto* p = static_cast<const std::uint8_t*>(e->data);
+    log.push_back({e->channel, e->timestamp, {p, p + e->datalen}});
+    publisher.set_timestamp(e->timestamp);
+    if (!estimates_only) publisher.publish(e->channel, e->data, e->datalen);
+  }
+  for (std::size_t i = 0; i < nodes.size() && !log.empty(); ++i) {
+    const auto order = kfloc::estimator::follow_inputs(log, *nodes[i]);
+    spdlog::info("{}: {} inputs in {} batches; {} of them not in the log, {} in the log not "
+                 "taken live", nodes[i]->inputs_channel(), order.recorded, order.batches,
+                 order.missing, order.unheard);
+    if (order.missing > 0) {
+      spdlog::warn("{}: the log lost {} inputs of the live run: the replay cannot match it",
+                   nodes[i]->inputs_channel(), order.missing);
+    }
+    for (const std::size_t k : order.events) {
+      if (kfloc::shutdown_requested()) break;
+      const auto& e = log[k];
+      publisher.set_timestamp(e.timestamp);
+      nodes[i]->on_message(e.channel, e.data.data(), static_cast<int>(e.data.size()),
+                           e.timestamp);
+    }
+    nodes[i]->flush();
+  }
+  return static_cast<std::int64_t>(log.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -41,7 +94,7 @@ int main(int argc, char** argv) {
   kfloc::add_process_options(app, common);
   std::string config_path, in_path, out_path;
   std::vector<std::string> filters{"ekf"}, names, sections;
-  bool estimates_only = false;
+  bool estimates_only = false, follow_inputs = false;
   app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--in", in_path, "input lcm-log")->required()->check(CLI::ExistingFile);
@@ -52,6 +105,9 @@ int main(int argc, char** argv) {
   app.add_option("--section", sections,
                  "estimator sections of the scenario, one per --filter (default: estimator)");
   app.add_flag("--estimates-only", estimates_only, "do not copy the input events");
+  app.add_flag("--follow-inputs", follow_inputs,
+               "feed each estimator its inputs in the order the live one received them "
+               "(its INPUTS_<NAME> in the log), to reproduce a live run bit for bit");
 
   return kfloc::run_process("kfloc-replay", app, common, argc, argv, [&]() -> int {
     if ((!names.empty() && names.size() != filters.size()) ||
@@ -80,22 +136,13 @@ int main(int argc, char** argv) {
       subscribed.emplace_back(channels.begin(), channels.end());
     }
 
-    std::int64_t events = 0;
-    while (const lcm::LogEvent* event = in.readNextEvent()) {
-      if (kfloc::shutdown_requested()) break;
-      publisher.set_timestamp(event->timestamp);
-      if (!estimates_only) publisher.publish(event->channel, event->data, event->datalen);
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        if (!subscribed[i].count(event->channel)) continue;
-        nodes[i]->on_message(event->channel, event->data, event->datalen, event->timestamp);
-      }
-      ++events;
-    }
+    const std::int64_t events =
+        follow_inputs ? replay_following_inputs(in, nodes, publisher, estimates_only)
+                      : replay_in_log_order(in, nodes, subscribed, publisher, estimates_only);
     if (events == 0 && !kfloc::shutdown_requested()) {
       spdlog::error("{}: no LCM log event in it: not an lcm-log file, or empty", in_path);
       return kfloc::kExitUsage;
     }
-    for (auto& node : nodes) node->flush();
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       spdlog::info("{}: {}", names.empty() ? filters[i] : names[i],
                    kfloc::estimator::to_string(nodes[i]->counters()));

@@ -6,6 +6,8 @@ add_subdirectory(filter)
 add_library(kfloc_estimator
   src/message_decoder.cpp
   src/input_counters.cpp
+  src/input_order.cpp
+  src/input_replay.cpp
   src/output_publisher.cpp
   src/status_reporter.cpp
   src/estimator_node.cpp

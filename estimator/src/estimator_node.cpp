@@ -23,6 +23,7 @@ NodeOptions read_node_options(const Config& estimator_section, const std::string
     o.status_rate = out->get_nonnegative("status_rate", o.status_rate);
     if (o.status_rate > 100.0) out->fail("status_rate", "must be <= 100 Hz (0: off)");
     o.publish_innovations = out->get<bool>("publish_innovations", o.publish_innovations);
+    o.record_inputs = out->get<bool>("record_inputs", o.record_inputs);
     o.converged_position_sigma =
         out->get_positive("converged_position_sigma", o.converged_position_sigma);
   }
@@ -36,8 +37,15 @@ EstimatorNode::EstimatorNode(std::unique_ptr<EstimatorCore> core, NodeOptions op
       counters_(core_->sensors().size()),
       output_(publisher, *core_, options_.name),
       status_(*core_, counters_,
-              StatusOptions{options_.name, options_.status_rate, options_.converged_position_sigma}) {
+              StatusOptions{options_.name, options_.status_rate, options_.converged_position_sigma}),
+      inputs_(channels(), options_.name) {
   decoded_.parts.reserve(kReservedParts);
+  output_.reserve(inputs_.max_encoded_size());
+  const auto inputs = channels();
+  for (const auto& s : core_->sensors()) {
+    channel_of_sensor_.push_back(static_cast<int>(
+        std::find(inputs.begin(), inputs.end(), s.channel) - inputs.begin()));
+  }
 }
 
 std::vector<std::string> EstimatorNode::channels() const {
@@ -77,13 +85,19 @@ bool EstimatorNode::handle(int sensor, const void* data, int size, Utime arrival
       spdlog::debug("malformed message for sensor {} dropped", spec.name);
       return true;
     case Decoded::NoFix:
-      counters_.received(sensor);
-      counters_.invalid(sensor);
-      return true;
     case Decoded::Ok:
       break;
   }
+  if (options_.record_inputs) {
+    inputs_.record(channel_of_sensor_[static_cast<std::size_t>(sensor)], decoded_.utime,
+                   decoded_.seq);
+    if (inputs_.full()) send_inputs();
+  }
   counters_.received(sensor);
+  if (decoded_.outcome == Decoded::NoFix) {
+    counters_.invalid(sensor);
+    return true;
+  }
   for (const Measurement& m : decoded_.parts) {
     if (!m.finite()) {
       counters_.invalid(sensor);
@@ -156,8 +170,34 @@ void EstimatorNode::publish_status_if_due() {
   estimator_status_t msg = status_.status(output_.next_status_seq());
   output_.status(msg);
   status_.reported();
+  send_inputs();
 }
 
-void EstimatorNode::flush() { publish_status_if_due(); }
+void EstimatorNode::send_inputs() {
+  if (inputs_.empty()) return;
+  output_.inputs(inputs_.batch(std::max<Utime>(0, core_->newest())));
+  inputs_.clear();
+}
+
+void EstimatorNode::flush() {
+  publish_status_if_due();
+  send_inputs();
+}
+
+bool EstimatorNode::input_key(const std::string& channel, const void* data, int size,
+                              InputKey& key) const {
+  const auto& specs = core_->sensors();
+  DecodedMessage decoded;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    if (specs[i].channel != channel) continue;
+    decode_message(specs[i], static_cast<int>(i), data, size, 0, decoded);
+    if (decoded.outcome == Decoded::Ok || decoded.outcome == Decoded::NoFix) {
+      key = {channel_of_sensor_[i], decoded.utime, decoded.seq};
+      return true;
+    }
+    if (decoded.outcome == Decoded::Malformed) return false;
+  }
+  return false;
+}
 
 }  // namespace kfloc::estimator

@@ -37,9 +37,9 @@ Decoded decode_dvl(const SensorSpec&, const void* data, int size, Measurement& m
                    DecodedMessage& out) {
   dvl_t msg{};
   if (!decode_exact(data, size, msg)) return Decoded::Malformed;
-  if (!msg.bottom_lock) return Decoded::NoFix;  // no valid velocity without bottom lock
   m.utime = msg.utime;
   m.seq = msg.seq;
+  if (!msg.bottom_lock) return Decoded::NoFix;  // no valid velocity without bottom lock
   for (int k = 0; k < 3; ++k) m.z[static_cast<std::size_t>(k)] = msg.velocity[k];
   out.parts.push_back(m);
   return Decoded::Ok;
@@ -127,6 +127,8 @@ void decode_message(const SensorSpec& spec, int sensor, const void* data, int si
   m.dim = dimension(spec.kind);
   const DecodeFn decode = decoder_of(spec.kind);
   out.outcome = decode != nullptr ? decode(spec, data, size, m, out) : Decoded::Malformed;
+  out.utime = m.utime;
+  out.seq = m.seq;
   if (out.outcome != Decoded::Ok) out.parts.clear();
 }
 

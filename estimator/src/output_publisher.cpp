@@ -19,6 +19,7 @@ OutputPublisher::OutputPublisher(Publisher& publisher, const EstimatorCore& core
   est_channel_ = "EST_" + suffix;
   status_channel_ = "STATUS_" + suffix;
   innov_channel_ = "INNOV_" + suffix;
+  inputs_channel_ = "INPUTS_" + suffix;
   est_msg_.filter = name;
   est_msg_.algorithm = core.algorithm();
   est_msg_.model = core.model();
@@ -85,6 +86,11 @@ void OutputPublisher::innovation(const UpdateRecord& record) {
 void OutputPublisher::status(estimator_status_t& msg) {
   msg.seq = status_seq_++;
   send(status_channel_, msg);
+}
+
+void OutputPublisher::inputs(input_order_t& msg) {
+  msg.seq = inputs_seq_++;
+  send(inputs_channel_, msg);
 }
 
 }  // namespace kfloc::estimator

@@ -32,11 +32,14 @@ struct NodeRun {
   void feed(const Message& m) {
     node->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
   }
-  // Estimates and innovations (status carries the counters that are meant to differ).
+  // Estimates and innovations (the status carries the counters and INPUTS the record of
+  // the inputs, which are meant to differ).
   std::vector<Message> outputs() const {
     std::vector<Message> out;
     for (const auto& m : pub.messages) {
-      if (m.channel.rfind("STATUS_", 0) != 0) out.push_back(m);
+      if (m.channel.rfind("STATUS_", 0) != 0 && m.channel.rfind("INPUTS_", 0) != 0) {
+        out.push_back(m);
+      }
     }
     return out;
   }

@@ -13,6 +13,7 @@
 
 #include "kfloc/estimator/estimator_core.hpp"
 #include "kfloc/estimator/input_counters.hpp"
+#include "kfloc/estimator/input_order.hpp"
 #include "kfloc/estimator/message_decoder.hpp"
 #include "kfloc/estimator/output_publisher.hpp"
 #include "kfloc/estimator/status_reporter.hpp"
@@ -25,6 +26,8 @@ struct NodeOptions {
   bool publish_after_update = true;
   double status_rate = 2.0;      // Hz (simulated time)
   bool publish_innovations = true;
+  // INPUTS_<NAME>: the arrival order of the inputs, for kfloc-replay --follow-inputs.
+  bool record_inputs = true;
   // Health stays INITIALIZING after (re)initialisation until the position uncertainty,
   // sqrt(trace) of the fused position covariance, is below this (m).
   double converged_position_sigma = 0.25;
@@ -52,6 +55,17 @@ class EstimatorNode final : private RecordSink {
   // Status message as it would be published now.
   estimator_status_t status() const { return status_.status(output_.next_status_seq()); }
 
+  // What identifies a message of this node's inputs in a log: its channel (an index into
+  // channels()) and its own utime and seq; false for a message the node would not take
+  // (unknown channel, malformed). INPUTS_<NAME> records these in arrival order.
+  struct InputKey {
+    int channel = -1;
+    Utime utime = 0;
+    std::int64_t seq = 0;
+  };
+  bool input_key(const std::string& channel, const void* data, int size, InputKey& key) const;
+  const std::string& inputs_channel() const { return output_.inputs_channel(); }
+
  private:
   void on_time(Utime t) override;
   void on_record(const UpdateRecord& record, const Estimate* after_update) override;
@@ -59,6 +73,7 @@ class EstimatorNode final : private RecordSink {
   void push(const Measurement& m);
   void start_new_time_base();
   void publish_status_if_due();
+  void send_inputs();
 
   std::unique_ptr<EstimatorCore> core_;
   NodeOptions options_;
@@ -66,6 +81,8 @@ class EstimatorNode final : private RecordSink {
   OutputPublisher output_;
   StatusReporter status_;
   DecodedMessage decoded_;  // reused: decoding allocates nothing in steady state
+  InputOrder inputs_;
+  std::vector<int> channel_of_sensor_;  // index into channels() per configured sensor
   Utime next_publish_ = -1;
   bool accepted_ = false;  // on_record ran for the measurement being pushed
   std::int64_t jumps_seen_ = 0;

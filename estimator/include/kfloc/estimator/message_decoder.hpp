@@ -20,6 +20,9 @@ enum class Decoded : std::uint8_t {
 
 struct DecodedMessage {
   Decoded outcome = Decoded::Malformed;
+  // The message's own utime and seq (Ok and NoFix): what identifies it in a log.
+  Utime utime = 0;
+  std::int64_t seq = 0;
   // Kind-specific sanity of the message beyond the per-component limits (the odometry
   // interval): false makes every part out of range.
   bool plausible = true;

@@ -1,0 +1,31 @@
+#pragma once
+// kfloc-replay --follow-inputs: a node's inputs from a log in the order the live estimator
+// received them (its INPUTS_<NAME> batches), not in the order lcm-logger wrote them.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kfloc/estimator/estimator_node.hpp"
+
+namespace kfloc::estimator {
+
+struct LoggedEvent {
+  std::string channel;
+  std::int64_t timestamp = 0;  // the logger's receive time, us
+  std::vector<std::uint8_t> data;
+};
+
+struct FollowedInputs {
+  std::vector<std::size_t> events;  // indices into the log, in live arrival order
+  std::int64_t batches = 0;         // INPUTS_<NAME> messages read
+  std::int64_t recorded = 0;        // inputs they list
+  std::int64_t missing = 0;         // listed but not in the log (the logger lost them)
+  std::int64_t unheard = 0;         // input events in the log the live estimator never took
+};
+
+// Throws std::runtime_error when the log holds no INPUTS_<NAME> of the node or one that does
+// not decode. A recorded input the log holds several copies of takes them in log order.
+FollowedInputs follow_inputs(const std::vector<LoggedEvent>& log, const EstimatorNode& node);
+
+}  // namespace kfloc::estimator

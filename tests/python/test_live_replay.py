@@ -1,0 +1,55 @@
+"""Live vs replay, end to end: the shipped underwater launch file runs for a few seconds in a
+private network namespace (simulator, seven drivers, an EKF and a UKF estimator, lcm-logger),
+then kfloc-replay --follow-inputs runs the same estimators over the run's log. Each live
+estimator recorded the order it received its inputs in (INPUTS_<NAME>); followed, the replay
+publishes the same EST_<NAME> and INNOV_<NAME> bytes as the live run, message for message.
+(In the logger's order it need not: two receivers of multicast traffic from several senders
+can hear them interleaved differently, docs/engine.md.)
+"""
+import os
+import subprocess
+import sys
+
+import pytest
+
+from kfloc_py import netns
+
+CHANNELS = ["EST_EKF", "INNOV_EKF", "EST_UKF", "INNOV_UKF"]
+
+
+def channels(path):
+    import lcm
+    out = {c: [] for c in CHANNELS}
+    log = lcm.EventLog(str(path), "r")
+    for e in log:
+        if e.channel in out:
+            out[e.channel].append(e.data)
+    log.close()
+    return out
+
+
+def test_replay_following_the_recorded_inputs_equals_the_live_run(root, build_dir, tmp_path):
+    if not netns.available() or subprocess.run(netns.wrap(["true"]),
+                                               capture_output=True).returncode != 0:
+        pytest.skip("no private network namespace (unshare --net) on this machine")
+    env = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{root / 'scripts'}",
+               KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(root))
+    env.pop("LCM_DEFAULT_URL", None)
+    run = tmp_path / "run"
+    launch = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch",
+                                        root / "config/launch/underwater.yaml",
+                                        "--duration", "8", "--speed", "1", "--out", run]),
+                            env=env, capture_output=True, text=True, timeout=60)
+    assert launch.returncode == 0, launch.stdout[-2000:] + launch.stderr[-2000:]
+    replayed = tmp_path / "replay.lcmlog"
+    replay = subprocess.run([build_dir / "bin" / "kfloc-replay", "--config",
+                             root / "config/underwater.yaml", "--in", run / "run.lcmlog",
+                             "--out", replayed, "--filter", "ekf", "--filter", "ukf",
+                             "--follow-inputs", "--estimates-only"],
+                            capture_output=True, text=True, timeout=60)
+    assert replay.returncode == 0, replay.stderr
+    assert "not in the log" in replay.stderr and "lost" not in replay.stderr, replay.stderr
+    live, again = channels(run / "run.lcmlog"), channels(replayed)
+    for c in CHANNELS:
+        assert len(live[c]) > 300, (c, len(live[c]))
+        assert again[c] == live[c], c
