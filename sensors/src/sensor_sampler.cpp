@@ -32,6 +32,7 @@ void SensorSampler::push_truth(const scenario::TruthState& truth, std::vector<Me
     return;
   }
   source_->on_truth(truth);
+  if (first_truth_ < 0) first_truth_ = truth.utime;
   for (int resolved = 0; next_instant_ <= truth.utime && resolved < kMaxInstantsPerTruth;
        ++resolved) {
     Measurement m;
@@ -43,6 +44,10 @@ void SensorSampler::push_truth(const scenario::TruthState& truth, std::vector<Me
     const auto state = truth_.at(m.utime);
     source_->measure(t, state, m);  // called for every instant: streams stay aligned
     advance_clock();
+    if (m.utime < first_truth_) {
+      ++counters_.before_start;
+      continue;
+    }
     m.latency = params_.latency;
     if (!state) {
       ++counters_.no_truth;

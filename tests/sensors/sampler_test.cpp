@@ -94,10 +94,16 @@ TEST(SensorSampler, AProcessJoiningLateProducesTheSameSamples) {
     early.push_truth(truth[k], a);
     if (k >= 750) late.push_truth(truth[k], b);
   }
+  for (const auto& m : b) EXPECT_GE(m.utime, truth[750].utime);
+  const std::size_t all_late = b.size();
   a = measured_only(a);
   b = measured_only(b);
   ASSERT_GT(b.size(), 40u);
-  EXPECT_EQ(late.counters().no_truth, 37);  // instants 0.2 .. 7.4 s had no truth yet
+  // Instants 0.2 .. 7.4 s came before the process joined: drawn, not handed out.
+  EXPECT_EQ(late.counters().before_start, 37);
+  EXPECT_EQ(late.counters().no_truth, 0);
+  EXPECT_EQ(static_cast<std::int64_t>(all_late),
+            late.counters().instants - late.counters().before_start);
   std::size_t matched = 0;
   for (const auto& m : b) {
     for (const auto& n : a) {
@@ -127,7 +133,7 @@ TEST(SensorSampler, DropoutsShowAsSequenceGapsAndBadTruthIsCounted) {
   }
   EXPECT_EQ(depth.counters().truth_rejected, 2);
   const auto& c = depth.counters();
-  EXPECT_EQ(c.instants, c.produced + c.dropped + c.no_truth);
+  EXPECT_EQ(c.instants, c.produced + c.dropped + c.no_truth + c.before_start);
   // Every instant comes out, with what became of it (SIM_NOISE annotates each).
   ASSERT_EQ(static_cast<std::int64_t>(out.size()), c.instants);
   std::int64_t dropouts = 0, missing_truth = 0;

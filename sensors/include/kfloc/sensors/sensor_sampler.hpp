@@ -25,8 +25,10 @@ struct SamplerCounters {
   std::int64_t instants = 0;     // sample instants passed
   std::int64_t produced = 0;     // measurements handed out
   std::int64_t dropped = 0;      // dropouts (not published)
-  std::int64_t no_truth = 0;     // instants without a usable truth state (before the
-                                 // first truth, or a gap in the stream)
+  std::int64_t no_truth = 0;     // instants without a usable truth state (a gap in the
+                                 // stream after the first truth)
+  std::int64_t before_start = 0;  // instants before the first truth this process received:
+                                  // a driver started (or restarted) late; not handed out
   std::int64_t truth_rejected = 0;  // truth samples not newer than the last, or non-finite
 };
 
@@ -36,7 +38,11 @@ class SensorSampler {
 
   // Feeds one truth sample; appends one Measurement per sample instant now resolved
   // (instant <= truth.utime), each with its outcome: only Measured ones are published,
-  // every one is annotated. Non-finite or out-of-order truth is counted and ignored.
+  // every one is annotated. Instants before the first truth are not this process's: they
+  // advance the random streams (so that instant i is the same whenever the process joined)
+  // but are not handed out, else a driver restarted an hour into a run would annotate
+  // every instant of that hour in one burst. Non-finite or out-of-order truth is counted
+  // and ignored.
   void push_truth(const scenario::TruthState& truth, std::vector<Measurement>& out);
 
   const scenario::SensorParams& params() const { return params_; }
@@ -54,6 +60,7 @@ class SensorSampler {
   std::unique_ptr<MeasurementSource> source_;
   double next_instant_s_ = 0.0;
   Utime next_instant_ = 0;
+  Utime first_truth_ = -1;  // utime of the first accepted truth, -1: none yet
   SamplerCounters counters_;
 };
 
