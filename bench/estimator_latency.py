@@ -137,7 +137,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not args.inside:  # run again inside a private network namespace
         sys.path.insert(0, str(ROOT / "scripts"))
-        from kfloc_py import netns
+        from kfloc_py.launch import netns
         return subprocess.call(netns.wrap([sys.executable, __file__, "--inside"] +
                                           (argv if argv is not None else sys.argv[1:])))
     speeds, filters = args.speed or [1.0, 10.0], args.filter or ["ekf", "ukf"]

@@ -6,7 +6,7 @@ import pathlib
 import sys
 import tempfile
 
-from kfloc_py import launch_file
+from kfloc_py.launch import file as launch_file
 
 TMP = pathlib.Path(tempfile.mkdtemp(prefix="kfloc-fuzz-")) / "config" / "launch"
 TMP.mkdir(parents=True)

@@ -71,7 +71,7 @@ def listener_env(build_dir):
 
 def run_in_netns(test_file, build_dir, config):
     """Runs `test_file` as the listener (its __main__) in a private network namespace."""
-    from kfloc_py import netns
+    from kfloc_py.launch import netns
     if not netns.available() or subprocess.run(netns.wrap(["true"]),
                                                capture_output=True).returncode != 0:
         pytest.skip("no private network namespace (unshare --net) on this machine")

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from kfloc_py import evaluate, synthetic_log, tum
+from kfloc_py.evaluation import evaluate, tum
+from kfloc_py.logs import synthetic
 
 SIGMA = (0.1, 0.2, 0.3)
 OFFSET = (0.5, 0.0, 0.0)
@@ -16,14 +17,14 @@ OFFSET = (0.5, 0.0, 0.0)
 @pytest.fixture(scope="module")
 def log_path(tmp_path_factory):
     path = tmp_path_factory.mktemp("eval") / "synthetic.lcmlog"
-    extra = synthetic_log.combine_extras(
+    extra = synthetic.combine_extras(
         # Two states without a truth (as the underwater sensor errors): left out of the full
         # NEES, which then uses the marginal covariance of the six vehicle states.
-        synthetic_log.estimator_channels("ekf", "ekf", sigma=SIGMA, seed=11,
+        synthetic.estimator_channels("ekf", "ekf", sigma=SIGMA, seed=11,
                                          extra_states=("dvl_error_u", "range_error")),
-        synthetic_log.estimator_channels("biased", "ukf", sigma=(0.01, 0.01, 0.01), offset=OFFSET,
+        synthetic.estimator_channels("biased", "ukf", sigma=(0.01, 0.01, 0.01), offset=OFFSET,
                                          cov_scale=1.0, seed=12, innovations_of=()))
-    synthetic_log.write_sensor_log(path, duration=60.0, seed=5, extra=extra)
+    synthetic.write_sensor_log(path, duration=60.0, seed=5, extra=extra)
     return path
 
 

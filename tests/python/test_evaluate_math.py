@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
-from kfloc_py import consistency, crlb, stats, tum
-from kfloc_py.truth import Truth, quaternion_from_euler, rotation_body_to_world, wrap_angle
+from kfloc_py.common import stats
+from kfloc_py.evaluation import consistency, crlb, tum
+from kfloc_py.logs.truth import Truth, quaternion_from_euler, rotation_body_to_world, wrap_angle
 
 
 def test_error_statistics_of_constant_offset():
@@ -182,7 +183,7 @@ def test_crlb_depth_only_variance_and_process_noise_growth():
 def test_position_nees_of_a_planar_estimator_uses_the_xy_block():
     """The indoor estimator publishes z variance 0 (z = 0 is known): the NEES is then taken
     over x-y with 2 dof instead of being NaN; a 3-D covariance keeps 3 dof."""
-    from kfloc_py import consistency
+    from kfloc_py.evaluation import consistency
     rng = np.random.default_rng(4)
     n = 4000
     cov = np.zeros((n, 3, 3))
@@ -203,7 +204,7 @@ def test_scan_outliers_are_judged_per_observation():
     """An LRF scan's SIM_NOISE flags the whole scan when one observation is false; gating is
     judged per observation, matched by the measured value (innovations.injected)."""
     import kfloc
-    from kfloc_py import innovations
+    from kfloc_py.evaluation import innovations
 
     def noise(utime, clean, measured):
         m = kfloc.sensor_noise_t()

@@ -131,7 +131,7 @@ def test_verify_sensors_passes_on_an_indoor_batch_log(build_dir, env, tmp_path):
                     str(ROOT / "config" / "indoor.yaml"), "--out", str(log), "--seed", "5"],
                    check=True, env=env)
     out = tmp_path / "verify.json"
-    result = subprocess.run([sys.executable, "-m", "kfloc_py.verify_sensors", str(log), "--json", str(out)],
+    result = subprocess.run([sys.executable, "-m", "kfloc_py.sensors.verify", str(log), "--json", str(out)],
                             env=env, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
     checks = {(c["sensor"], c["parameter"]) for c in json.loads(out.read_text())["checks"]}

@@ -17,7 +17,7 @@ import time
 
 import pytest
 
-from kfloc_py import launch_file, netns
+from kfloc_py.launch import file as launch_file, netns
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FIXTURES = ROOT / "tests" / "fixtures" / "launch"
@@ -37,7 +37,7 @@ def env(build_dir):
 
 
 def launch_argv(*args):
-    return netns.wrap([sys.executable, "-m", "kfloc_py.launch", *map(str, args)])
+    return netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher", *map(str, args)])
 
 
 def run_launch(env, *args, timeout=30):
@@ -513,7 +513,7 @@ def test_cli_reports_errors_before_starting_anything(env, tmp_path):
             command: [no-such-kfloc-program, --x]
         """)
     out = tmp_path / "run"
-    result = subprocess.run([sys.executable, "-m", "kfloc_py.launch", str(path), "--out",
+    result = subprocess.run([sys.executable, "-m", "kfloc_py.launch.launcher", str(path), "--out",
                              str(out)], env=env, capture_output=True, text=True, timeout=10)
     assert result.returncode == 2
     assert f"{path}:2: processes (ghost).command[0]: 'no-such-kfloc-program' not found" \
@@ -537,7 +537,7 @@ def test_wrapper_script_shows_help(env):
 
 def test_bad_lcm_url_is_an_error_before_any_process_starts(env, tmp_path):
     out = tmp_path / "run"
-    result = subprocess.run([sys.executable, "-m", "kfloc_py.launch",
+    result = subprocess.run([sys.executable, "-m", "kfloc_py.launch.launcher",
                              str(FIXTURES / "two-publishers.yaml"), "--out", str(out),
                              "--lcm-url", "bogus://nowhere"],
                             env=env, capture_output=True, text=True, timeout=10)

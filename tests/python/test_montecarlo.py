@@ -9,8 +9,8 @@ import pytest
 import yaml
 from scipy import stats as sps
 
-from kfloc_py import montecarlo as mc
-from kfloc_py import montecarlo_stats as mcs
+from kfloc_py.montecarlo import run_statistics as mcs
+from kfloc_py.montecarlo import runner as mc
 
 
 # --- interval arithmetic -----------------------------------------------------------

@@ -16,7 +16,7 @@ import time
 
 import pytest
 
-from kfloc_py import netns, spy
+from kfloc_py.launch import netns, spy
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -85,7 +85,7 @@ processes:
     out = tmp_path / "run"
     # Runs until lcm-spy has scanned its class path (a few seconds for the JVM, more on
     # a loaded machine), then is stopped like a user would, with SIGINT.
-    proc = subprocess.Popen(netns.wrap([sys.executable, "-m", "kfloc_py.launch", str(launch),
+    proc = subprocess.Popen(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher", str(launch),
                                         "--out", str(out), "--duration", "60",
                                         "--grace-period", "2"]),
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,

@@ -9,13 +9,14 @@ import subprocess
 import lcm
 import pytest
 
-from kfloc_py import synthetic_log, verify_sensors
+from kfloc_py.logs import synthetic
+from kfloc_py.sensors import verify
 
 DURATION = 120.0  # ~1200 range samples, ~6000 depth samples: seconds to write and check
 
 
 def _write(path, sensors=None, designed=None, seed=21):
-    synthetic_log.write_sensor_log(path, duration=DURATION, seed=seed, sensors=sensors, designed=designed)
+    synthetic.write_sensor_log(path, duration=DURATION, seed=seed, sensors=sensors, designed=designed)
     return path
 
 
@@ -31,7 +32,7 @@ def _failed(json_path):
 
 def test_correct_generator_passes(good_log, tmp_path):
     # Seeded; the family-wise false-failure probability is alpha = 0.01 (Bonferroni).
-    assert verify_sensors.main([str(good_log), "--json", str(tmp_path / "v.json")]) == 0
+    assert verify.main([str(good_log), "--json", str(tmp_path / "v.json")]) == 0
     doc, failed = _failed(tmp_path / "v.json")
     assert doc["schema"] == "kfloc.verify-sensors/1" and doc["passed"] and not failed
     params = {(c["sensor"], c["parameter"]) for c in doc["checks"]}
@@ -47,10 +48,10 @@ def test_correct_generator_passes(good_log, tmp_path):
 
 
 def test_wrong_sigma_fails(tmp_path):
-    real = synthetic_log.default_sensors()
+    real = synthetic.default_sensors()
     real["range2"]["noise"]["covariance"] = [[0.12 ** 2]]  # generator 20 % noisier than designed
-    path = _write(tmp_path / "sigma.lcmlog", sensors=real, designed=synthetic_log.default_sensors())
-    assert verify_sensors.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    path = _write(tmp_path / "sigma.lcmlog", sensors=real, designed=synthetic.default_sensors())
+    assert verify.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
     doc, failed = _failed(tmp_path / "v.json")
     assert not doc["passed"]
     assert ("range2", "gaussian sigma range2") in failed
@@ -59,13 +60,13 @@ def test_wrong_sigma_fails(tmp_path):
 
 
 def test_wrong_timing_outliers_and_t_gap_fail(tmp_path):
-    real = synthetic_log.default_sensors()
+    real = synthetic.default_sensors()
     real["depth"]["jitter_sigma"] = 0.001        # twice the designed jitter
     real["range3"]["outliers"]["probability"] = 0.06
     real["range4"]["correlated"]["t_gap"] = 2.0
     real["dvl"]["period"] = 0.25
-    path = _write(tmp_path / "timing.lcmlog", sensors=real, designed=synthetic_log.default_sensors())
-    assert verify_sensors.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    path = _write(tmp_path / "timing.lcmlog", sensors=real, designed=synthetic.default_sensors())
+    assert verify.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
     _, failed = _failed(tmp_path / "v.json")
     for p in [("depth", "jitter sigma"), ("range3", "outlier rate"), ("range4", "t_gap range4"),
               ("dvl", "period mean")]:
@@ -75,16 +76,16 @@ def test_wrong_timing_outliers_and_t_gap_fail(tmp_path):
 def test_log_without_scenario_is_an_input_error(tmp_path):
     log = lcm.EventLog(str(tmp_path / "bare.lcmlog"), "w", overwrite=True)
     log.close()
-    assert verify_sensors.main([str(tmp_path / "bare.lcmlog")]) == 2
-    assert verify_sensors.main([str(tmp_path / "missing.lcmlog")]) == 2
+    assert verify.main([str(tmp_path / "bare.lcmlog")]) == 2
+    assert verify.main([str(tmp_path / "missing.lcmlog")]) == 2
 
 
 def test_designed_sensor_missing_from_the_log_fails(tmp_path):
-    sensors = synthetic_log.default_sensors()
+    sensors = synthetic.default_sensors()
     designed = copy.deepcopy(sensors)
     del sensors["range4"]
     path = _write(tmp_path / "missing.lcmlog", sensors=sensors, designed=designed)
-    assert verify_sensors.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    assert verify.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
     assert json.loads((tmp_path / "v.json").read_text())["designed_but_absent"] == ["range4"]
 
 
@@ -111,7 +112,7 @@ def test_transport_loss_is_told_apart_from_designed_dropouts(good_log, tmp_path)
         dst.write_event(e.timestamp, e.channel, e.data)
     dst.close()
     assert dropped > 15
-    assert verify_sensors.main([str(lossy), "--json", str(tmp_path / "v.json")]) == 1
+    assert verify.main([str(lossy), "--json", str(tmp_path / "v.json")]) == 1
     doc, failed = _failed(tmp_path / "v.json")
     assert failed == {("range3", "transport loss")}, failed
     check = next(c for c in doc["checks"] if (c["sensor"], c["parameter"]) == ("range3", "transport loss"))

@@ -1,7 +1,7 @@
 """scripts/spy: lcm-spy with the kfloc types jar, so that every channel decodes by name.
 
     scripts/spy [lcm-spy options, e.g. --lcm-url URL]
-    python -m kfloc_py.spy --screenshot docs/lcm-spy.png   (the picture in docs/launch.md)
+    python -m kfloc_py.launch.spy --screenshot docs/lcm-spy.png   (the picture in docs/launch.md)
 
 lcm-spy finds a channel's type by the fingerprint in each message among the classes
 on its class path; the wheel's lcm-spy script appends $CLASSPATH to its own jars, so
@@ -16,7 +16,7 @@ import sys
 import time
 import zipfile
 
-ROOT = pathlib.Path(os.environ.get("KFLOC_ROOT") or pathlib.Path(__file__).resolve().parents[2])
+ROOT = pathlib.Path(os.environ.get("KFLOC_ROOT") or pathlib.Path(__file__).resolve().parents[3])
 
 
 def build_dir():
@@ -214,12 +214,12 @@ def screenshot_inside(png, seconds=8.0):
 def main(argv):
     catch_stop_signals()
     if argv[:1] == ["--screenshot"] and len(argv) == 2:
-        from kfloc_py import netns
+        from . import netns
         for tool in ("Xvfb", "import"):
             if not shutil.which(tool):
                 sys.exit(f"--screenshot needs {tool} (apt-get install xvfb imagemagick)")
         png = pathlib.Path(argv[1]).resolve()
-        inner = [sys.executable, "-m", "kfloc_py.spy", "--screenshot-inside", str(png)]
+        inner = [sys.executable, "-m", "kfloc_py.launch.spy", "--screenshot-inside", str(png)]
         return subprocess.call(netns.wrap(inner))
     if argv[:1] == ["--screenshot-inside"] and len(argv) == 2:
         screenshot_inside(argv[1])

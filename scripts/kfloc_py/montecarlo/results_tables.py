@@ -14,8 +14,8 @@ import sys
 
 import numpy as np
 
-from . import montecarlo_stats as mcs
-from .evaluate import _render
+from ..evaluation.evaluate import _render
+from . import run_statistics as mcs
 
 
 def _load(d: pathlib.Path, name: str):

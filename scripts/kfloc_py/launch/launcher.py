@@ -2,9 +2,9 @@
 
     scripts/launch LAUNCH.yaml [--duration S] [--out DIR] [--speed X]
 
-See docs/launch.md. The pieces: launch_file (format, validation, substitution),
-launch_process (one supervised process), launch_rates (channel rates),
-launch_console (terminal output). This module wires them into one select() loop:
+See docs/launch.md. The pieces: file (the launch-file format, validation,
+substitution), process (one supervised process), rates (channel rates), console
+(terminal output). This module wires them into one select() loop:
 process pipes, the LCM socket and a signal wake-up pipe, no threads.
 """
 import argparse
@@ -19,10 +19,10 @@ import signal
 import sys
 import time
 
-from kfloc_py import launch_file
-from kfloc_py.launch_console import Console
-from kfloc_py.launch_process import ManagedProcess, describe_exit
-from kfloc_py.launch_rates import SELF_TEST_CHANNEL, LcmListener, LcmUrlError, RateCounter
+from . import file as launch_file
+from .console import Console
+from .process import ManagedProcess, describe_exit
+from .rates import SELF_TEST_CHANNEL, LcmListener, LcmUrlError, RateCounter
 
 LOGGER_NAME = "lcm-logger"
 LOG_FILE = "run.lcmlog"
@@ -78,7 +78,7 @@ def parse_args(argv):
 
 
 def project_root():
-    return pathlib.Path(os.environ.get("KFLOC_ROOT") or pathlib.Path(__file__).resolve().parents[2])
+    return pathlib.Path(os.environ.get("KFLOC_ROOT") or pathlib.Path(__file__).resolve().parents[3])
 
 
 def default_out_dir(root):

@@ -31,7 +31,7 @@ import math
 import numpy as np
 from scipy import stats as sps
 
-from . import stats
+from ..common import stats
 
 # Leaves of an evaluation result that are not statistics of the run (metadata,
 # per-run intervals, the thesis' constants): not aggregated.

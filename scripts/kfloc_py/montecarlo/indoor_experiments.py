@@ -9,13 +9,13 @@ experiment estimators side by side on that one sensor stream (sections of the sc
     ukf_adaptive   UKF, distance-adaptive R                      estimator_ukf_adaptive
     ekf_diag       EKF, adaptive R, diagonal-only covariances    estimator_ekf_adaptive_diagonal
 
-then every run evaluated as scripts/evaluate does (kfloc_py.evaluate). Printed: per estimator
+then every run evaluated as scripts/evaluate does (kfloc_py.evaluation). Printed: per estimator
 the mean over runs of the thesis' statistics (E, sigma, Max, RMSE of the position error) with
 95 % t-intervals; the comparisons as PAIRED differences over seeds (same sensor data for
 both sides of a comparison, so the seed-to-seed variation cancels) with their 95 %
 t-intervals, and the relative RMSE improvement; consistency: full-state NEES (x, y, theta;
 3 dof) and planar position NEES (2 dof), pooled over runs, with the chi-square acceptance
-interval for the effective number of independent epochs (kfloc_py.montecarlo_stats)."""
+interval for the effective number of independent epochs (kfloc_py.montecarlo.run_statistics)."""
 from __future__ import annotations
 
 import argparse
@@ -31,9 +31,9 @@ import time
 import numpy as np
 import yaml
 
-from . import consistency, evaluate
-from . import montecarlo as mc
-from . import montecarlo_stats as mcs
+from ..evaluation import consistency, evaluate
+from . import run_statistics as mcs
+from . import runner as mc
 
 SCHEMA = "kfloc.indoor-experiments/1"
 
@@ -226,7 +226,7 @@ def fixed_sigma(scenario: pathlib.Path, seed: int, workdir: pathlib.Path) -> flo
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="indoor-experiments", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--scenario", type=pathlib.Path, default=pathlib.Path(__file__).resolve().parents[2] / "config" / "indoor.yaml",
+    p.add_argument("--scenario", type=pathlib.Path, default=pathlib.Path(__file__).resolve().parents[3] / "config" / "indoor.yaml",
                    help="indoor scenario with the experiment sections (default: config/indoor.yaml)")
     p.add_argument("--runs", type=int, default=20, metavar="N", help="number of seeds (default 20)")
     p.add_argument("--seed0", type=int, default=1, metavar="K", help="seeds K..K+N-1 (default 1)")

@@ -17,7 +17,7 @@ import pathlib
 
 import numpy as np
 
-from .truth import quaternion_from_euler
+from ..logs.truth import quaternion_from_euler
 
 
 def format_rows(t_s, position, quat) -> str:

@@ -10,8 +10,9 @@ import sys
 
 import numpy as np
 
-from . import indoor_sensor_checks as ic, logread, sensor_checks as sc, sensor_data, sensor_design
-from .truth import Truth
+from ..logs import reader
+from ..logs.truth import Truth
+from . import checks as sc, design, indoor_checks as ic, samples
 
 JOINT_SENSORS = ["range1", "range2", "range3", "range4", "depth"]
 ANGULAR_SENSORS = {"ahrs"}
@@ -21,16 +22,16 @@ def scenario_of(log) -> dict:
     ch = log.channel("SIM_SCENARIO")
     if ch is None or not ch.messages:
         raise ValueError(f"{log.path}: no SIM_SCENARIO message: the log does not name its scenario")
-    return sensor_design.parse_scenario(ch.messages[0].resolved_yaml)
+    return design.parse_scenario(ch.messages[0].resolved_yaml)
 
 
 def verify(log, alpha: float = 0.01) -> dict:
     scenario = scenario_of(log)
-    designs = sensor_design.sensor_designs(scenario)
+    designs = design.sensor_designs(scenario)
     truth_ch = log.channel("SIM_TRUTH")
     truth = Truth.from_messages(truth_ch.messages) if truth_ch and truth_ch.messages else None
     series, checks, missing = {}, [], []
-    for name in sensor_data.sensor_names(log):
+    for name in samples.sensor_names(log):
         if name == "lrf" and name in designs:  # variable number of observations per scan
             scans, s = ic.load_lrf(log)
             if s is None or not len(s.utime):
@@ -40,7 +41,7 @@ def verify(log, alpha: float = 0.01) -> dict:
             checks += sc.timing_checks(s, d) + sc.dropout_checks(s, d) + sc.latency_checks(s, d, log.clock)
             checks += ic.lrf_checks(scans, s, d, scenario, truth)
             continue
-        s = sensor_data.load_sensor(log, name)
+        s = samples.load_sensor(log, name)
         if s is None or len(s.utime) == 0:
             continue
         d = designs.get(name)
@@ -153,7 +154,7 @@ def main(argv=None) -> int:
                    help="family-wise false-failure probability, split over the checks (default 0.01)")
     args = p.parse_args(argv)
     try:
-        log = logread.read_log(args.log)
+        log = reader.read_log(args.log)
         result = verify(log, args.alpha)
     except (FileNotFoundError, OSError, ValueError) as e:
         print(f"verify-sensors: {e}", file=sys.stderr)

@@ -11,9 +11,11 @@ import sys
 
 import numpy as np
 
-from . import consistency, crlb, estimates, innovations, latency, logread, sensor_data, sensor_design
-from . import stats, thesis, tum
-from .truth import Truth
+from ..common import stats
+from ..logs import reader
+from ..logs.truth import Truth
+from ..sensors import design as sensor_design, samples as sensor_samples
+from . import consistency, crlb, estimates, innovations, latency, thesis, tum
 
 SCHEMA = "kfloc.evaluation/1"
 
@@ -109,8 +111,8 @@ def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
 def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | None:
     designs = sensor_design.sensor_designs(scenario)
     meas_t = {}
-    for n in sensor_data.sensor_names(log):
-        ch = log.channel(sensor_data.sensor_channel(n))
+    for n in sensor_samples.sensor_names(log):
+        ch = log.channel(sensor_samples.sensor_channel(n))
         if ch is not None and crlb.sensor_kind(n):  # (not decoding the AHRS: the bound has no use for it)
             meas_t[n] = np.array([m.utime for m in ch.messages], dtype=float) * 1e-6
     meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
@@ -146,7 +148,7 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
 
 
 def evaluate_log(path, opts: Options):
-    log = logread.read_log(path)
+    log = reader.read_log(path)
     tch = log.channel("SIM_TRUTH")
     if tch is None or not tch.messages:
         raise ValueError(f"{path}: no SIM_TRUTH: nothing to evaluate against")

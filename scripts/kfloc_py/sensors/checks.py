@@ -16,8 +16,8 @@ from typing import Callable
 import numpy as np
 from scipy import stats as sps
 
-from . import stats
-from .truth import wrap_angle, Truth
+from ..common import stats
+from ..logs.truth import Truth, wrap_angle
 
 US = 1e-6
 # utime is integer microseconds: rounding each instant adds a uniform(-0.5, 0.5) us

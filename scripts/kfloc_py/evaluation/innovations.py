@@ -8,7 +8,9 @@ import collections
 import numpy as np
 from scipy import stats as sps
 
-from . import consistency, logread, stats
+from ..common import stats
+from ..logs import reader
+from . import consistency
 
 
 class SensorInnovations:
@@ -30,7 +32,7 @@ def load_innovations(ch) -> tuple[dict, int]:
     invalid = 0
     for m in ch.messages:
         S = np.asarray(m.innovation_covariance, dtype=float).reshape(m.nz, m.nz) if m.nz else None
-        if m.nz <= 0 or not logread.finite(m.innovation, m.nis) or not np.all(np.isfinite(S)):
+        if m.nz <= 0 or not reader.finite(m.innovation, m.nis) or not np.all(np.isfinite(S)):
             invalid += 1
             continue
         s = out.setdefault(m.sensor, SensorInnovations(m.sensor))

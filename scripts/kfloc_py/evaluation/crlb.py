@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .truth import Truth, rotation_body_to_world
+from ..logs.truth import Truth, rotation_body_to_world
 
 
 def process_model(R: np.ndarray, dt: float, Sa: np.ndarray):

@@ -22,9 +22,10 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats as sps
 
-from . import sensor_data, stats
-from .sensor_checks import Check, US, _ci, _info
-from .truth import Truth, wrap_angle
+from ..common import stats
+from ..logs.truth import Truth, wrap_angle
+from . import samples
+from .checks import Check, US, _ci, _info
 
 INDOOR_SENSORS = ("odometry", "lrf")
 
@@ -182,7 +183,7 @@ def load_lrf(log):
     meas, noise = log.channel("SENSOR_LRF"), log.channel("SIM_NOISE_LRF")
     if meas is None:
         return [], None
-    by_seq, dropout_seq, no_truth_seq = sensor_data.split_annotations(
+    by_seq, dropout_seq, no_truth_seq = samples.split_annotations(
         noise.messages if noise is not None else [])
     scans = []
     for ts, m in zip(meas.timestamps, meas.messages):
@@ -190,7 +191,7 @@ def load_lrf(log):
         scans.append({"utime": m.utime, "seq": m.seq, "receive": ts, "msg": m, "noise": nm})
     scans.sort(key=lambda r: r["seq"])
     N = len(scans)
-    s = sensor_data.SensorSeries(
+    s = samples.SensorSeries(
         name="lrf", utime=np.array([r["utime"] for r in scans], np.int64),
         seq=np.array([r["seq"] for r in scans], np.int64),
         receive_us=np.array([r["receive"] for r in scans], np.int64),

@@ -2,7 +2,7 @@
 (EKF and UKF), each run evaluated like scripts/evaluate, then per estimator the mean and
 95 % interval over runs of every statistic, NEES/NIS over runs with their chi-square
 intervals, the PCRLB ratio and the paired EKF - UKF difference. How the numbers are
-defined: kfloc_py/montecarlo_stats.py and docs/results.md."""
+defined: kfloc_py/montecarlo/run_statistics.py and docs/results.md."""
 from __future__ import annotations
 
 import argparse
@@ -19,8 +19,8 @@ import time
 import numpy as np
 import yaml
 
-from . import evaluate, thesis
-from . import montecarlo_stats as mcs
+from ..evaluation import evaluate, thesis
+from . import run_statistics as mcs
 
 SCHEMA = "kfloc.montecarlo/1"
 NEES_GRID_S = 1.0   # s: spacing of the common epochs of the per-epoch NEES average

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats as sps
 
-from . import stats
+from ..common import stats
 
 
 def nees(err: np.ndarray, cov: np.ndarray):

@@ -5,8 +5,8 @@ import dataclasses
 
 import numpy as np
 
-from . import logread
-from .truth import Truth, wrap_angle
+from ..logs import reader
+from ..logs.truth import Truth, wrap_angle
 
 # What a state component means, by the names estimators give them: (truth field,
 # index, is an angle). A state whose names are not all here has no full-state NEES.
@@ -45,7 +45,7 @@ class EstimateSeries:
         return self.utime * 1e-6
 
 
-def load_estimates(ch: logread.Channel) -> EstimateSeries:
+def load_estimates(ch: reader.Channel) -> EstimateSeries:
     """All estimates of a channel. Several estimates with one utime (for example one
     after each of several updates at the same instant) keep only the last: it is the
     filter's final answer for that instant, and one estimate per timestamp keeps the
@@ -53,7 +53,7 @@ def load_estimates(ch: logread.Channel) -> EstimateSeries:
     last = {}
     invalid = 0
     for ts, m in zip(ch.timestamps, ch.messages):
-        if not logread.finite(m.position, m.position_covariance, m.state):
+        if not reader.finite(m.position, m.position_covariance, m.state):
             invalid += 1
             continue
         last[m.utime] = (ts, m)

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import stats
+from ..common import stats
 
 
 def clock_map(log):
