@@ -9,7 +9,7 @@ import pytest
 import yaml
 from scipy import stats as sps
 
-from kfloc_py.montecarlo import run_statistics as mcs
+from kfloc_py.montecarlo import overrides, run_statistics as mcs
 from kfloc_py.montecarlo import runner as mc
 
 
@@ -98,21 +98,21 @@ def test_flatten_keeps_statistics_and_leaves_out_intervals_and_metadata():
 # --- scenario overrides ------------------------------------------------------------
 
 def test_set_parses_yaml_values_and_creates_missing_mappings(tmp_path, root):
-    assert mc.parse_set("sensors.outliers=false") == (["sensors", "outliers"], False)
-    assert mc.parse_set("estimator.process.acceleration_noise=[0.1, 0.1, 0.1]")[1] == [0.1, 0.1, 0.1]
+    assert overrides.parse_set("sensors.outliers=false") == (["sensors", "outliers"], False)
+    assert overrides.parse_set("estimator.process.acceleration_noise=[0.1, 0.1, 0.1]")[1] == [0.1, 0.1, 0.1]
     for bad in ("sensors.outliers", "=1", "a..b=1"):
         with pytest.raises(ValueError, match="KEY=VALUE"):
-            mc.parse_set(bad)
-    out = mc.derived_scenario(root / "config" / "underwater.yaml",
-                              ["sensors.outliers=false", "sensors.range3.dropout_probability=0.1",
-                               "estimator.process.acceleration_noise=[0.05, 0.05, 0.05]"], tmp_path)
+            overrides.parse_set(bad)
+    out = overrides.derived_scenario(root / "config" / "underwater.yaml",
+                                     ["sensors.outliers=false", "sensors.range3.dropout_probability=0.1",
+                                      "estimator.process.acceleration_noise=[0.05, 0.05, 0.05]"], tmp_path)
     doc = yaml.safe_load(out.read_text())
     assert doc["sensors"]["outliers"] is False and doc["sensors"]["correlated"] is True
     assert doc["sensors"]["range3"] == {"dropout_probability": 0.1}
     assert doc["estimator"]["process"]["acceleration_noise"] == [0.05, 0.05, 0.05]
     assert (tmp_path / "presets" / "seed-table-3.6.yaml").is_file()   # found as the drivers look
     with pytest.raises(ValueError, match="sensors.outliers is not a mapping"):
-        mc.derived_scenario(root / "config" / "underwater.yaml", ["sensors.outliers.x=1"], tmp_path / "x")
+        overrides.derived_scenario(root / "config" / "underwater.yaml", ["sensors.outliers.x=1"], tmp_path / "x")
 
 
 # --- the real pipeline -------------------------------------------------------------

@@ -12,10 +12,11 @@ import sys
 import numpy as np
 
 from ..common import stats
+from ..common.jsonio import finite_or_null, json_default
 from ..logs import reader
 from ..logs.truth import Truth
 from ..sensors import design as sensor_design, samples as sensor_samples
-from . import consistency, crlb, estimates, innovations, latency, thesis, tum
+from . import consistency, crlb, estimates, innovations, latency, tables, thesis, tum
 
 SCHEMA = "kfloc.evaluation/1"
 
@@ -195,70 +196,6 @@ def combine(docs: list) -> dict:
 
 # --- printing ----------------------------------------------------------------------
 
-def table_3_11(doc) -> str:
-    """Rows: statistics; columns: our estimators, then the thesis' where it has one."""
-    est = doc["estimators"]
-    cols = [(n, r) for n, r in est.items()]
-    thesis_cols = [(f"thesis {r['algorithm'].upper()}", r["thesis"]) for n, r in cols if r.get("thesis")]
-    header = ["statistic"] + [n for n, _ in cols] + [n for n, _ in thesis_cols]
-    rows = [header]
-    for label, key in (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("RMSE", "rmse"),
-                       ("median", "median"), ("min", "min")):
-        rows.append([label] + [f"{r[key]:.4f}" for _, r in cols] +
-                    [f"{t[key]:.4f}" if key in t else "-" for _, t in thesis_cols])
-    for i, ax in enumerate("NED"):
-        rows.append([f"RMSE {ax}"] + [f"{r['rmse_axis'][i]:.4f}" for _, r in cols] + ["-"] * len(thesis_cols))
-    rows.append(["ANEES (3)"] + [_f(r.get("anees")) for _, r in cols] + ["-"] * len(thesis_cols))
-    rows.append(["ANEES 95%"] + [_iv(r.get("anees_interval")) for _, r in cols] + ["-"] * len(thesis_cols))
-    rows.append(["  N_eff 95%"] + [_iv(r.get("anees_interval_n_eff")) for _, r in cols] + ["-"] * len(thesis_cols))
-    rows.append(["ANEES full"] + [_f(r["anees_full"].get("average")) for _, r in cols] + ["-"] * len(thesis_cols))
-    if any("crlb" in r for _, r in cols):
-        rows.append(["CRLB RMSE"] + [_f(r.get("crlb", {}).get("rmse")) for _, r in cols] + ["-"] * len(thesis_cols))
-        rows.append(["RMSE/CRLB"] + [_f(r.get("crlb", {}).get("ratio"), 2) for _, r in cols] + ["-"] * len(thesis_cols))
-    rows.append(["epochs"] + [str(r["n"]) for _, r in cols] + ["-"] * len(thesis_cols))
-    return _render(rows)
-
-
-def _f(v, digits=4):
-    return "-" if v is None else f"{v:.{digits}f}"
-
-
-def _iv(v):
-    return "-" if not v or v[0] is None else f"[{v[0]:.3f}, {v[1]:.3f}]"
-
-
-def _render(rows) -> str:
-    w = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
-    lines = ["| " + " | ".join(c.ljust(w[i]) for i, c in enumerate(r)) + " |" for r in rows]
-    lines.insert(1, "|" + "|".join("-" * (x + 2) for x in w) + "|")
-    return "\n".join(lines)
-
-
-def nis_table(doc) -> str:
-    rows = [["estimator", "sensor", "updates", "ANIS", "dof", "95% (N)", "95% (N_eff)", "inside",
-             "outl. rej/seen", "good rej (exp.)"]]
-    for n, r in doc["estimators"].items():
-        for sensor, s in r["nis"].items():
-            g = r["gating"].get(sensor, {})
-            rows.append([n, sensor, str(s.get("updates", 0)), _f(s.get("average"), 3), _f(s.get("dof"), 0),
-                         _iv(s.get("interval")), _iv(s.get("interval_n_eff")), _f(s.get("fraction_inside"), 3),
-                         f"{g['outliers_rejected']}/{g['outliers_seen']}" if g else "-",
-                         f"{g['good_rejected']} ({g['good_rejected_expected_rate'] * g['good_seen']:.0f})"
-                         if g and g.get("good_rejected_expected_rate") is not None else "-"])
-    return _render(rows) if len(rows) > 1 else "(no INNOV_* channels)"
-
-
-def latency_table(doc) -> str:
-    rows = [["estimator", "processing mean p50/p99 (ms)", "end-to-end p50/p90/p99/max (ms)", "method"]]
-    for n, r in doc["estimators"].items():
-        p = r["latency"]["processing"].get("mean_of_status", {})
-        e = r["latency"]["end_to_end"]
-        rows.append([n, f"{p['p50'] * 1e3:.2f} / {p['p99'] * 1e3:.2f}" if p.get("n") else "-",
-                     " / ".join(f"{e[k] * 1e3:.1f}" for k in ("p50", "p90", "p99", "max")) if e.get("n") else "-",
-                     e.get("method", "")])
-    return _render(rows)
-
-
 def print_doc(doc, out=sys.stdout):
     sc = doc["scenario"]
     print(f"\n{doc['path']}  ({doc['clock']} log, {doc['duration_s']:.1f} s of truth"
@@ -267,11 +204,11 @@ def print_doc(doc, out=sys.stdout):
         print("no EST_* channels", file=out)
         return
     print("\nPosition error (m), like the thesis' Table 3.11:", file=out)
-    print(table_3_11(doc), file=out)
+    print(tables.table_3_11(doc), file=out)
     print("\nNIS per sensor and gating against the injected outliers:", file=out)
-    print(nis_table(doc), file=out)
+    print(tables.nis_table(doc), file=out)
     print("\nLatency:", file=out)
-    print(latency_table(doc), file=out)
+    print(tables.latency_table(doc), file=out)
     if doc["crlb"]:
         c = doc["crlb"]
         sa = np.sqrt(np.diag(c["accel_psd"]))
@@ -345,34 +282,9 @@ def main(argv=None) -> int:
         print(f"\nreport: {path}")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump(_finite_or_null(to_json(docs, combined)), f, indent=1, default=_json_default,
+            json.dump(finite_or_null(to_json(docs, combined)), f, indent=1, default=json_default,
                       allow_nan=False)
     return 0
-
-
-def _finite_or_null(o):
-    """JSON has no NaN: a number that could not be computed is written as null."""
-    if isinstance(o, dict):
-        return {str(k): _finite_or_null(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_finite_or_null(v) for v in o]
-    if isinstance(o, np.ndarray):
-        return _finite_or_null(o.tolist())
-    if isinstance(o, (float, np.floating)):
-        return float(o) if np.isfinite(o) else None
-    if isinstance(o, np.integer):
-        return int(o)
-    if isinstance(o, np.bool_):
-        return bool(o)
-    return o
-
-
-def _json_default(o):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(type(o))
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats as sps  # noqa: E402
 
-from . import evaluate as ev  # noqa: E402
+from . import tables  # noqa: E402
 
 COLORS = ["tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange"]
 
@@ -165,10 +165,10 @@ def write(directory, all_series, combined) -> pathlib.Path:
         if not series:
             md += ["No estimator channels.", ""]
             continue
-        md += ["### Position error (m)", "", ev.table_3_11(doc), "",
+        md += ["### Position error (m)", "", tables.table_3_11(doc), "",
                "E, sigma (population), Max, RMSE of the Euclidean position error per epoch, as in the "
                "thesis' Table 3.11; the thesis' columns are its published numbers.", "",
-               "### NIS and gating", "", ev.nis_table(doc), "", "### Latency", "", ev.latency_table(doc), ""]
+               "### NIS and gating", "", tables.nis_table(doc), "", "### Latency", "", tables.latency_table(doc), ""]
         md += ["### Plots", "", f"![trajectory]({plot_trajectory(d / (pre + 'trajectory.png'), truth, series)})", ""]
         for s in series:
             md += [f"#### {s.name}", "", f"![errors]({plot_errors(d / f'{pre}error_{s.name}.png', s)})", "",

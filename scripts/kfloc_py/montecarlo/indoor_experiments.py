@@ -31,11 +31,17 @@ import time
 import numpy as np
 import yaml
 
+from ..common.formatting import format_interval, format_mean_ci, markdown_table
+from ..common.jsonio import finite_or_null
 from ..evaluation import consistency, evaluate
 from . import run_statistics as mcs
-from . import runner as mc
+from .binaries import kfloc_binary, run_checked
+from .overrides import derived_scenario
+from .progress import Progress
 
 SCHEMA = "kfloc.indoor-experiments/1"
+# The project's config/indoor.yaml (this file is scripts/kfloc_py/montecarlo/indoor_experiments.py).
+DEFAULT_SCENARIO = pathlib.Path(__file__).resolve().parents[3] / "config" / "indoor.yaml"
 
 # name -> (filter, section)
 INSTANCES = {
@@ -74,17 +80,17 @@ def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep:
     w = pathlib.Path(workdir)
     raw, est = w / f"run_{seed:05d}_sensors.lcm", w / f"run_{seed:05d}.lcm"
     t0 = time.monotonic()
-    gen = [mc._bin("kfloc-batch-generate"), "--config", scenario, "--seed", str(seed), "--out", str(raw),
+    gen = [kfloc_binary("kfloc-batch-generate"), "--config", scenario, "--seed", str(seed), "--out", str(raw),
            "--log-level", "warn"]
     if duration is not None:
         gen += ["--duration", repr(duration)]
-    mc._check(gen, f"seed {seed}: kfloc-batch-generate")
-    rep = [mc._bin("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
+    run_checked(gen, f"seed {seed}: kfloc-batch-generate")
+    rep = [kfloc_binary("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
            "--log-level", "warn"]
     for name, (filt, section) in INSTANCES.items():
         rep += ["--filter", filt, "--section", section, "--name", name]
     t1 = time.monotonic()
-    mc._check(rep, f"seed {seed}: kfloc-replay")
+    run_checked(rep, f"seed {seed}: kfloc-replay")
     t2 = time.monotonic()
     if not keep:
         raw.unlink()
@@ -143,18 +149,6 @@ def summarize(runs: list) -> dict:
     return {"estimators": est, "comparisons": comps}
 
 
-def _ci(s: dict, d: int = 4, scale: float = 1.0) -> str:
-    if not s or s.get("mean") is None:
-        return "-"
-    lo, hi = s["ci"]
-    m = s["mean"] * scale
-    return f"{m:.{d}f}" + ("" if lo is None else f" [{lo * scale:.{d}f}, {hi * scale:.{d}f}]")
-
-
-def _iv(v, d=3):
-    return "-" if not v or v[0] is None else f"[{v[0]:.{d}f}, {v[1]:.{d}f}]"
-
-
 def print_summary(doc: dict, out=sys.stdout):
     s = doc["summary"]
     est = s["estimators"]
@@ -164,8 +158,8 @@ def print_summary(doc: dict, out=sys.stdout):
     print("\nPosition error (m), mean over runs [95% t-interval]:", file=out)
     rows = [["statistic"] + list(est)]
     for label, k in STATS:
-        rows.append([label] + [_ci(est[n][k]) for n in est])
-    print(evaluate._render(rows), file=out)
+        rows.append([label] + [format_mean_ci(est[n][k]) for n in est])
+    print(markdown_table(rows), file=out)
 
     print("\nComparisons: paired difference baseline - candidate over seeds (> 0: candidate better), "
           "mean [95% t-interval]:", file=out)
@@ -173,9 +167,9 @@ def print_summary(doc: dict, out=sys.stdout):
         print(f"\n  {c['label']}: {c['baseline']} -> {c['candidate']}   (target: {c['target']})", file=out)
         rows = [["statistic", "difference (m)"]]
         for label, k in STATS:
-            rows.append([label, _ci(c["difference"][k])])
-        rows.append(["RMSE improvement (%)", _ci(c["relative_rmse_improvement"], 1, 100.0)])
-        print("  " + evaluate._render(rows).replace("\n", "\n  "), file=out)
+            rows.append([label, format_mean_ci(c["difference"][k])])
+        rows.append(["RMSE improvement (%)", format_mean_ci(c["relative_rmse_improvement"], 1, 100.0)])
+        print("  " + markdown_table(rows).replace("\n", "\n  "), file=out)
         print(f"  candidate better in {c['candidate_better_in_runs']} of {c['runs']} runs; "
               f"RMSE difference {'significant' if c['significant'] else 'NOT significant'} at 95 %", file=out)
 
@@ -188,7 +182,7 @@ def print_summary(doc: dict, out=sys.stdout):
         o = est.get(ours)
         rows.append([table, f"{col} ({ours})", " / ".join(f"{t[k]:.4f}" for _, k in STATS),
                      "-" if o is None else " / ".join(f"{o[k]['mean']:.4f}" for _, k in STATS)])
-    print(evaluate._render(rows), file=out)
+    print(markdown_table(rows), file=out)
 
     print("\nConsistency, pooled over runs (95% chi-square interval for the effective number of "
           "independent epochs):", file=out)
@@ -199,9 +193,10 @@ def print_summary(doc: dict, out=sys.stdout):
         for label, v in items:
             if not v or v.get("average") is None:
                 continue
-            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}", _iv(v["interval_n_eff"]),
-                         "yes" if v["inside_n_eff"] else "NO", f"{v['run_mean']:.3f} " + _iv(v["run_ci"])])
-    print(evaluate._render(rows), file=out)
+            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}", format_interval(v["interval_n_eff"]),
+                         "yes" if v["inside_n_eff"] else "NO",
+                         f"{v['run_mean']:.3f} " + format_interval(v["run_ci"])])
+    print(markdown_table(rows), file=out)
 
 
 def fixed_sigma(scenario: pathlib.Path, seed: int, workdir: pathlib.Path) -> float:
@@ -213,8 +208,8 @@ def fixed_sigma(scenario: pathlib.Path, seed: int, workdir: pathlib.Path) -> flo
         doc = yaml.safe_load(f)
     n = doc["sensors"]["lrf"]["noise"]
     raw = workdir / "fixed_sigma.lcm"
-    mc._check([mc._bin("kfloc-batch-generate"), "--config", str(scenario), "--seed", str(seed), "--out", str(raw),
-               "--log-level", "warn"], "kfloc-batch-generate")
+    run_checked([kfloc_binary("kfloc-batch-generate"), "--config", str(scenario), "--seed", str(seed),
+                 "--out", str(raw), "--log-level", "warn"], "kfloc-batch-generate")
     ranges = []
     for ev in lcm.EventLog(str(raw), "r"):
         if ev.channel == "SENSOR_LRF":
@@ -226,7 +221,7 @@ def fixed_sigma(scenario: pathlib.Path, seed: int, workdir: pathlib.Path) -> flo
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="indoor-experiments", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--scenario", type=pathlib.Path, default=pathlib.Path(__file__).resolve().parents[3] / "config" / "indoor.yaml",
+    p.add_argument("--scenario", type=pathlib.Path, default=DEFAULT_SCENARIO,
                    help="indoor scenario with the experiment sections (default: config/indoor.yaml)")
     p.add_argument("--runs", type=int, default=20, metavar="N", help="number of seeds (default 20)")
     p.add_argument("--seed0", type=int, default=1, metavar="K", help="seeds K..K+N-1 (default 1)")
@@ -247,14 +242,14 @@ def main(argv=None) -> int:
         return 2
     workdir = pathlib.Path(tempfile.mkdtemp(prefix="kfloc-indoor-"))
     try:
-        derived = mc.derived_scenario(args.scenario, args.sets, workdir)
+        derived = derived_scenario(args.scenario, args.sets, workdir)
         if args.fixed_sigma:
             print(f"{fixed_sigma(derived, args.seed0, workdir):.4f}")
             return 0
         seeds = list(range(args.seed0, args.seed0 + args.runs))
         runs, failed = [], []
         t0 = time.monotonic()
-        bar = mc.Progress(len(seeds))
+        bar = Progress(len(seeds))
         with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
             futs = {pool.submit(run_one, s, str(derived), str(workdir), args.duration, args.skip, args.keep): s
                     for s in seeds}
@@ -279,7 +274,7 @@ def main(argv=None) -> int:
             print_summary(doc)
         if args.json:
             with open(args.json, "w") as f:
-                json.dump(evaluate._finite_or_null(doc), f, indent=1, allow_nan=False)
+                json.dump(finite_or_null(doc), f, indent=1, allow_nan=False)
         return 0 if runs and not failed else 1
     except (OSError, ValueError, RuntimeError, yaml.YAMLError) as e:
         print(f"indoor-experiments: {e}", file=sys.stderr)

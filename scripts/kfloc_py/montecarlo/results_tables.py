@@ -14,24 +14,13 @@ import sys
 
 import numpy as np
 
-from ..evaluation.evaluate import _render
+from ..common.formatting import format_interval, format_mean_ci, markdown_table
 from . import run_statistics as mcs
 
 
 def _load(d: pathlib.Path, name: str):
     p = d / f"{name}.json"
     return json.loads(p.read_text()) if p.is_file() else None
-
-
-def _ci(s, d=4):
-    if not s or s.get("mean") is None:
-        return "-"
-    lo, hi = s["ci"]
-    return f"{s['mean']:.{d}f}" + ("" if lo is None else f" [{lo:.{d}f}, {hi:.{d}f}]")
-
-
-def _iv(v, d=3):
-    return "-" if not v or v[0] is None else f"[{v[0]:.{d}f}, {v[1]:.{d}f}]"
 
 
 def _names(doc):
@@ -49,9 +38,10 @@ def table_3_11(doc) -> str:
         row = [label]
         for n in names:
             t = doc["estimators"][n].get("thesis") or {}
-            row += [f"{t[key]:.4f}" if key in t else "-", _ci(doc["estimators"][n]["statistics"].get(key))]
-        rows.append(row + [_ci(doc["paired"][pair].get(key), 5)])
-    return _render(rows)
+            row += [f"{t[key]:.4f}" if key in t else "-",
+                    format_mean_ci(doc["estimators"][n]["statistics"].get(key))]
+        rows.append(row + [format_mean_ci(doc["paired"][pair].get(key), 5)])
+    return markdown_table(rows)
 
 
 def consistency_table(doc) -> str:
@@ -64,11 +54,12 @@ def consistency_table(doc) -> str:
         items += [(f"NIS {s}", v) for s, v in e["nis"].items()]
         for label, v in items:
             ep = e["nees_epochwise"] if label == "NEES position" else None
-            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}", _iv(v["interval_n_eff"]),
-                         "yes" if v["inside_n_eff"] else "no", f"{v['run_mean']:.3f} {_iv(v['run_ci'])}",
+            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}", format_interval(v["interval_n_eff"]),
+                         "yes" if v["inside_n_eff"] else "no",
+                         f"{v['run_mean']:.3f} {format_interval(v['run_ci'])}",
                          f"{ep['fraction_inside']:.2f} of {ep['epochs']} epochs, M = {ep['runs_per_epoch']}, "
-                         f"{_iv(ep['interval'])}" if ep else ""])
-    return _render(rows)
+                         f"{format_interval(ep['interval'])}" if ep else ""])
+    return markdown_table(rows)
 
 
 def crlb_table(doc) -> str:
@@ -76,8 +67,9 @@ def crlb_table(doc) -> str:
     for n, e in doc["estimators"].items():
         c = e.get("crlb")
         if c:
-            rows.append([n, _ci(e["statistics"]["rmse"]), _ci(c["bound_rmse"]), _ci(c["ratio"], 3)])
-    return _render(rows) if len(rows) > 1 else "(no CRLB in this run)"
+            rows.append([n, format_mean_ci(e["statistics"]["rmse"]), format_mean_ci(c["bound_rmse"]),
+                         format_mean_ci(c["ratio"], 3)])
+    return markdown_table(rows) if len(rows) > 1 else "(no CRLB in this run)"
 
 
 def gating_table(doc) -> str:
@@ -89,7 +81,7 @@ def gating_table(doc) -> str:
                          f"{g['good_rejected_rate']:.4f} ({g['good_rejected_expected_rate']:.4f})"
                          if g["good_rejected_rate"] is not None and g["good_rejected_expected_rate"] is not None
                          else "-"])
-    return _render(rows)
+    return markdown_table(rows)
 
 
 def _per_run(doc, name, key):
@@ -113,11 +105,11 @@ def comparison_table(docs: dict, reference: str = "clean300") -> str:
                 seeds = sorted(set(a) & set(b))
                 per_seed = mcs.t_interval([a[s] / b[s] for s in seeds])
                 ratio = (f"{st['rmse']['mean'] / ref['estimators'][n]['statistics']['rmse']['mean']:.3f}; "
-                         f"{_ci(per_seed, 3)}")
+                         f"{format_mean_ci(per_seed, 3)}")
             nis_d = e["nis"].get("depth", {})
-            rows.append([case, n, _ci(st["rmse"]), ratio, f"{st['max']['mean']:.3f}",
+            rows.append([case, n, format_mean_ci(st["rmse"]), ratio, f"{st['max']['mean']:.3f}",
                          f"{e['nees']['average']:.3f}", f"{nis_d.get('average', float('nan')):.3f}"])
-    return _render(rows)
+    return markdown_table(rows)
 
 
 def sweep_table(docs: dict) -> str:
@@ -127,12 +119,13 @@ def sweep_table(docs: dict) -> str:
         if doc is None:
             continue
         for n, e in doc["estimators"].items():
-            rows.append([q, n, _ci(e["statistics"]["rmse"]),
-                         f"{e['nees']['average']:.3f} {_iv(e['nees']['run_ci'])}", _iv(e["nees"]["interval_n_eff"]),
+            rows.append([q, n, format_mean_ci(e["statistics"]["rmse"]),
+                         f"{e['nees']['average']:.3f} {format_interval(e['nees']['run_ci'])}",
+                         format_interval(e["nees"]["interval_n_eff"]),
                          f"{e['nees_full']['average']:.3f}" if "nees_full" in e else "-",
                          f"{e['nis'].get('dvl', {}).get('average', float('nan')):.3f}",
                          f"{e['nis'].get('range1', {}).get('average', float('nan')):.3f}"])
-    return _render(rows)
+    return markdown_table(rows)
 
 
 def header(doc) -> str:

@@ -11,7 +11,6 @@ import json
 import os
 import pathlib
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -19,78 +18,19 @@ import time
 import numpy as np
 import yaml
 
+from ..common.formatting import format_interval, format_mean_ci, markdown_table
+from ..common.jsonio import finite_or_null
 from ..evaluation import evaluate, thesis
 from . import run_statistics as mcs
+from .binaries import kfloc_binary, run_checked
+from .overrides import derived_scenario
+from .progress import Progress
 
 SCHEMA = "kfloc.montecarlo/1"
 NEES_GRID_S = 1.0   # s: spacing of the common epochs of the per-epoch NEES average
 
 
-# --- scenario with overrides --------------------------------------------------------
-
-def parse_set(item: str):
-    """'a.b.c=VALUE' -> (['a', 'b', 'c'], VALUE parsed as YAML: false, 0.1, [1, 2])."""
-    key, sep, value = item.partition("=")
-    if not sep or not key or any(not p for p in key.split(".")):
-        raise ValueError(f"--set {item!r}: expected KEY=VALUE with a dotted KEY, e.g. sensors.outliers=false")
-    try:
-        parsed = yaml.safe_load(value)
-    except yaml.YAMLError as e:
-        raise ValueError(f"--set {item!r}: the value is not YAML: {e}") from None
-    return key.split("."), parsed
-
-
-def apply_set(doc: dict, path: list, value) -> None:
-    """Sets doc[path] = value; missing mappings on the way are created (a per-sensor
-    override such as sensors.range3.dropout_probability), a non-mapping is an error."""
-    node = doc
-    for i, p in enumerate(path[:-1]):
-        nxt = node.get(p)
-        if nxt is None:
-            nxt = node[p] = {}
-        if not isinstance(nxt, dict):
-            raise ValueError(f"--set {'.'.join(path)}: {'.'.join(path[:i + 1])} is not a mapping")
-        node = nxt
-    node[path[-1]] = value
-
-
-def derived_scenario(scenario: pathlib.Path, sets: list, directory: pathlib.Path) -> pathlib.Path:
-    """The scenario with the --set overrides, written into `directory`, with its presets
-    reachable the way the drivers look them up (<scenario dir>/presets)."""
-    with open(scenario) as f:
-        doc = yaml.safe_load(f)
-    if not isinstance(doc, dict):
-        raise ValueError(f"{scenario}: not a YAML mapping")
-    for item in sets:
-        apply_set(doc, *parse_set(item))
-    out = directory / scenario.name
-    with open(out, "w") as f:
-        f.write(f"# {scenario} with --set {' '.join(sets) or '(none)'} (scripts/montecarlo)\n")
-        yaml.safe_dump(doc, f, sort_keys=False)
-    presets = scenario.resolve().parent / "presets"
-    if presets.is_dir():
-        (directory / "presets").symlink_to(presets)
-    return out
-
-
 # --- one run ------------------------------------------------------------------------
-
-def _bin(name: str) -> str:
-    build = os.environ.get("KFLOC_BUILD")
-    if build and (pathlib.Path(build) / "bin" / name).is_file():
-        return str(pathlib.Path(build) / "bin" / name)
-    found = shutil.which(name)
-    if not found:
-        raise FileNotFoundError(f"{name} not found (build first; scripts/montecarlo does)")
-    return found
-
-
-def _check(cmd: list, what: str):
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    if p.returncode != 0:
-        tail = "\n".join(p.stdout.strip().splitlines()[-5:])
-        raise RuntimeError(f"{what} failed (exit {p.returncode}): {' '.join(cmd)}\n{tail}")
-
 
 def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip: float,
             keep: bool, with_crlb: bool = True) -> dict:
@@ -99,12 +39,12 @@ def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip
     w = pathlib.Path(workdir)
     raw, est = w / f"run_{seed:05d}_sensors.lcm", w / f"run_{seed:05d}.lcm"
     t0 = time.monotonic()
-    gen = [_bin("kfloc-batch-generate"), "--config", scenario, "--seed", str(seed), "--out", str(raw)]
+    gen = [kfloc_binary("kfloc-batch-generate"), "--config", scenario, "--seed", str(seed), "--out", str(raw)]
     if duration is not None:
         gen += ["--duration", repr(duration)]
-    _check(gen + ["--log-level", "warn"], f"seed {seed}: kfloc-batch-generate")
+    run_checked(gen + ["--log-level", "warn"], f"seed {seed}: kfloc-batch-generate")
     t1 = time.monotonic()
-    _check([_bin("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
+    run_checked([kfloc_binary("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
             "--filter", "ekf", "--filter", "ukf", "--log-level", "warn"], f"seed {seed}: kfloc-replay")
     t2 = time.monotonic()
     if not keep:
@@ -118,7 +58,7 @@ def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip
         nees[s.name] = mcs.sample_on_grid(t, s.nees_pos, grid, NEES_GRID_S).tolist()
     if not keep:
         est.unlink()
-    return {"seed": seed, "doc": evaluate._finite_or_null(doc), "nees_grid": nees,
+    return {"seed": seed, "doc": finite_or_null(doc), "nees_grid": nees,
             "wall": {"generate": t1 - t0, "replay": t2 - t1, "evaluate": t3 - t2}}
 
 
@@ -198,17 +138,6 @@ MAIN_STATS = (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("R
               ("CRLB RMSE", "crlb.rmse"), ("RMSE/CRLB", "crlb.ratio"))
 
 
-def _ci(s: dict, d: int = 4) -> str:
-    if not s or s.get("mean") is None:
-        return "-"
-    lo, hi = s["ci"]
-    return f"{s['mean']:.{d}f}" + ("" if lo is None else f" [{lo:.{d}f}, {hi:.{d}f}]")
-
-
-def _iv(v, d=3):
-    return "-" if not v or v[0] is None else f"[{v[0]:.{d}f}, {v[1]:.{d}f}]"
-
-
 def statistics_table(summary: dict) -> str:
     est = summary["estimators"]
     names = list(est)
@@ -221,13 +150,13 @@ def statistics_table(summary: dict) -> str:
     for label, key in MAIN_STATS:
         if not any(key in est[n]["statistics"] for n in names):
             continue
-        row = [label] + [_ci(est[n]["statistics"].get(key)) for n in names]
+        row = [label] + [format_mean_ci(est[n]["statistics"].get(key)) for n in names]
         if pair:
-            row.append(_ci(summary["paired"][pair].get(key)))
+            row.append(format_mean_ci(summary["paired"][pair].get(key)))
         row += [f"{est[n]['thesis'][key]:.4f}" if key in est[n]["thesis"] else "-"
                 for n in names if est[n].get("thesis")]
         rows.append(row)
-    return evaluate._render(rows)
+    return markdown_table(rows)
 
 
 def consistency_table(summary: dict) -> str:
@@ -242,12 +171,13 @@ def consistency_table(summary: dict) -> str:
             if v.get("average") is None:
                 continue
             epi = e["nees_epochwise"] if label == "NEES pos" else {}
-            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}", _iv(v["interval_n_eff"]),
-                         "yes" if v["inside_n_eff"] else "NO",
-                         f"{v['run_mean']:.3f} " + _iv(v["run_ci"]), _iv(v["interval_nominal"]),
+            rows.append([n, label, f"{v['dof']:.0f}", f"{v['average']:.3f}",
+                         format_interval(v["interval_n_eff"]), "yes" if v["inside_n_eff"] else "NO",
+                         f"{v['run_mean']:.3f} " + format_interval(v["run_ci"]),
+                         format_interval(v["interval_nominal"]),
                          f"{epi['fraction_inside']:.2f} of {epi['epochs']} (M={epi['runs_per_epoch']})"
                          if epi.get("fraction_inside") is not None else "-"])
-    return evaluate._render(rows)
+    return markdown_table(rows)
 
 
 def gating_table(summary: dict) -> str:
@@ -259,7 +189,7 @@ def gating_table(summary: dict) -> str:
             rows.append([n, s, f"{g['outliers_rejected']}/{g['outliers_seen']}",
                          f"{g['good_rejected']}/{g['good_seen']}",
                          "-" if rate is None else f"{rate:.4f} ({exp:.4f})" if exp is not None else f"{rate:.4f}"])
-    return evaluate._render(rows) if len(rows) > 1 else "(no gating data)"
+    return markdown_table(rows) if len(rows) > 1 else "(no gating data)"
 
 
 def print_summary(doc: dict, out=sys.stdout):
@@ -276,33 +206,11 @@ def print_summary(doc: dict, out=sys.stdout):
     for n, e in doc["estimators"].items():
         c = e.get("crlb")
         if c:
-            print(f"PCRLB {n}: bound RMSE {_ci(c['bound_rmse'])} m, RMSE/bound {_ci(c['ratio'], 3)}", file=out)
+            print(f"PCRLB {n}: bound RMSE {format_mean_ci(c['bound_rmse'])} m, "
+                  f"RMSE/bound {format_mean_ci(c['ratio'], 3)}", file=out)
 
 
 # --- driver -------------------------------------------------------------------------
-
-class Progress:
-    """A one-line progress bar on stderr (a line per 10 % when stderr is not a terminal)."""
-
-    def __init__(self, total: int, out=sys.stderr):
-        self.total, self.done, self.out = total, 0, out
-        self.t0 = time.monotonic()
-        self.tty = out.isatty()
-        self.last_decile = -1
-
-    def step(self, note: str = ""):
-        self.done += 1
-        el = time.monotonic() - self.t0
-        eta = el / self.done * (self.total - self.done)
-        filled = int(30 * self.done / self.total)
-        line = (f"[{'#' * filled}{'.' * (30 - filled)}] {self.done}/{self.total} runs  "
-                f"{el:5.0f} s elapsed, ETA {eta:4.0f} s  {note}")
-        if self.tty:
-            print("\r" + line.ljust(100), end="" if self.done < self.total else "\n", file=self.out, flush=True)
-        elif self.done * 10 // self.total > self.last_decile:
-            self.last_decile = self.done * 10 // self.total
-            print(line, file=self.out, flush=True)
-
 
 def run(scenario: pathlib.Path, runs: int, jobs: int, seed0: int, duration, sets: list, skip: float,
         keep: bool, workdir: pathlib.Path, progress=True, with_crlb=True) -> dict:
@@ -383,7 +291,7 @@ def main(argv=None) -> int:
         print_summary(doc)
     if args.json:
         with open(args.json, "w") as f:
-            json.dump(evaluate._finite_or_null(doc), f, indent=1, allow_nan=False)
+            json.dump(finite_or_null(doc), f, indent=1, allow_nan=False)
     return 0 if not doc["failed"] else 1
 
 

@@ -49,6 +49,12 @@ class Check:
     def statistical(self) -> bool:
         return callable(self.interval)
 
+    @classmethod
+    def info(cls, sensor, parameter, measured, designed=None, n=0, unit="", note="") -> "Check":
+        """A number shown beside the checks and tested against nothing (passed stays None)."""
+        return cls(sensor, parameter, float(measured), None if designed is None else float(designed),
+                   int(n), "info", None, unit, note)
+
     def finalize(self, alpha: float):
         if self.interval is None:
             return
@@ -57,21 +63,16 @@ class Check:
         self.passed = bool(np.isfinite(self.measured) and lo <= self.measured <= hi)
 
 
-def _info(sensor, parameter, measured, designed=None, n=0, unit="", note=""):
-    return Check(sensor, parameter, float(measured), None if designed is None else float(designed),
-                 int(n), "info", None, unit, note)
-
-
 # --- timing ---------------------------------------------------------------------
 
 def timing_checks(s, d) -> list:
-    out = [_info(s.name, "samples", len(s.utime), n=len(s.utime),
-                 note=f"span {(s.utime[-1] - s.utime[0]) * US:.1f} s" if len(s.utime) else "")]
+    out = [Check.info(s.name, "samples", len(s.utime), n=len(s.utime),
+                      note=f"span {(s.utime[-1] - s.utime[0]) * US:.1f} s" if len(s.utime) else "")]
     consecutive = np.diff(s.seq) == 1
     dt = np.diff(s.utime)[consecutive] * US
     n = len(dt)
     if n < 10:
-        return out + [_info(s.name, "period", np.nan, d.period, n, "s", "fewer than 10 intervals")]
+        return out + [Check.info(s.name, "period", np.nan, d.period, n, "s", "fewer than 10 intervals")]
     sd = np.sqrt(d.jitter_sigma ** 2 + ROUNDING_VAR_S2)
     out.append(Check(s.name, "period mean", float(np.mean(dt)), d.period, n, "normal",
                      lambda a, p=d.period, sd=sd, n=n: stats.mean_interval(p, sd, n, a), "s",
@@ -83,8 +84,8 @@ def timing_checks(s, d) -> list:
         out.append(Check(s.name, "jitter sigma", float(np.std(dt, ddof=1)), 0.0, n, "bound",
                          (0.0, 1e-6), "s", "no jitter designed: only utime rounding"))
     lag1 = stats.autocorrelation(dt, 1)[1]
-    out.append(_info(s.name, "period lag-1 autocorr", lag1, 0.0, n, "",
-                     "0 for t[i+1] = t[i] + dt + n_t (Table 2.3); -0.5 for jitter around a grid"))
+    out.append(Check.info(s.name, "period lag-1 autocorr", lag1, 0.0, n, "",
+                          "0 for t[i+1] = t[i] + dt + n_t (Table 2.3); -0.5 for jitter around a grid"))
     return out
 
 
@@ -117,7 +118,7 @@ def dropout_checks(s, d) -> list:
     p = d.dropout_probability
     out = [Check(s.name, "dropout rate", rate, p, instants, "binomial",
                  lambda a, p=p, n=instants: stats.rate_acceptance(p, n, a), "",
-                 f"{dropouts} designed dropouts; 95% CI {_ci(dropouts, instants)}")]
+                 f"{dropouts} designed dropouts; 95% CI {proportion_ci_text(dropouts, instants)}")]
     if annotated:
         out.append(Check(s.name, "transport loss", lost / expected, 0.0, expected, "bound",
                          (0.0, MAX_TRANSPORT_LOSS), "",
@@ -126,7 +127,8 @@ def dropout_checks(s, d) -> list:
     return out
 
 
-def _ci(k, n):
+def proportion_ci_text(k, n) -> str:
+    """The 95 % Clopper-Pearson interval of the rate k / n as "[lo, hi]", for a note."""
     lo, hi = stats.proportion_ci(k, n)
     return f"[{lo:.4g}, {hi:.4g}]"
 
@@ -152,9 +154,9 @@ def latency_checks(s, d, clock: str) -> list:
                          len(lat), "bound", (0.0, 2e-6), "s",
                          "batch log: event timestamp is the simulated publication time"))
     else:
-        out.append(_info(s.name, "receive - utime", np.nan, None, len(lat), "s",
-                         "live log: receive wall time is not comparable with simulated utime; "
-                         "the latency field is what the driver applied"))
+        out.append(Check.info(s.name, "receive - utime", np.nan, None, len(lat), "s",
+                              "live log: receive wall time is not comparable with simulated utime; "
+                              "the latency field is what the driver applied"))
     return out
 
 
@@ -189,7 +191,7 @@ def clean_vs_truth_check(s, d, truth: Truth | None) -> list:
     name = s.name
     if name.startswith("range"):
         if d.beacon_position is None:
-            return [_info(name, "clean vs truth", np.nan, note="no beacon position in the scenario")]
+            return [Check.info(name, "clean vs truth", np.nan, note="no beacon position in the scenario")]
         b = d.beacon_position
         model = np.linalg.norm(tr.position[:, : len(b)] - b, axis=1)[:, None]
     elif name == "depth":
@@ -264,9 +266,9 @@ def gaussian_checks(s, d) -> list:
     e = s.error[good]
     for i in range(m):
         total = np.sqrt(np.mean(sd[:, i] ** 2) + d.correlated_sigma[i] ** 2 + d.bias_gm_sigma[i] ** 2)
-        out.append(_info(s.name, f"error mean/sigma {labels[i]}", float(np.mean(e[:, i])),
-                         float(d.bias_constant[i]), n, "",
-                         f"sigma {np.std(e[:, i]):.4g} vs white+corr+GM {total:.4g}"))
+        out.append(Check.info(s.name, f"error mean/sigma {labels[i]}", float(np.mean(e[:, i])),
+                              float(d.bias_constant[i]), n, "",
+                              f"sigma {np.std(e[:, i]):.4g} vs white+corr+GM {total:.4g}"))
     return out
 
 
@@ -279,7 +281,7 @@ def outlier_checks(s, d) -> list:
     p = d.outlier_probability
     return [Check(s.name, "outlier rate", k / n, p, n, "binomial",
                   lambda a, p=p, n=n: stats.rate_acceptance(p, n, a), "",
-                  f"{k} flagged; 95% CI {_ci(k, n)}")]
+                  f"{k} flagged; 95% CI {proportion_ci_text(k, n)}")]
 
 
 def correlated_checks(s, d) -> list:
@@ -302,8 +304,8 @@ def correlated_checks(s, d) -> list:
             continue
         change = np.flatnonzero(np.diff(c[:, i]) != 0) + 1
         if len(change) < 3:
-            out.append(_info(s.name, f"t_gap {lab}", np.nan, d.t_gap, len(change), "s",
-                             "fewer than 3 redraws in the log"))
+            out.append(Check.info(s.name, f"t_gap {lab}", np.nan, d.t_gap, len(change), "s",
+                                  "fewer than 3 redraws in the log"))
             continue
         gaps = np.diff(t[change])
         period = d.period
@@ -321,8 +323,8 @@ def correlated_checks(s, d) -> list:
         first_neg = np.flatnonzero(rho <= 0)
         upto = first_neg[0] if len(first_neg) else len(rho)
         tau_int = period * (0.5 + np.sum(rho[1:upto]))
-        out.append(_info(s.name, f"corr. time {lab}", 2 * tau_int, d.t_gap, len(c), "s",
-                         "2 x integrated autocorrelation (= t_gap for the block process)"))
+        out.append(Check.info(s.name, f"corr. time {lab}", 2 * tau_int, d.t_gap, len(c), "s",
+                              "2 x integrated autocorrelation (= t_gap for the block process)"))
     return out
 
 
@@ -355,8 +357,8 @@ def bias_checks(s, d) -> list:
             out.append(Check(s.name, f"bias {labels[i]}", float(np.mean(b[:, i])), const, len(b), "bound",
                              (const - 1e-9, const + 1e-9), "", f"constant; max |dev| {dev:.2e}"))
         else:
-            out.append(_info(s.name, f"bias {labels[i]}", float(np.mean(b[:, i])), const, len(b), "",
-                             f"Gauss-Markov sd {np.std(b[:, i]):.4g} vs {gm:.4g} (tau {d.bias_gm_tau:g} s)"))
+            out.append(Check.info(s.name, f"bias {labels[i]}", float(np.mean(b[:, i])), const, len(b), "",
+                                  f"Gauss-Markov sd {np.std(b[:, i]):.4g} vs {gm:.4g} (tau {d.bias_gm_tau:g} s)"))
     return out
 
 

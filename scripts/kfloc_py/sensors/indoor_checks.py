@@ -25,7 +25,7 @@ from scipy import stats as sps
 from ..common import stats
 from ..logs.truth import Truth, wrap_angle
 from . import samples
-from .checks import Check, US, _ci, _info
+from .checks import US, Check, proportion_ci_text
 
 INDOOR_SENSORS = ("odometry", "lrf")
 
@@ -74,7 +74,7 @@ def odometry_checks(s, d, scenario: dict, truth: Truth | None, messages) -> list
     moving = np.all(np.abs(clean) > 1e-4, axis=1) & ~outl
     n = int(moving.sum())
     if n < 30:
-        return out + [_info(s.name, "wheel noise", np.nan, None, n, note="fewer than 30 moving intervals")]
+        return out + [Check.info(s.name, "wheel noise", np.nan, None, n, note="fewer than 30 moving intervals")]
     for w, wheel in enumerate(("left", "right")):
         dw, mw = clean[moving, w], meas[moving, w]
         c_designed = 1.0 / (1.0 + e[w])
@@ -111,7 +111,7 @@ def odometry_checks(s, d, scenario: dict, truth: Truth | None, messages) -> list
         count = int(outl[can].sum())
         out.append(Check(s.name, "slip rate", count / N, expected / N, N, "normal",
                          lambda a, m=expected, sd=sd, N=N: tuple(v / N for v in stats.mean_interval(m, sd, 1, a)),
-                         "", f"{count} slips; p = {p0:g} + {pt:g} |omega|; 95% CI {_ci(count, N)}"))
+                         "", f"{count} slips; p = {p0:g} + {pt:g} |omega|; 95% CI {proportion_ci_text(count, N)}"))
 
     if truth is not None:
         t1 = s.utime[ok] * US
@@ -309,7 +309,7 @@ def lrf_checks(scans, s, d, scenario: dict, truth: Truth | None) -> list:
         if V:
             out.append(Check(s.name, "miss rate", 1.0 - D / V, p_miss, V, "binomial",
                              lambda a, p=p_miss, V=V: stats.rate_acceptance(p, V, a), "",
-                             f"{V - D} of {V} visible landmarks missed; 95% CI {_ci(V - D, V)}"))
+                             f"{V - D} of {V} visible landmarks missed; 95% CI {proportion_ci_text(V - D, V)}"))
             out.append(Check(s.name, "detections of hidden landmarks", float(hidden), 0.0, D + hidden,
                              "bound", (0.0, max(1.0, 1e-3 * (D + hidden))), "",
                              "line of sight, field of view and range recomputed from the truth"))

@@ -46,7 +46,7 @@ def verify(log, alpha: float = 0.01) -> dict:
             continue
         d = designs.get(name)
         if d is None:
-            checks.append(sc._info(name, "design", np.nan, note="sensor not in the scenario"))
+            checks.append(sc.Check.info(name, "design", np.nan, note="sensor not in the scenario"))
             continue
         series[name] = s
         if name == "odometry":

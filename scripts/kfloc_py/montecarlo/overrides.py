@@ -1,0 +1,53 @@
+"""A temporary copy of a scenario with --set KEY=VALUE overrides (scripts/montecarlo and
+scripts/indoor-experiments), so that a Monte Carlo can switch a parameter without editing
+the scenario file."""
+from __future__ import annotations
+
+import pathlib
+
+import yaml
+
+
+def parse_set(item: str):
+    """'a.b.c=VALUE' -> (['a', 'b', 'c'], VALUE parsed as YAML: false, 0.1, [1, 2])."""
+    key, sep, value = item.partition("=")
+    if not sep or not key or any(not p for p in key.split(".")):
+        raise ValueError(f"--set {item!r}: expected KEY=VALUE with a dotted KEY, e.g. sensors.outliers=false")
+    try:
+        parsed = yaml.safe_load(value)
+    except yaml.YAMLError as e:
+        raise ValueError(f"--set {item!r}: the value is not YAML: {e}") from None
+    return key.split("."), parsed
+
+
+def apply_set(doc: dict, path: list, value) -> None:
+    """Sets doc[path] = value; missing mappings on the way are created (a per-sensor
+    override such as sensors.range3.dropout_probability), a non-mapping is an error."""
+    node = doc
+    for i, p in enumerate(path[:-1]):
+        nxt = node.get(p)
+        if nxt is None:
+            nxt = node[p] = {}
+        if not isinstance(nxt, dict):
+            raise ValueError(f"--set {'.'.join(path)}: {'.'.join(path[:i + 1])} is not a mapping")
+        node = nxt
+    node[path[-1]] = value
+
+
+def derived_scenario(scenario: pathlib.Path, sets: list, directory: pathlib.Path) -> pathlib.Path:
+    """The scenario with the --set overrides, written into `directory`, with its presets
+    reachable the way the drivers look them up (<scenario dir>/presets)."""
+    with open(scenario) as f:
+        doc = yaml.safe_load(f)
+    if not isinstance(doc, dict):
+        raise ValueError(f"{scenario}: not a YAML mapping")
+    for item in sets:
+        apply_set(doc, *parse_set(item))
+    out = directory / scenario.name
+    with open(out, "w") as f:
+        f.write(f"# {scenario} with --set {' '.join(sets) or '(none)'} (scripts/montecarlo)\n")
+        yaml.safe_dump(doc, f, sort_keys=False)
+    presets = scenario.resolve().parent / "presets"
+    if presets.is_dir():
+        (directory / "presets").symlink_to(presets)
+    return out
