@@ -13,6 +13,8 @@ Model (the Gaussian, outlier-free reading of the scenario):
     range_k = |p - B_k|       H = [(p - B_k)' / |p - B_k|, 0]
     depth   = d               H = [0 0 1 0 0 0]
     dvl     = v_b             H = [0 I]
+  (sensors/kinds.py marks these kinds `crlb_measurement`; the indoor sensors are not in
+  the model, and a sensor of no known kind is an error, not silently left out).
 
 For additive Gaussian noise and a process linear in the state (it is, once the
 attitude is known) Tichavsky's recursion J_{k+1} = D22 - D21 (J_k + D11)^-1 D12
@@ -31,6 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..logs.truth import Truth, rotation_body_to_world
+from ..sensors import kinds
 
 
 def process_model(R: np.ndarray, dt: float, Sa: np.ndarray):
@@ -68,14 +71,6 @@ def joseph_update(P, H, R):
     return A @ P @ A.T + K @ R @ K.T
 
 
-def sensor_kind(name: str):
-    if name.startswith("range"):
-        return "range"
-    if name in ("depth", "dvl"):
-        return name
-    return None
-
-
 def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
           P0: np.ndarray, t0: float | None = None) -> np.ndarray:
     """Bound covariance at every evaluation time. `measurements`: (t, kind, R, beacon)
@@ -107,20 +102,40 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
     return np.array(out)
 
 
+def bound_sensors(names) -> list:
+    """The sensors among `names` whose measurements the bound uses (sensors/kinds.py says
+    which kinds); UnknownSensorKind (a ValueError) for a name of no known kind, so that a new
+    sensor cannot be left out of the bound without anyone noticing."""
+    out = []
+    for name in names:
+        try:
+            kind = kinds.kind_of(name)
+        except kinds.UnknownSensorKind as e:
+            raise kinds.UnknownSensorKind(f"Cramer-Rao bound: {e}; evaluate with --no-crlb to leave "
+                                          "the bound out") from None
+        if kind.crlb_measurement:
+            out.append(name)
+    return out
+
+
 def measurement_list(sensor_times: dict, designs: dict, include_correlated: bool = False) -> list:
-    """(t, kind, R, beacon) for every published sample of the sensors the model has."""
+    """(t, kind, R, beacon) for every published sample of the sensors in `sensor_times`
+    (see bound_sensors); ValueError for a sensor whose kind the bound does not model. A
+    sensor without a designed noise covariance (or a range without its beacon) adds nothing."""
     out = []
     for name, t in sensor_times.items():
-        kind = sensor_kind(name)
+        kind = kinds.kind_of(name)
+        if not kind.crlb_measurement:
+            raise ValueError(f"Cramer-Rao bound: {name}: {kind.name} measurements are not in the model")
         d = designs.get(name)
-        if kind is None or d is None or d.noise_cov is None:
+        if d is None or d.noise_cov is None:
             continue
-        if kind == "range" and d.beacon_position is None:
+        if kind.name == "range" and d.beacon_position is None:
             continue
         R = np.array(d.noise_cov, dtype=float)
         if include_correlated:
             R = R + np.diag(np.asarray(d.correlated_sigma, dtype=float)[: len(R)] ** 2)
-        out += [(float(ti), kind, R, d.beacon_position) for ti in t]
+        out += [(float(ti), kind.name, R, d.beacon_position) for ti in t]
     return out
 
 

@@ -15,7 +15,7 @@ from ..common import stats
 from ..common.jsonio import finite_or_null, json_default
 from ..logs import reader
 from ..logs.truth import Truth
-from ..sensors import design as sensor_design, samples as sensor_samples
+from ..sensors import design as sensor_design, kinds, samples as sensor_samples
 from . import consistency, crlb, estimates, innovations, latency, tables, thesis, tum
 
 SCHEMA = "kfloc.evaluation/1"
@@ -112,9 +112,9 @@ def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
 def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | None:
     designs = sensor_design.sensor_designs(scenario)
     meas_t = {}
-    for n in sensor_samples.sensor_names(log):
-        ch = log.channel(sensor_samples.sensor_channel(n))
-        if ch is not None and crlb.sensor_kind(n):  # (not decoding the AHRS: the bound has no use for it)
+    for n in crlb.bound_sensors(sensor_samples.sensor_names(log)):  # (not decoding the AHRS: no use)
+        ch = log.channel(kinds.sensor_channel(n))
+        if ch is not None:
             meas_t[n] = np.array([m.utime for m in ch.messages], dtype=float) * 1e-6
     meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
     if not meas:
@@ -135,7 +135,7 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     info = {"accel_psd": Sa.tolist(), "accel_psd_source": source,
             "p0_position": opts.crlb_p0_position, "p0_velocity": opts.crlb_p0_velocity,
             "include_correlated": opts.crlb_include_correlated,
-            "sensors": sorted({n for n in meas_t if crlb.sensor_kind(n) and n in designs}),
+            "sensors": sorted({n for n in meas_t if n in designs}),
             "rmse": float(np.sqrt(np.mean(pos_var)))}
     for s in series:
         k = np.searchsorted(all_t, s.est.t[s.idx])

@@ -10,6 +10,7 @@ from scipy import stats as sps
 
 from ..common import stats
 from ..logs import reader
+from ..sensors import kinds
 from . import consistency
 
 
@@ -56,7 +57,7 @@ def injected(log, s: SensorInnovations) -> tuple[np.ndarray, np.ndarray, int] | 
     is matched to the observation with its measured value, and that observation is an
     outlier when it has no clean value (a false detection). An update that matches nothing
     is not known."""
-    ch = log.channel("SIM_NOISE_" + s.sensor.upper())
+    ch = log.channel(kinds.noise_channel(s.sensor))
     if ch is None:
         return None
     # Only measured samples were published, so only they can be behind an update.

@@ -6,6 +6,8 @@ fails when one parameter is wrong, the checks measure what they claim. Estimates
 with a known error model test the evaluation the same way.
 
 The log is written like a batch log: event timestamp = simulated publication time.
+It knows the sensors by itself and does not use kfloc_py.sensors (kinds, channel names):
+a test log must not be written by the code it tests.
 """
 from __future__ import annotations
 

@@ -34,6 +34,7 @@ import yaml
 from ..common.formatting import format_interval, format_mean_ci, markdown_table
 from ..common.jsonio import finite_or_null
 from ..evaluation import consistency, evaluate
+from ..sensors import kinds
 from . import run_statistics as mcs
 from .binaries import kfloc_binary, run_checked
 from .overrides import derived_scenario
@@ -212,7 +213,7 @@ def fixed_sigma(scenario: pathlib.Path, seed: int, workdir: pathlib.Path) -> flo
                  "--out", str(raw), "--log-level", "warn"], "kfloc-batch-generate")
     ranges = []
     for ev in lcm.EventLog(str(raw), "r"):
-        if ev.channel == "SENSOR_LRF":
+        if ev.channel == kinds.sensor_channel("lrf"):
             ranges += [o.range for o in lrf_scan_t.decode(ev.data).observations if o.landmark_id >= 0]
     r = np.array(ranges)
     return float(np.sqrt(np.mean((n["range_sigma"] + n["range_slope"] * r) ** 2)))

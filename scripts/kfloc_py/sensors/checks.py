@@ -18,6 +18,7 @@ from scipy import stats as sps
 
 from ..common import stats
 from ..logs.truth import Truth, wrap_angle
+from . import kinds
 
 US = 1e-6
 # utime is integer microseconds: rounding each instant adds a uniform(-0.5, 0.5) us
@@ -189,22 +190,27 @@ def clean_vs_truth_check(s, d, truth: Truth | None) -> list:
         return []
     tr = truth.at(s.t[ok])
     name = s.name
-    if name.startswith("range"):
+    kind = kinds.find_kind(name)
+    if kind is None:
+        return []
+    # The measurement model of each kind at the truth (the drivers' sensor_models.cpp).
+    if kind.name == "range":
         if d.beacon_position is None:
             return [Check.info(name, "clean vs truth", np.nan, note="no beacon position in the scenario")]
         b = d.beacon_position
         model = np.linalg.norm(tr.position[:, : len(b)] - b, axis=1)[:, None]
-    elif name == "depth":
+    elif kind.name == "depth":
         model = tr.position[:, 2:3]
-    elif name == "dvl":
+    elif kind.name == "dvl":
         model = tr.velocity_body
-    elif name == "ahrs":
+    elif kind.name == "ahrs":
         model = tr.attitude if s.dim == 3 else np.hstack([tr.attitude, tr.angular_rate])
-    else:
+    else:  # the indoor sensors have checks of their own (indoor_checks.py)
         return []
     diff = s.clean[ok] - model
-    if name == "ahrs":
-        diff[:, :3] = wrap_angle(diff[:, :3])
+    angles = list(kind.angle_channels)
+    if angles:
+        diff[:, angles] = wrap_angle(diff[:, angles])
     rms = float(np.sqrt(np.mean(diff ** 2)))
     return [Check(name, "clean vs truth RMS", rms, 0.0, int(ok.sum()), "bound", (0.0, CLEAN_RMS_TOL), "",
                   "model at truth interpolated to utime (Table 2.6 propagation)")]
@@ -213,12 +219,13 @@ def clean_vs_truth_check(s, d, truth: Truth | None) -> list:
 # --- noise ---------------------------------------------------------------------------
 
 def _labels(name, n):
+    """What the check names call the n values of a sensor: the sensor itself when it has
+    one, else its kind's channel names (numbers for a sensor of no known kind)."""
     if n == 1:
         return [name]
-    if name == "dvl":
-        return ["u", "v", "w"]
-    if name == "ahrs":
-        return ["roll", "pitch", "yaw", "p", "q", "r"][:n]
+    kind = kinds.find_kind(name)
+    if kind is not None and n <= kind.dimension:
+        return list(kind.channel_names[:n])
     return [str(i) for i in range(n)]
 
 

@@ -11,6 +11,8 @@ import dataclasses
 import numpy as np
 import yaml
 
+from . import kinds
+
 
 @dataclasses.dataclass
 class SensorDesign:
@@ -89,7 +91,8 @@ def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
     time_of_flight = bool(_get(spec, "time_of_flight", default=False))
     shared = None
     if _get(corr, "shared", default=False):
-        shared = str(_get(corr, "group", default=name.rstrip("0123456789")))
+        kind = kinds.find_kind(name)   # the drivers' default group: the kind (all ranges share one)
+        shared = str(_get(corr, "group", default=kind.name if kind else name))
     d = SensorDesign(
         name=name,
         period=float(_get(spec, "period", default=float("nan"))),
@@ -115,9 +118,9 @@ def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
 
 def _beacon_position(name: str, scenario: dict):
     """Beacon of a range sensor `range<k>`: the entry of `beacons:` with id k."""
-    if not name.startswith("range") or not name[5:].isdigit():
+    k = kinds.beacon_id(name)
+    if k is None:
         return None
-    k = int(name[5:])
     for b in scenario.get("beacons") or []:
         if isinstance(b, dict) and int(b.get("id", -1)) == k:
             return np.asarray(b["position"], dtype=float)

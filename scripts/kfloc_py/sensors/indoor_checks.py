@@ -24,10 +24,8 @@ from scipy import stats as sps
 
 from ..common import stats
 from ..logs.truth import Truth, wrap_angle
-from . import samples
+from . import kinds, samples
 from .checks import US, Check, proportion_ci_text
-
-INDOOR_SENSORS = ("odometry", "lrf")
 
 
 def _robot(scenario: dict) -> dict:
@@ -180,7 +178,7 @@ def visible(scenario: dict, spec: dict, position, heading):
 def load_lrf(log):
     """Scans joined with their annotation by seq: a list of dicts, and the SensorSeries
     the generic timing, dropout and latency checks take."""
-    meas, noise = log.channel("SENSOR_LRF"), log.channel("SIM_NOISE_LRF")
+    meas, noise = log.channel(kinds.sensor_channel("lrf")), log.channel(kinds.noise_channel("lrf"))
     if meas is None:
         return [], None
     by_seq, dropout_seq, no_truth_seq = samples.split_annotations(

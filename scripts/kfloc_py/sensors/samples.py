@@ -6,20 +6,15 @@ import dataclasses
 
 import numpy as np
 
+from . import kinds
+
 
 def measurement_values(msg, n: int) -> list:
     """The published value of a measurement message as a flat list of n channels."""
-    if hasattr(msg, "delta_left"):  # wheel_odometry_t
-        return [msg.delta_left, msg.delta_right]
-    if hasattr(msg, "range"):
-        return [msg.range]
-    if hasattr(msg, "depth"):
-        return [msg.depth]
-    if hasattr(msg, "velocity"):
-        return list(msg.velocity)
-    if hasattr(msg, "attitude"):
-        return list(msg.attitude) + (list(msg.angular_rate) if n == 6 else [])
-    raise ValueError(f"unsupported measurement type {type(msg).__name__}")
+    kind = kinds.kind_of_message(msg)
+    if kind is None or kind.published_values is None:
+        raise ValueError(f"unsupported measurement type {type(msg).__name__}")
+    return kind.published_values(msg, n)
 
 
 @dataclasses.dataclass
@@ -73,28 +68,21 @@ def split_annotations(messages):
             np.unique(np.array(no_truth, np.int64)))
 
 
-def sensor_channel(name: str) -> str:
-    return "SENSOR_" + name.upper()
-
-
-def noise_channel(name: str) -> str:
-    return "SIM_NOISE_" + name.upper()
-
-
 def sensor_names(log) -> list:
-    """Sensors with a SENSOR_* or SIM_NOISE_* channel in the log (lower-case names)."""
+    """Sensors with a SENSOR_* or SIM_NOISE_* channel in the log (lower-case names, of any
+    kind or none)."""
     names = set()
     for ch in log.channels:
-        if ch.startswith("SENSOR_"):
-            names.add(ch[len("SENSOR_"):].lower())
-        elif ch.startswith("SIM_NOISE_"):
-            names.add(ch[len("SIM_NOISE_"):].lower())
+        if ch.startswith(kinds.SENSOR_PREFIX):
+            names.add(ch[len(kinds.SENSOR_PREFIX):].lower())
+        elif ch.startswith(kinds.NOISE_PREFIX):
+            names.add(ch[len(kinds.NOISE_PREFIX):].lower())
     return sorted(names)
 
 
 def load_sensor(log, name: str) -> SensorSeries | None:
-    meas = log.channel(sensor_channel(name))
-    noise = log.channel(noise_channel(name))
+    meas = log.channel(kinds.sensor_channel(name))
+    noise = log.channel(kinds.noise_channel(name))
     if meas is None and noise is None:
         return None
     by_seq, dropout_seq, no_truth_seq = split_annotations(

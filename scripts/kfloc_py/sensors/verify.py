@@ -12,10 +12,10 @@ import numpy as np
 
 from ..logs import reader
 from ..logs.truth import Truth
-from . import checks as sc, design, indoor_checks as ic, samples
+from . import checks as sc, design, indoor_checks as ic, kinds, samples
 
+# The sensors of the thesis' equation (22): the joint covariance of their errors.
 JOINT_SENSORS = ["range1", "range2", "range3", "range4", "depth"]
-ANGULAR_SENSORS = {"ahrs"}
 
 
 def scenario_of(log) -> dict:
@@ -32,7 +32,9 @@ def verify(log, alpha: float = 0.01) -> dict:
     truth = Truth.from_messages(truth_ch.messages) if truth_ch and truth_ch.messages else None
     series, checks, missing = {}, [], []
     for name in samples.sensor_names(log):
-        if name == "lrf" and name in designs:  # variable number of observations per scan
+        kind = kinds.find_kind(name)
+        kind_name = kind.name if kind else None
+        if kind_name == "lrf" and name in designs:  # variable number of observations per scan
             scans, s = ic.load_lrf(log)
             if s is None or not len(s.utime):
                 continue
@@ -49,15 +51,15 @@ def verify(log, alpha: float = 0.01) -> dict:
             checks.append(sc.Check.info(name, "design", np.nan, note="sensor not in the scenario"))
             continue
         series[name] = s
-        if name == "odometry":
-            by_seq = {m.seq: m for m in log.channel("SENSOR_ODOMETRY").messages}
+        if kind_name == "odometry":
+            by_seq = {m.seq: m for m in log.channel(kinds.sensor_channel(name)).messages}
             checks += sc.timing_checks(s, d) + sc.dropout_checks(s, d)
             checks += sc.annotation_checks(s, False) + sc.latency_checks(s, d, log.clock)
             checks += ic.odometry_checks(s, d, scenario, truth, by_seq)
             continue
         checks += sc.timing_checks(s, d)
         checks += sc.dropout_checks(s, d)
-        checks += sc.annotation_checks(s, name in ANGULAR_SENSORS)
+        checks += sc.annotation_checks(s, bool(kind and kind.angle_channels))
         checks += sc.clean_vs_truth_check(s, d, truth)
         checks += sc.gaussian_checks(s, d)
         checks += sc.outlier_checks(s, d)
