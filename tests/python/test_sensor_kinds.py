@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 import yaml
 
-from kfloc_py.evaluation import crlb
-from kfloc_py.logs import reader
+import kfloc
+from kfloc_py.evaluation import crlb, evaluate
+from kfloc_py.logs import reader, synthetic
 from kfloc_py.sensors import kinds
 
 
@@ -59,3 +60,17 @@ def test_crlb_refuses_a_sensor_it_does_not_model():
         crlb.bound_sensors(["depth", "usbl"])
     with pytest.raises(ValueError, match="ahrs measurements are not in the model"):
         crlb.measurement_list({"ahrs": np.array([0.1])}, {})
+
+
+def test_evaluate_stops_at_a_sensor_of_no_known_kind(tmp_path, capsys):
+    def usbl(w, truth, samples):  # a sensor the tools do not know, publishing ranges
+        for k in range(1, 50):
+            m = kfloc.range_t()
+            m.utime, m.seq, m.beacon_id, m.range = k * 100000, k, 1, 10.0
+            w.add(m.utime, "SENSOR_USBL", m)
+    path = tmp_path / "usbl.lcmlog"
+    synthetic.write_sensor_log(path, duration=10.0, seed=3, extra=synthetic.combine_extras(
+        synthetic.estimator_channels("ekf", "ekf", seed=4), usbl))
+    assert evaluate.main([str(path)]) == 2
+    assert "unknown sensor 'usbl'" in capsys.readouterr().err
+    assert evaluate.main([str(path), "--no-crlb"]) == 0

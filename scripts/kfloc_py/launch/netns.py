@@ -2,7 +2,7 @@
 
 A process started through `wrap()` runs in a new network namespace whose only
 interface is loopback with multicast routed to it, so LCM's UDP multicast never
-leaves the machine and parallel runs do not hear each other (see DESIGN.md).
+leaves the machine and parallel runs do not hear each other (docs/launch.md, "Tests").
 """
 import shlex
 import shutil

@@ -1,8 +1,10 @@
 """The designed sensor parameters of a scenario, read from SIM_SCENARIO's resolved YAML.
 
 This module is the only place that knows the key names of the scenario's `sensors:`
-section (config/underwater.yaml, config/presets/*.yaml, docs/sensors.md); the
-verification and the Cramer-Rao bound work on `SensorDesign` only.
+section (config/underwater.yaml, config/presets/*.yaml, docs/sensors.md) that all sensors
+share; the verification and the Cramer-Rao bound work on `SensorDesign`. The keys of the
+indoor sensors alone (wheel errors, slip, LRF visibility) are read by the indoor checks
+from `SensorDesign.raw`.
 """
 from __future__ import annotations
 
