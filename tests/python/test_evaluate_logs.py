@@ -21,9 +21,9 @@ def log_path(tmp_path_factory):
         # Two states without a truth (as the underwater sensor errors): left out of the full
         # NEES, which then uses the marginal covariance of the six vehicle states.
         synthetic.estimator_channels("ekf", "ekf", sigma=SIGMA, seed=11,
-                                         extra_states=("dvl_error_u", "range_error")),
+                                     extra_states=("dvl_error_u", "range_error")),
         synthetic.estimator_channels("biased", "ukf", sigma=(0.01, 0.01, 0.01), offset=OFFSET,
-                                         cov_scale=1.0, seed=12, innovations_of=()))
+                                     cov_scale=1.0, seed=12, innovations_of=()))
     synthetic.write_sensor_log(path, duration=60.0, seed=5, extra=extra)
     return path
 

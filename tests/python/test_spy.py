@@ -86,8 +86,7 @@ processes:
     # Runs until lcm-spy has scanned its class path (a few seconds for the JVM, more on
     # a loaded machine), then is stopped like a user would, with SIGINT.
     proc = subprocess.Popen(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher", str(launch),
-                                        "--out", str(out), "--duration", "60",
-                                        "--grace-period", "2"]),
+                                        "--out", str(out), "--duration", "60", "--grace-period", "2"]),
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                             text=True)
     try:

@@ -45,7 +45,7 @@ def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip
     run_checked(gen + ["--log-level", "warn"], f"seed {seed}: kfloc-batch-generate")
     t1 = time.monotonic()
     run_checked([kfloc_binary("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
-            "--filter", "ekf", "--filter", "ukf", "--log-level", "warn"], f"seed {seed}: kfloc-replay")
+                 "--filter", "ekf", "--filter", "ukf", "--log-level", "warn"], f"seed {seed}: kfloc-replay")
     t2 = time.monotonic()
     if not keep:
         raw.unlink()  # the replayed log holds the inputs too

@@ -191,9 +191,9 @@ def clean_vs_truth_check(s, d, truth: Truth | None) -> list:
     tr = truth.at(s.t[ok])
     name = s.name
     kind = kinds.find_kind(name)
-    if kind is None:
+    if kind is None or kind.indoor:  # the indoor sensors have checks of their own (indoor_checks.py)
         return []
-    # The measurement model of each kind at the truth (the drivers' sensor_models.cpp).
+    # The measurement model of each kind at the truth (sensors/src/sensor_models.cpp).
     if kind.name == "range":
         if d.beacon_position is None:
             return [Check.info(name, "clean vs truth", np.nan, note="no beacon position in the scenario")]
@@ -205,8 +205,8 @@ def clean_vs_truth_check(s, d, truth: Truth | None) -> list:
         model = tr.velocity_body
     elif kind.name == "ahrs":
         model = tr.attitude if s.dim == 3 else np.hstack([tr.attitude, tr.angular_rate])
-    else:  # the indoor sensors have checks of their own (indoor_checks.py)
-        return []
+    else:
+        raise ValueError(f"{name}: no measurement model of kind {kind.name} for the clean-vs-truth check")
     diff = s.clean[ok] - model
     angles = list(kind.angle_channels)
     if angles:
