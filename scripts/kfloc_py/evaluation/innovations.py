@@ -8,7 +8,10 @@ import collections
 import numpy as np
 from scipy import stats as sps
 
-from . import consistency, logread, stats
+from ..common import stats
+from ..logs import reader
+from ..sensors import kinds
+from . import consistency
 
 
 class SensorInnovations:
@@ -30,7 +33,7 @@ def load_innovations(ch) -> tuple[dict, int]:
     invalid = 0
     for m in ch.messages:
         S = np.asarray(m.innovation_covariance, dtype=float).reshape(m.nz, m.nz) if m.nz else None
-        if m.nz <= 0 or not logread.finite(m.innovation, m.nis) or not np.all(np.isfinite(S)):
+        if m.nz <= 0 or not reader.finite(m.innovation, m.nis) or not np.all(np.isfinite(S)):
             invalid += 1
             continue
         s = out.setdefault(m.sensor, SensorInnovations(m.sensor))
@@ -54,7 +57,7 @@ def injected(log, s: SensorInnovations) -> tuple[np.ndarray, np.ndarray, int] | 
     is matched to the observation with its measured value, and that observation is an
     outlier when it has no clean value (a false detection). An update that matches nothing
     is not known."""
-    ch = log.channel("SIM_NOISE_" + s.sensor.upper())
+    ch = log.channel(kinds.noise_channel(s.sensor))
     if ch is None:
         return None
     # Only measured samples were published, so only they can be behind an update.

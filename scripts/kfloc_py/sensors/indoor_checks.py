@@ -22,11 +22,10 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats as sps
 
-from . import sensor_data, stats
-from .sensor_checks import Check, US, _ci, _info
-from .truth import Truth, wrap_angle
-
-INDOOR_SENSORS = ("odometry", "lrf")
+from ..common import stats
+from ..logs.truth import Truth, wrap_angle
+from . import kinds, samples
+from .checks import US, Check, proportion_ci_text
 
 
 def _robot(scenario: dict) -> dict:
@@ -73,7 +72,7 @@ def odometry_checks(s, d, scenario: dict, truth: Truth | None, messages) -> list
     moving = np.all(np.abs(clean) > 1e-4, axis=1) & ~outl
     n = int(moving.sum())
     if n < 30:
-        return out + [_info(s.name, "wheel noise", np.nan, None, n, note="fewer than 30 moving intervals")]
+        return out + [Check.info(s.name, "wheel noise", np.nan, None, n, note="fewer than 30 moving intervals")]
     for w, wheel in enumerate(("left", "right")):
         dw, mw = clean[moving, w], meas[moving, w]
         c_designed = 1.0 / (1.0 + e[w])
@@ -110,7 +109,7 @@ def odometry_checks(s, d, scenario: dict, truth: Truth | None, messages) -> list
         count = int(outl[can].sum())
         out.append(Check(s.name, "slip rate", count / N, expected / N, N, "normal",
                          lambda a, m=expected, sd=sd, N=N: tuple(v / N for v in stats.mean_interval(m, sd, 1, a)),
-                         "", f"{count} slips; p = {p0:g} + {pt:g} |omega|; 95% CI {_ci(count, N)}"))
+                         "", f"{count} slips; p = {p0:g} + {pt:g} |omega|; 95% CI {proportion_ci_text(count, N)}"))
 
     if truth is not None:
         t1 = s.utime[ok] * US
@@ -179,10 +178,10 @@ def visible(scenario: dict, spec: dict, position, heading):
 def load_lrf(log):
     """Scans joined with their annotation by seq: a list of dicts, and the SensorSeries
     the generic timing, dropout and latency checks take."""
-    meas, noise = log.channel("SENSOR_LRF"), log.channel("SIM_NOISE_LRF")
+    meas, noise = log.channel(kinds.sensor_channel("lrf")), log.channel(kinds.noise_channel("lrf"))
     if meas is None:
         return [], None
-    by_seq, dropout_seq, no_truth_seq = sensor_data.split_annotations(
+    by_seq, dropout_seq, no_truth_seq = samples.split_annotations(
         noise.messages if noise is not None else [])
     scans = []
     for ts, m in zip(meas.timestamps, meas.messages):
@@ -190,7 +189,7 @@ def load_lrf(log):
         scans.append({"utime": m.utime, "seq": m.seq, "receive": ts, "msg": m, "noise": nm})
     scans.sort(key=lambda r: r["seq"])
     N = len(scans)
-    s = sensor_data.SensorSeries(
+    s = samples.SensorSeries(
         name="lrf", utime=np.array([r["utime"] for r in scans], np.int64),
         seq=np.array([r["seq"] for r in scans], np.int64),
         receive_us=np.array([r["receive"] for r in scans], np.int64),
@@ -308,7 +307,7 @@ def lrf_checks(scans, s, d, scenario: dict, truth: Truth | None) -> list:
         if V:
             out.append(Check(s.name, "miss rate", 1.0 - D / V, p_miss, V, "binomial",
                              lambda a, p=p_miss, V=V: stats.rate_acceptance(p, V, a), "",
-                             f"{V - D} of {V} visible landmarks missed; 95% CI {_ci(V - D, V)}"))
+                             f"{V - D} of {V} visible landmarks missed; 95% CI {proportion_ci_text(V - D, V)}"))
             out.append(Check(s.name, "detections of hidden landmarks", float(hidden), 0.0, D + hidden,
                              "bound", (0.0, max(1.0, 1e-3 * (D + hidden))), "",
                              "line of sight, field of view and range recomputed from the truth"))

@@ -10,28 +10,31 @@ import sys
 
 import numpy as np
 
-from . import indoor_sensor_checks as ic, logread, sensor_checks as sc, sensor_data, sensor_design
-from .truth import Truth
+from ..logs import reader
+from ..logs.truth import Truth
+from . import checks as sc, design, indoor_checks as ic, kinds, samples
 
+# The sensors of the thesis' equation (22): the joint covariance of their errors.
 JOINT_SENSORS = ["range1", "range2", "range3", "range4", "depth"]
-ANGULAR_SENSORS = {"ahrs"}
 
 
 def scenario_of(log) -> dict:
     ch = log.channel("SIM_SCENARIO")
     if ch is None or not ch.messages:
         raise ValueError(f"{log.path}: no SIM_SCENARIO message: the log does not name its scenario")
-    return sensor_design.parse_scenario(ch.messages[0].resolved_yaml)
+    return design.parse_scenario(ch.messages[0].resolved_yaml)
 
 
 def verify(log, alpha: float = 0.01) -> dict:
     scenario = scenario_of(log)
-    designs = sensor_design.sensor_designs(scenario)
+    designs = design.sensor_designs(scenario)
     truth_ch = log.channel("SIM_TRUTH")
     truth = Truth.from_messages(truth_ch.messages) if truth_ch and truth_ch.messages else None
     series, checks, missing = {}, [], []
-    for name in sensor_data.sensor_names(log):
-        if name == "lrf" and name in designs:  # variable number of observations per scan
+    for name in samples.sensor_names(log):
+        kind = kinds.find_kind(name)
+        kind_name = kind.name if kind else None
+        if kind_name == "lrf" and name in designs:  # variable number of observations per scan
             scans, s = ic.load_lrf(log)
             if s is None or not len(s.utime):
                 continue
@@ -40,23 +43,23 @@ def verify(log, alpha: float = 0.01) -> dict:
             checks += sc.timing_checks(s, d) + sc.dropout_checks(s, d) + sc.latency_checks(s, d, log.clock)
             checks += ic.lrf_checks(scans, s, d, scenario, truth)
             continue
-        s = sensor_data.load_sensor(log, name)
+        s = samples.load_sensor(log, name)
         if s is None or len(s.utime) == 0:
             continue
         d = designs.get(name)
         if d is None:
-            checks.append(sc._info(name, "design", np.nan, note="sensor not in the scenario"))
+            checks.append(sc.Check.info(name, "design", np.nan, note="sensor not in the scenario"))
             continue
         series[name] = s
-        if name == "odometry":
-            by_seq = {m.seq: m for m in log.channel("SENSOR_ODOMETRY").messages}
+        if kind_name == "odometry":
+            by_seq = {m.seq: m for m in log.channel(kinds.sensor_channel(name)).messages}
             checks += sc.timing_checks(s, d) + sc.dropout_checks(s, d)
             checks += sc.annotation_checks(s, False) + sc.latency_checks(s, d, log.clock)
             checks += ic.odometry_checks(s, d, scenario, truth, by_seq)
             continue
         checks += sc.timing_checks(s, d)
         checks += sc.dropout_checks(s, d)
-        checks += sc.annotation_checks(s, name in ANGULAR_SENSORS)
+        checks += sc.annotation_checks(s, bool(kind and kind.angle_channels))
         checks += sc.clean_vs_truth_check(s, d, truth)
         checks += sc.gaussian_checks(s, d)
         checks += sc.outlier_checks(s, d)
@@ -153,7 +156,7 @@ def main(argv=None) -> int:
                    help="family-wise false-failure probability, split over the checks (default 0.01)")
     args = p.parse_args(argv)
     try:
-        log = logread.read_log(args.log)
+        log = reader.read_log(args.log)
         result = verify(log, args.alpha)
     except (FileNotFoundError, OSError, ValueError) as e:
         print(f"verify-sensors: {e}", file=sys.stderr)
