@@ -12,7 +12,7 @@ import sys
 
 import pytest
 
-from kfloc_py import netns
+from kfloc_py.launch import netns
 
 CHANNELS = ["EST_EKF", "INNOV_EKF", "EST_UKF", "INNOV_UKF"]
 
@@ -36,7 +36,7 @@ def test_replay_following_the_recorded_inputs_equals_the_live_run(root, build_di
                KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(root))
     env.pop("LCM_DEFAULT_URL", None)
     run = tmp_path / "run"
-    launch = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch",
+    launch = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher",
                                         root / "config/launch/underwater.yaml",
                                         "--duration", "8", "--speed", "1", "--out", run]),
                             env=env, capture_output=True, text=True, timeout=60)

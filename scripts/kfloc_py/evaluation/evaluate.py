@@ -16,7 +16,7 @@ from ..common.jsonio import finite_or_null, json_default
 from ..logs import reader
 from ..logs.truth import Truth
 from ..sensors import design as sensor_design, kinds, samples as sensor_samples
-from . import consistency, crlb, estimates, innovations, latency, tables, thesis, tum
+from . import consistency, crlb, estimates, innovations, inputs, latency, tables, thesis, tum
 
 SCHEMA = "kfloc.evaluation/1"
 
@@ -102,6 +102,7 @@ def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
     else:
         res["nis"], res["gating"] = {}, {}
 
+    res["inputs"] = inputs.input_counts(log.channel("STATUS_" + name))
     res["latency"] = {"processing": latency.processing(log.channel("STATUS_" + name)),
                       "end_to_end": latency.end_to_end(log, est.utime[idx], est.receive_us[idx])}
     ref = thesis.reference_for(est.model, est.algorithm)
@@ -207,6 +208,9 @@ def print_doc(doc, out=sys.stdout):
     print(tables.table_3_11(doc), file=out)
     print("\nNIS per sensor and gating against the injected outliers:", file=out)
     print(tables.nis_table(doc), file=out)
+    print("\nWhat each sensor's messages became (the estimator's last status; docs/estimator-inputs.md):",
+          file=out)
+    print(tables.inputs_table(doc), file=out)
     print("\nLatency:", file=out)
     print(tables.latency_table(doc), file=out)
     if doc["crlb"]:

@@ -46,6 +46,16 @@ def nis_table(doc) -> str:
     return markdown_table(rows) if len(rows) > 1 else "(no INNOV_* channels)"
 
 
+def inputs_table(doc) -> str:
+    reasons = ["fused", "input_or_init", "gate", "invalid", "out_of_range", "late", "future",
+               "duplicate", "unknown_id", "numeric"]
+    rows = [["estimator", "sensor", "received"] + [r.replace("_", " ") for r in reasons]]
+    for n, r in doc["estimators"].items():
+        for sensor, c in r.get("inputs", {}).items():
+            rows.append([n, sensor, str(c["received"])] + [str(c[k]) for k in reasons])
+    return markdown_table(rows) if len(rows) > 1 else "(no STATUS_* channels)"
+
+
 def latency_table(doc) -> str:
     rows = [["estimator", "processing mean p50/p99 (ms)", "end-to-end p50/p90/p99/max (ms)", "method"]]
     for n, r in doc["estimators"].items():
