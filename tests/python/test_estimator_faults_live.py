@@ -30,17 +30,20 @@ def listen(bin_dir, config):
     from kfloc import ahrs_t, estimate_t, estimator_status_t, range_t, truth_t
 
     lc = lcm.LCM(URL)
-    heard = {"est": [], "status": [], "truth_utime": 0, "range3": None, "range4": None}
+    heard = {"est": [], "status": [], "truth_utime": 0, "range3": None, "range4": None,
+             "truth": []}
 
     def on_est(channel, data):
         e = estimate_t.decode(data)
-        heard["est"].append([e.utime, time.monotonic()])
+        heard["est"].append([e.utime, time.monotonic(), list(e.position)])
 
     def on_status(channel, data):
         heard["status"].append([time.monotonic(), data])
 
     def on_truth(channel, data):
-        heard["truth_utime"] = max(heard["truth_utime"], truth_t.decode(data).utime)
+        t = truth_t.decode(data)
+        heard["truth_utime"] = max(heard["truth_utime"], t.utime)
+        heard["truth"].append((t.utime, list(t.position)))
 
     def on_range(channel, data):
         key = "range3" if channel == "SENSOR_RANGE3" else "range4"
@@ -106,13 +109,33 @@ def listen(bin_dir, config):
                          "invalid": a.rejected_invalid, "fused": a.fused_count}
               for a in last.sensors}
     after = [w for w, _ in heard["status"] if w > injected_at]
+    errors = position_errors(heard["est"], heard["truth"])  # (utime, m)
+    back = next((u for u, e in errors if u >= now and e < 0.1), None)
     print(json.dumps({
         "code": code, "stop_s": stop_s, "counts": counts, "health": last.health,
-        "max_est_utime": max(u for u, _ in heard["est"]), "truth_end": truth_end,
+        "max_est_utime": max(u for u, _, _ in heard["est"]), "truth_end": truth_end,
+        "recovered_after_s": None if back is None else (back - now) / 1e6,
+        "max_error_before": max(e for u, e in errors if u < now),
+        "max_error_after_2s": max(e for u, e in errors if u >= now + 2 * 10**6),
         "status_after": len(after),
         "max_status_gap": max((b - a) for a, b in zip(after, after[1:])) if len(after) > 1 else 99,
-        "est_after": sum(1 for _, w in heard["est"] if w > injected_at + 0.5),
+        "est_after": sum(1 for _, w, _ in heard["est"] if w > injected_at + 0.5),
     }))
+
+
+def position_errors(est, truth):
+    """(utime, position error) of every estimate inside the truth, truth interpolated."""
+    import bisect
+    tu = [u for u, _ in truth]
+    out = []
+    for utime, _, p in est:
+        k = bisect.bisect_left(tu, utime)
+        if k <= 0 or k >= len(tu):
+            continue
+        (u0, p0), (u1, p1) = truth[k - 1], truth[k]
+        w = (utime - u0) / (u1 - u0) if u1 > u0 else 0.0
+        out.append((utime, sum((a - (b + w * (c - b))) ** 2 for a, b, c in zip(p, p0, p1)) ** 0.5))
+    return out
 
 
 def test_crafted_messages_neither_hang_nor_poison_a_live_estimator(build_dir):
@@ -138,6 +161,10 @@ def test_crafted_messages_neither_hang_nor_poison_a_live_estimator(build_dir):
     # and estimates after the injection, every fused-count healthy.
     assert data["status_after"] >= 10 and data["max_status_gap"] < 1.0, data
     assert data["est_after"] > 100
+    # The error is back under 0.1 m within 2 simulated seconds of the injections (the
+    # faults change nothing, so at once), and stays as it was before them.
+    assert data["recovered_after_s"] is not None and data["recovered_after_s"] <= 2.0, data
+    assert data["max_error_after_2s"] < max(0.2, 2 * data["max_error_before"]), data
     assert data["health"] == 1  # HEALTH_OK
 
 
