@@ -60,6 +60,15 @@ void send(kfloc::estimator::EstimatorNode& node, const std::string& channel, con
   node.on_message(channel, bytes.data(), static_cast<int>(bytes.size()), 0);
 }
 
+// The estimator section with the smallest horizon (16): a fresh estimator per input then
+// costs 64 times less to build, and a full horizon (which shrinks) is reached far more often.
+std::string with_small_horizon(std::string text) {
+  const std::string section = "\nestimator:\n";
+  const auto at = text.find(section);
+  if (at != std::string::npos) text.insert(at + section.size(), "  horizon_capacity: 16\n");
+  return text;
+}
+
 const std::string& indoor_scenario() {
   static const std::string text = [] {
     std::ifstream in(std::string(KFLOC_SOURCE_DIR) + "/config/indoor.yaml");
@@ -166,9 +175,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto setup = in.take<std::uint8_t>();
   const bool indoor = setup & 1;
   const char* algorithm = setup & 2 ? "ukf" : "ekf";
-  static const auto underwater_config =
-      kfloc::Config::parse(kfloc::estimator::testing::kScenario, "fuzz-underwater");
-  static const auto indoor_config = kfloc::Config::parse(indoor_scenario(), "indoor.yaml");
+  static const auto underwater_config = kfloc::Config::parse(
+      with_small_horizon(kfloc::estimator::testing::kScenario), "fuzz-underwater");
+  static const auto indoor_config =
+      kfloc::Config::parse(with_small_horizon(indoor_scenario()), "indoor.yaml");
   const auto& config = indoor ? indoor_config : underwater_config;
   CheckingPublisher pub;
   kfloc::estimator::EstimatorNode node(
