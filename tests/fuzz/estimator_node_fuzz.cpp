@@ -15,6 +15,7 @@
 
 #include "fuzz_reader.hpp"
 #include "kfloc/ahrs_t.hpp"
+#include "kfloc/common/clock.hpp"
 #include "kfloc/depth_t.hpp"
 #include "kfloc/dvl_t.hpp"
 #include "kfloc/estimate_t.hpp"
@@ -209,7 +210,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (mode < 8) {
       t = in.take<std::int64_t>();
     } else {
-      t += (static_cast<Utime>(in.take<std::uint8_t>()) - 32) * 1000;
+      // Saturating: after a raw time near the int64 limits a step must not overflow here.
+      t = kfloc::saturating_add(t, (static_cast<Utime>(in.take<std::uint8_t>()) - 32) * 1000);
     }
     if (indoor) {
       fuzz_indoor(node, in, t);
