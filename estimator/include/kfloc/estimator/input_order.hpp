@@ -16,7 +16,9 @@ namespace kfloc::estimator {
 
 class InputOrder {
  public:
-  static constexpr int kCapacity = 4096;  // entries per batch; a full batch is sent at once
+  // Entries per batch; a full batch is sent at once. 64 entries of 18 bytes plus the channel
+  // names keep a batch inside one Ethernet MTU (1,500 bytes): no IP fragments to lose.
+  static constexpr int kCapacity = 64;
 
   InputOrder(const std::vector<std::string>& channels, const std::string& filter);
 
