@@ -544,3 +544,62 @@ def test_bad_lcm_url_is_an_error_before_any_process_starts(env, tmp_path):
     assert result.returncode == 2
     assert "cannot open LCM URL bogus://nowhere" in result.stderr
     assert "started" not in result.stdout
+
+
+# --- multi-host: which processes a launcher starts ------------------------------------
+
+HOSTS = """\
+    processes:
+      - name: simulator
+        command: [x]
+        host: sim
+      - name: dvl
+        command: [x]
+        host: sim
+      - name: ekf
+        command: [x]
+        host: vehicle
+      - name: monitor
+        command: [x]
+    """
+
+
+def test_select_by_host_only_and_skip(tmp_path):
+    spec = load_text(tmp_path, HOSTS)
+    names = lambda procs: [p.name for p in procs]  # noqa: E731
+    assert names(launch_file.select(spec)) == ["simulator", "dvl", "ekf", "monitor"]
+    # A process without host: runs on every host.
+    assert names(launch_file.select(spec, host="sim")) == ["simulator", "dvl", "monitor"]
+    assert names(launch_file.select(spec, host="vehicle")) == ["ekf", "monitor"]
+    assert names(launch_file.select(spec, only=["dvl", "ekf"])) == ["dvl", "ekf"]
+    assert names(launch_file.select(spec, host="sim", skip=["monitor"])) == ["simulator", "dvl"]
+    with pytest.raises(launch_file.LaunchFileError, match="--host ship: no process has host: ship"):
+        launch_file.select(spec, host="ship")
+    with pytest.raises(launch_file.LaunchFileError, match="--only names no .* process of this file: ukf"):
+        launch_file.select(spec, only=["ukf"])
+    with pytest.raises(launch_file.LaunchFileError, match="leaves no process"):
+        launch_file.select(spec, host="vehicle", skip=["ekf", "monitor"])
+
+
+def test_a_launcher_without_logger_runs_its_selection_only(env, tmp_path):
+    path = write_launch(tmp_path, f"""\
+        processes:
+          - name: simulator
+            command: {FAKE}, --channel, SIM_TRUTH, --type, truth, --exit-after, 1.0]
+            ends_run: true
+            host: sim
+          - name: driver
+            command: {FAKE}, --channel, SENSOR_DVL, --type, dvl]
+            host: vehicle
+        """)
+    out = tmp_path / "run"
+    result = run_launch(env, path, "--out", out, "--duration", 10, "--host", "sim",
+                        "--no-logger")
+    assert result.returncode == 0, result.stdout + result.stderr
+    data = summary(out)
+    assert [p["name"] for p in data["processes"]] == ["simulator"]
+    assert data["host"] == "sim" and data["log"] is None
+    assert not (out / "run.lcmlog").exists()
+    assert "host sim: starting simulator (no logger here)" in (out / "launch.log").read_text()
+    bad = run_launch(env, path, "--out", tmp_path / "bad", "--skip", "nobody")
+    assert bad.returncode == 2 and "--skip names no" in bad.stderr

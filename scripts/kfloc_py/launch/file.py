@@ -49,6 +49,7 @@ class ProcessSpec:
     ends_run: bool = False
     heartbeat_channel: Optional[str] = None  # silence on it longer than the timeout: hung
     heartbeat_timeout: float = 0.0           # wall seconds
+    host: Optional[str] = None  # the host it runs on in a multi-host run (None: every host)
     line: int = 0               # where the entry starts in the file, for messages
 
 
@@ -194,7 +195,7 @@ def config_dir_of(path):
 TOP_KEYS = ("defaults", "environment", "processes")
 DEFAULT_KEYS = ("speed", "duration", "grace_period")
 PROCESS_KEYS = ("name", "command", "args_extra", "environment", "required", "restart",
-                "max_restarts", "restart_delay", "ends_run", "enabled", "heartbeat")
+                "max_restarts", "restart_delay", "ends_run", "enabled", "heartbeat", "host")
 HEARTBEAT_KEYS = ("channel", "timeout")
 
 
@@ -299,6 +300,10 @@ def load(path, variables, extra_args=None):
             spec.heartbeat_channel = reader.word(hb["channel"], f"{key}.heartbeat.channel")
             spec.heartbeat_timeout = reader.number(hb["timeout"], f"{key}.heartbeat.timeout",
                                                    0.0, inclusive=False)
+        if "host" in entries:
+            spec.host = reader.word(entries["host"], f"{key}.host")
+            if not NAME_PATTERN.match(spec.host):
+                reader.fail(entries["host"], f"{key}.host", "use letters, digits, '_', '.', '-'")
         enabled = reader.boolean(entries["enabled"], f"{key}.enabled") \
             if "enabled" in entries else True
         if enabled:
@@ -312,6 +317,30 @@ def load(path, variables, extra_args=None):
         reader.fail(top["processes"], "processes", "every process is disabled")
     return LaunchFile(path=path, defaults=defaults, environment=common_env,
                       processes=processes)
+
+
+def select(launch, host=None, only=(), skip=()):
+    """The processes this launcher runs in a multi-host run (docs/launch.md): with `host`,
+    those whose `host:` is it and those without a `host:` (they run on every host); then
+    only those named in `only` (when given), without those named in `skip`."""
+    names = {p.name for p in launch.processes}
+    for option, listed in (("--only", only), ("--skip", skip)):
+        unknown = sorted(set(listed) - names)
+        if unknown:
+            raise LaunchFileError(launch.path, None, None,
+                                  f"{option} names no (enabled) process of this file: "
+                                  + ", ".join(unknown))
+    hosts = sorted({p.host for p in launch.processes if p.host})
+    if host is not None and host not in hosts:
+        raise LaunchFileError(launch.path, None, None,
+                              f"--host {host}: no process has host: {host} (hosts: "
+                              + (", ".join(hosts) or "none") + ")")
+    chosen = [p for p in launch.processes
+              if (host is None or p.host in (None, host))
+              and (not only or p.name in only) and p.name not in skip]
+    if not chosen:
+        raise LaunchFileError(launch.path, None, None, "the selection leaves no process to run")
+    return chosen
 
 
 def _compose(path):

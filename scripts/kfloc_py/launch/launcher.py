@@ -57,6 +57,15 @@ def parse_args(argv):
     parser.add_argument("--args", action="append", default=[], metavar="NAME=ARGS",
                         help="extra arguments appended to process NAME's command "
                              "(shell-quoted, repeatable)")
+    parser.add_argument("--host", metavar="NAME",
+                        help="multi-host run: start the processes with host: NAME (and those "
+                             "without a host: key) only")
+    parser.add_argument("--only", metavar="NAME,...", type=_names, default=[],
+                        help="start only these processes (comma-separated)")
+    parser.add_argument("--skip", metavar="NAME,...", type=_names, default=[],
+                        help="do not start these processes (comma-separated)")
+    parser.add_argument("--no-logger", action="store_true",
+                        help="no lcm-logger here (another host's launcher logs the run)")
     parser.add_argument("--status-interval", type=float, default=5.0, metavar="S",
                         help="period of the status line when the output is not a "
                              "terminal (default 5)")
@@ -75,6 +84,13 @@ def parse_args(argv):
         extra.setdefault(name, []).extend(shlex.split(rest))
     args.extra = extra
     return args
+
+
+def _names(text):
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("wants NAME[,NAME...]")
+    return names
 
 
 def project_root():
@@ -133,6 +149,9 @@ class Run:
             "python": sys.executable,
         }
         self.spec = launch_file.load(self.path, variables, args.extra)
+        self.host = args.host
+        self.spec.processes = launch_file.select(self.spec, args.host, args.only, args.skip)
+        self.with_logger = not args.no_logger
 
         base_env = dict(os.environ)
         base_env.update(self.spec.environment)
@@ -168,7 +187,7 @@ class Launcher:
         self.console = console or Console()
         run.out.mkdir(parents=True, exist_ok=True)
         self.launch_log = open(run.out / "launch.log", "a")
-        names = [LOGGER_NAME] + [p.name for p, _, _ in run.processes]
+        names = ([LOGGER_NAME] if run.with_logger else []) + [p.name for p, _, _ in run.processes]
         self.console.register(names)
         self.rates = RateCounter()
         self.stop_reason = None
@@ -181,16 +200,21 @@ class Launcher:
             return ManagedProcess(name, argv, env, str(run.out / f"{name}.log"),
                                   on_line=self.console.line, on_event=self.say, **policy)
 
-        self.logger = make(LOGGER_NAME, run.logger_argv, run.logger_env, required=True)
-        # Its once-a-second summary stays in lcm-logger.log; the status line has the rates.
-        self.logger.on_line = lambda name, line: (
-            None if not line.strip() or line.startswith("Summary:")
-            else self.console.line(name, line))
+        self.logger = None
+        if run.with_logger:
+            self.logger = make(LOGGER_NAME, run.logger_argv, run.logger_env, required=True)
+            # Its once-a-second summary stays in lcm-logger.log; the status line has the rates.
+            self.logger.on_line = lambda name, line: (
+                None if not line.strip() or line.startswith("Summary:")
+                else self.console.line(name, line))
         self.procs = [make(p.name, argv, env, required=p.required, restart=p.restart,
                            max_restarts=p.max_restarts, restart_delay=p.restart_delay,
                            ends_run=p.ends_run, heartbeat_channel=p.heartbeat_channel,
                            heartbeat_timeout=p.heartbeat_timeout)
                       for p, argv, env in run.processes]
+
+    def supervised(self):
+        return self.procs + ([self.logger] if self.logger is not None else [])
 
     # --- messages -------------------------------------------------------------------
 
@@ -204,7 +228,7 @@ class Launcher:
         self.launch_log.flush()
 
     def status_text(self, now):
-        procs = self.procs + [self.logger]
+        procs = self.supervised()
         up = sum(p.up for p in procs)
         restarts = sum(p.restarts for p in procs)
         elapsed = now - self.t0
@@ -214,7 +238,8 @@ class Launcher:
         total = sum(r for _, r in rates)
         channels = " ".join(f"{ch} {_rate(r)}" for ch, r in rates if r > 0)
         state = "stopping  " if self.stop_reason else ""
-        return (f"{state}{clock}  up {up}/{len(procs)}  restarts {restarts}  "
+        host = f"host {self.run.host}  " if self.run.host else ""
+        return (f"{host}{state}{clock}  up {up}/{len(procs)}  restarts {restarts}  "
                 f"{_rate(total)} msg/s  {channels}").rstrip()
 
     # --- the run ----------------------------------------------------------------------
@@ -224,6 +249,9 @@ class Launcher:
         self.say(f"LCM URL {self.run.lcm_url or 'default (LCM_DEFAULT_URL unset)'}; "
                  f"speed {self.run.speed:g}"
                  + (f"; duration {self.run.duration:g} s" if self.run.duration else ""))
+        self.say(("host " + self.run.host + ": " if self.run.host else "") + "starting "
+                 + ", ".join(p.name for p in self.procs)
+                 + ("" if self.logger is not None else " (no logger here)"))
         self.started_at = datetime.datetime.now().astimezone()
         self.t0 = time.monotonic()
         wake_r, wake_w = os.pipe()
@@ -233,11 +261,12 @@ class Launcher:
         old_wakeup = signal.set_wakeup_fd(wake_w)
         try:
             self.listener = LcmListener(self.run.lcm_url, self.rates)
-            self._start_logger()
+            if self.logger is not None:
+                self._start_logger()
             self._loop(wake_r)
         finally:
             # Only reached with processes up when something went wrong in the loop.
-            for p in self.procs + [self.logger]:
+            for p in self.supervised():
                 if p.up:
                     p.kill_group()
             signal.set_wakeup_fd(old_wakeup)
@@ -246,7 +275,7 @@ class Launcher:
             os.close(wake_r)
             os.close(wake_w)
             self.console.clear_status()
-            for p in self.procs + [self.logger]:
+            for p in self.supervised():
                 p.close()
         return self._finish()
 
@@ -281,12 +310,12 @@ class Launcher:
                     self._begin_stop(f"{self.pending_signal} received", now)
                 else:
                     self.say(f"{self.pending_signal} again: SIGKILL to what is still running")
-                    for p in self.procs + [self.logger]:
+                    for p in self.supervised():
                         p.kill_now()
             if self.run.duration and self.stop_reason is None and now - self.t0 >= self.run.duration:
                 self._begin_stop(f"duration of {self.run.duration:g} s over", now)
 
-            for p in self.procs + [self.logger]:
+            for p in self.supervised():
                 if p.poll(now):
                     self._on_exit(p, now)
             for p in self.procs:
@@ -294,21 +323,24 @@ class Launcher:
                     self.say(p.name, f"no {p.heartbeat_channel} for more than "
                                      f"{p.heartbeat_timeout:g} s: hung, killed")
                     p.kill_hung()
-            if self.stop_reason is None and self.logger.finished:
+            if self.stop_reason is None and self.logger is not None and self.logger.finished:
                 self.logger_lost = True
                 self._begin_stop("lcm-logger exited: the log is incomplete", now)
             if self.stop_reason is None and all(p.finished for p in self.procs):
                 self._begin_stop("every process has exited", now)
             if self.stop_reason is not None:
-                if not self.logger_stopping and all(p.finished for p in self.procs):
+                if self.logger is None:
+                    if all(p.finished for p in self.procs):
+                        break
+                elif not self.logger_stopping and all(p.finished for p in self.procs):
                     # Last, so that the log holds everything the others sent while stopping.
                     self.logger_stopping = True
                     self.logger.request_stop(self.run.grace, now)
-                if self.logger.finished:
+                if self.logger is not None and self.logger.finished:
                     break
 
             # Pipes come and go with (re)starts.
-            for p in self.procs + [self.logger]:
+            for p in self.supervised():
                 fd = p.fileno()
                 if registered.get(p.name) != fd:
                     if registered.get(p.name) is not None:
@@ -357,7 +389,7 @@ class Launcher:
 
     def _finish(self):
         wall = time.monotonic() - self.t0
-        procs = self.procs + [self.logger]
+        procs = self.supervised()
         failed = [p.name for p in procs if p.config_error or
                   (p.required and (p.failed or (p is self.logger and self.logger_lost)))]
         code = 1 if failed else 0
@@ -371,13 +403,14 @@ class Launcher:
         summary = {
             "launch_file": str(pathlib.Path(self.run.path).resolve()),
             "out": str(self.run.out),
-            "log": LOG_FILE,
             "started": self.started_at.isoformat(timespec="seconds"),
             "duration_s": round(wall, 3),
             "requested_duration_s": self.run.duration,
             "speed": self.run.speed,
             "grace_period_s": self.run.grace,
             "lcm_url": self.run.lcm_url,
+            "host": self.run.host,
+            "log": LOG_FILE if self.logger is not None else None,
             "stop_reason": self.stop_reason,
             "exit_code": code,
             "failed": failed,

@@ -43,6 +43,7 @@ class ManagedProcess:
         self.heartbeat_channel = heartbeat_channel
         self.heartbeat_timeout = heartbeat_timeout
         self.hangs = 0               # times killed for a silent heartbeat channel
+        self.hang_killed = False     # this start was killed for a hang (once is enough)
         self.on_line = on_line or (lambda name, line: None)
         self.on_event = on_event or (lambda name, message: None)
         self.clock = clock
@@ -66,6 +67,7 @@ class ManagedProcess:
     # --- life cycle -------------------------------------------------------------
 
     def start(self):
+        self.hang_killed = False
         self._log_marker("start" if not self.exit_codes else f"restart {self.restarts}")
         try:
             self.popen = subprocess.Popen(
@@ -182,17 +184,21 @@ class ManagedProcess:
             self._signal_group(signal.SIGINT)
 
     def hung(self, now, last_heard):
-        """True when the heartbeat channel has been silent for longer than its timeout
-        (counted from the later of this start and the channel's last message)."""
-        if self.state != STATE_RUNNING or not self.heartbeat_channel or self.stop_requested:
+        """True when the heartbeat channel, heard since this start, has been silent for
+        longer than its timeout. Before its first message since the start a process is not
+        judged: an estimator waits for its sensors and publishes nothing until they come."""
+        if (self.state != STATE_RUNNING or not self.heartbeat_channel or self.stop_requested
+                or self.hang_killed):
             return False
-        since = max(self.started_at or now, last_heard or 0.0)
-        return now - since > self.heartbeat_timeout
+        if last_heard is None or last_heard < (self.started_at or now):
+            return False
+        return now - last_heard > self.heartbeat_timeout
 
     def kill_hung(self):
         """SIGKILL to a hung process: its exit then goes through the restart policy like
         a crash."""
         self.hangs += 1
+        self.hang_killed = True
         self._signal_group(signal.SIGKILL)
 
     def kill_now(self):
