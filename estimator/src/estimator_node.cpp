@@ -90,7 +90,7 @@ bool EstimatorNode::handle(int sensor, const void* data, int size, Utime arrival
   }
   if (options_.record_inputs) {
     inputs_.record(channel_of_sensor_[static_cast<std::size_t>(sensor)], decoded_.utime,
-                   decoded_.seq);
+                   decoded_.seq, arrival);
     if (inputs_.full()) send_inputs();
   }
   counters_.received(sensor);

@@ -13,17 +13,19 @@ InputOrder::InputOrder(const std::vector<std::string>& channels, const std::stri
   msg_.channel.assign(kCapacity, 0);
   msg_.message_utime.assign(kCapacity, 0);
   msg_.message_seq.assign(kCapacity, 0);
+  msg_.receive_utime.assign(kCapacity, 0);
   msg_.n = kCapacity;
   max_encoded_size_ = static_cast<std::size_t>(msg_.getEncodedSize());
   msg_.n = 0;
 }
 
-void InputOrder::record(int channel, Utime utime, std::int64_t seq) {
+void InputOrder::record(int channel, Utime utime, std::int64_t seq, Utime received) {
   if (full()) return;  // the caller sends a full batch before recording more
   const auto i = static_cast<std::size_t>(msg_.n++);
   msg_.channel[i] = static_cast<std::int16_t>(channel);
   msg_.message_utime[i] = utime;
   msg_.message_seq[i] = seq;
+  msg_.receive_utime[i] = received;
 }
 
 input_order_t& InputOrder::batch(Utime now) {

@@ -98,9 +98,15 @@ TEST(EstimatorNode, SameInputsGiveIdenticalOutputs) {
     na->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 1);
     nb->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 999);
   }
-  std::vector<Message> ea, eb;  // status carries wall-clock latency: compare the rest
-  for (const auto& m : a.messages) if (m.channel != "STATUS_EKF") ea.push_back(m);
-  for (const auto& m : b.messages) if (m.channel != "STATUS_EKF") eb.push_back(m);
+  // The status carries wall-clock latency and INPUTS the receive times: compare the rest.
+  const auto wall_free = [](const std::vector<Message>& all) {
+    std::vector<Message> out;
+    for (const auto& m : all) {
+      if (m.channel != "STATUS_EKF" && m.channel != "INPUTS_EKF") out.push_back(m);
+    }
+    return out;
+  };
+  const auto ea = wall_free(a.messages), eb = wall_free(b.messages);
   EXPECT_GT(ea.size(), 500u);
   EXPECT_TRUE(ea == eb);
 }

@@ -1,10 +1,11 @@
 """Two hosts, simulated by two network namespaces joined by a veth pair (created and removed
 here): host A runs the simulator and the seven drivers of config/launch/underwater.yaml
-(`--host simulation --no-logger`), host B the EKF and UKF estimators and the logger
-(`--host estimation`). With ttl=1 every message crosses the link: B's log holds every
-SIM_TRUTH and sensor message A sent, seq without a gap, and the estimators at B computed what
-a one-host estimator computes from the same inputs in the same order (kfloc-replay
---follow-inputs of B's log gives the same EST and INNOV bytes). With ttl=0 (LCM's default)
+(`--host simulation`), host B the EKF and UKF estimators (`--host estimation`), each host its
+own logger. With ttl=1 every message crosses the link: B's log holds every SIM_TRUTH and
+sensor message A sent, seq without a gap; the estimators at B computed what a one-host
+estimator computes from the same inputs in the same order (kfloc-replay --follow-inputs of
+B's log gives the same EST and INNOV bytes); and A's log, which the estimators' INPUTS reach
+back over the link, gives the transport delay of every sensor. With ttl=0 (LCM's default)
 nothing leaves host A.
 """
 import os
@@ -64,14 +65,14 @@ def run_split(root, build_dir, hosts, tmp_path, ttl):
     import time
     time.sleep(1.5)  # B's estimators and logger listen before anything is sent
     simulation = launch(root, build_dir, a, tmp_path / "a", url, "--host", "simulation",
-                        "--no-logger", "--speed", str(SPEED), "--duration", "15",
+                        "--speed", str(SPEED), "--duration", "15",
                         "--args", f"simulator=--duration {SIM_SECONDS}")
     out_a, _ = simulation.communicate(timeout=60)
     out_b, _ = estimation.communicate(timeout=60)
     assert simulation.returncode == 0, out_a[-3000:]
     assert estimation.returncode == 0, out_b[-3000:]
-    assert not (tmp_path / "a" / "run.lcmlog").exists()  # no logger on A
-    return tmp_path / "b" / "run.lcmlog", {"A": drops(a), "B": drops(b)}
+    return tmp_path / "a" / "run.lcmlog", tmp_path / "b" / "run.lcmlog", \
+        {"A": drops(a), "B": drops(b)}
 
 
 def drops(ns):
@@ -114,7 +115,7 @@ def channels(path, names):
 
 def test_with_ttl_1_every_message_crosses_and_the_remote_estimates_are_exact(
         root, build_dir, hosts, tmp_path):
-    log, kernel = run_split(root, build_dir, hosts, tmp_path, ttl=1)
+    log_a, log, kernel = run_split(root, build_dir, hosts, tmp_path, ttl=1)
     heard = seqs(log)
     truth = heard.get("SIM_TRUTH", [])
     missing = sorted(set(range(SIM_SECONDS * 100 + 1)) - set(truth))
@@ -135,9 +136,19 @@ def test_with_ttl_1_every_message_crosses_and_the_remote_estimates_are_exact(
     live, again = channels(log, names), channels(replayed, names)
     for n in names:
         assert len(live[n]) > 300 and again[n] == live[n], n
+    # The sender's log: B's receive times against A's (one machine, one clock).
+    from kfloc_py.evaluation import transport
+    from kfloc_py.logs import reader
+    sender = reader.read_log(log_a)
+    for name in ("EKF", "UKF"):
+        delay = transport.transport_delay(sender, name)
+        assert set(delay) == {c.removeprefix("SENSOR_").lower() for c in SENSORS}, delay
+        for sensor, d in delay.items():
+            assert d["n"] > 5 and abs(d["p50"]) < 0.005, (name, sensor, d)
 
 
 def test_with_ttl_0_nothing_leaves_the_simulation_host(root, build_dir, hosts, tmp_path):
-    log, _ = run_split(root, build_dir, hosts, tmp_path, ttl=0)
-    heard = seqs(log)
+    log_a, log_b, _ = run_split(root, build_dir, hosts, tmp_path, ttl=0)
+    heard = seqs(log_b)
     assert heard == {}, {c: len(s) for c, s in heard.items()}
+    assert len(seqs(log_a).get("SIM_TRUTH", [])) == SIM_SECONDS * 100 + 1  # A ran normally

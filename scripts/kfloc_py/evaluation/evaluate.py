@@ -16,7 +16,7 @@ from ..common.jsonio import finite_or_null, json_default
 from ..logs import reader
 from ..logs.truth import Truth
 from ..sensors import design as sensor_design, kinds, samples as sensor_samples
-from . import consistency, crlb, estimates, innovations, inputs, latency, tables, thesis, tum
+from . import consistency, crlb, estimates, innovations, inputs, latency, tables, thesis, transport, tum
 
 SCHEMA = "kfloc.evaluation/1"
 
@@ -103,6 +103,7 @@ def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
         res["nis"], res["gating"] = {}, {}
 
     res["inputs"] = inputs.input_counts(log.channel("STATUS_" + name))
+    res["transport"] = transport.transport_delay(log, name)
     res["latency"] = {"processing": latency.processing(log.channel("STATUS_" + name)),
                       "end_to_end": latency.end_to_end(log, est.utime[idx], est.receive_us[idx])}
     ref = thesis.reference_for(est.model, est.algorithm)
@@ -213,6 +214,10 @@ def print_doc(doc, out=sys.stdout):
     print(tables.inputs_table(doc), file=out)
     print("\nLatency:", file=out)
     print(tables.latency_table(doc), file=out)
+    if any(r.get("transport") for r in doc["estimators"].values()):
+        print("\nTransport delay (estimator receive - logger receive, ms; the link's delay when the "
+              "logger runs on the sending host):", file=out)
+        print(tables.transport_table(doc), file=out)
     if doc["crlb"]:
         c = doc["crlb"]
         sa = np.sqrt(np.diag(c["accel_psd"]))

@@ -56,6 +56,15 @@ def inputs_table(doc) -> str:
     return markdown_table(rows) if len(rows) > 1 else "(no STATUS_* channels)"
 
 
+def transport_table(doc) -> str:
+    rows = [["estimator", "sensor", "n", "p50", "p99", "max"]]
+    for n, r in doc["estimators"].items():
+        for sensor, d in r.get("transport", {}).items():
+            if d.get("n"):
+                rows.append([n, sensor, str(d["n"])] + [f"{d[k] * 1e3:.3f}" for k in ("p50", "p99", "max")])
+    return markdown_table(rows)
+
+
 def latency_table(doc) -> str:
     rows = [["estimator", "processing mean p50/p99 (ms)", "end-to-end p50/p90/p99/max (ms)", "method"]]
     for n, r in doc["estimators"].items():

@@ -1,7 +1,7 @@
 #pragma once
 // The arrival order of an estimator's input messages, recorded for INPUTS_<NAME>
 // (input_order_t): which channel, and the message's utime and seq, in the order the node
-// handled them. kfloc-replay --follow-inputs feeds a log in this order, so that a replay
+// handled them, and when it received each. kfloc-replay --follow-inputs feeds a log in this order, so that a replay
 // reproduces a live run bit for bit although lcm-logger may have heard the senders
 // interleaved differently. The batch is preallocated: recording allocates nothing.
 
@@ -16,13 +16,13 @@ namespace kfloc::estimator {
 
 class InputOrder {
  public:
-  // Entries per batch; a full batch is sent at once. 64 entries of 18 bytes plus the channel
+  // Entries per batch; a full batch is sent at once. 48 entries of 26 bytes plus the channel
   // names keep a batch inside one Ethernet MTU (1,500 bytes): no IP fragments to lose.
-  static constexpr int kCapacity = 64;
+  static constexpr int kCapacity = 48;
 
   InputOrder(const std::vector<std::string>& channels, const std::string& filter);
 
-  void record(int channel, Utime utime, std::int64_t seq);
+  void record(int channel, Utime utime, std::int64_t seq, Utime received);
   bool empty() const { return msg_.n == 0; }
   bool full() const { return msg_.n >= kCapacity; }
   // The batch so far, stamped `now`, for publishing; clear() starts the next one.
