@@ -25,9 +25,9 @@ Decoded decode_ahrs(const SensorSpec&, const void* data, int size, Measurement& 
   if (!decode_exact(data, size, msg)) return Decoded::Malformed;
   m.utime = msg.utime;
   m.seq = msg.seq;
-  for (int k = 0; k < 3; ++k) {
-    m.z[static_cast<std::size_t>(k)] = msg.attitude[k];
-    m.z[static_cast<std::size_t>(k + 3)] = msg.angular_rate[k];
+  for (std::size_t k = 0; k < 3; ++k) {
+    m.z[AttitudeZ::roll + k] = msg.attitude[k];
+    m.z[AttitudeZ::p + k] = msg.angular_rate[k];
   }
   out.parts.push_back(m);
   return Decoded::Ok;
@@ -40,7 +40,7 @@ Decoded decode_dvl(const SensorSpec&, const void* data, int size, Measurement& m
   m.utime = msg.utime;
   m.seq = msg.seq;
   if (!msg.bottom_lock) return Decoded::NoFix;  // no valid velocity without bottom lock
-  for (int k = 0; k < 3; ++k) m.z[static_cast<std::size_t>(k)] = msg.velocity[k];
+  for (std::size_t k = 0; k < 3; ++k) m.z[VelocityZ::u + k] = msg.velocity[k];
   out.parts.push_back(m);
   return Decoded::Ok;
 }
@@ -51,7 +51,7 @@ Decoded decode_depth(const SensorSpec&, const void* data, int size, Measurement&
   if (!decode_exact(data, size, msg)) return Decoded::Malformed;
   m.utime = msg.utime;
   m.seq = msg.seq;
-  m.z[0] = msg.depth;
+  m.z[DepthZ::depth] = msg.depth;
   out.parts.push_back(m);
   return Decoded::Ok;
 }
@@ -65,26 +65,29 @@ Decoded decode_range(const SensorSpec& spec, const void* data, int size, Measure
   m.utime = msg.utime;
   m.seq = msg.seq;
   m.id = msg.beacon_id;
-  m.z[0] = msg.range;
+  m.z[RangeZ::range] = msg.range;
   out.parts.push_back(m);
   return Decoded::Ok;
 }
 
-// z = {velocity, yaw_rate, delta_left, delta_right}, aux = the interval dt (s).
+// aux = the interval dt (s).
 Decoded decode_odometry(const SensorSpec&, const void* data, int size, Measurement& m,
                         DecodedMessage& out) {
   wheel_odometry_t msg{};
   if (!decode_exact(data, size, msg)) return Decoded::Malformed;
   m.utime = msg.utime;
   m.seq = msg.seq;
-  m.z = {msg.velocity, msg.yaw_rate, msg.delta_left, msg.delta_right, 0.0, 0.0};
+  m.z[OdometryZ::velocity] = msg.velocity;
+  m.z[OdometryZ::yaw_rate] = msg.yaw_rate;
+  m.z[OdometryZ::delta_left] = msg.delta_left;
+  m.z[OdometryZ::delta_right] = msg.delta_right;
   m.aux = msg.dt;
   out.plausible = msg.dt >= 0.0 && msg.dt <= kMaxOdometryInterval;
   out.parts.push_back(m);
   return Decoded::Ok;
 }
 
-// One measurement per observation: z = {range, bearing}, id = landmark id (-1: unknown).
+// One measurement per observation, id = landmark id (-1: unknown).
 Decoded decode_lrf(const SensorSpec&, const void* data, int size, Measurement& m,
                    DecodedMessage& out) {
   lrf_scan_t msg{};
@@ -96,8 +99,8 @@ Decoded decode_lrf(const SensorSpec&, const void* data, int size, Measurement& m
     Measurement& o = out.parts.emplace_back(m);
     o.id = obs.landmark_id;
     o.part = part++;
-    o.z[0] = obs.range;
-    o.z[1] = obs.bearing;
+    o.z[LandmarkZ::range] = obs.range;
+    o.z[LandmarkZ::bearing] = obs.bearing;
   }
   return Decoded::Ok;
 }

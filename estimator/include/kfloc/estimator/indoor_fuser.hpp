@@ -188,7 +188,8 @@ class IndoorFuser {
   bool odometry_step(Filter& f, Utime& time, Rate& rate, const Measurement& m) const {
     const double dt = m.aux;
     const Utime start = m.utime - to_utime(dt);
-    const models::OdometryIncrement u = params_.process.from_wheels(m.z[2], m.z[3]);
+    const models::OdometryIncrement u = params_.process.from_wheels(m.z[OdometryZ::delta_left],
+                                                                 m.z[OdometryZ::delta_right]);
     bool ok = true;
     if (m.utime > time) {
       const double fraction = to_seconds(m.utime - time) / dt;
@@ -218,7 +219,7 @@ class IndoorFuser {
       }
       time_ = m.utime;
     }
-    const filter::Vector<2> z(m.z[0], m.z[1]);
+    const filter::Vector<2> z(m.z[LandmarkZ::range], m.z[LandmarkZ::bearing]);
     if (m.id >= 0) {
       const models::RangeBearing* lm = landmark_by_id(m.id);
       if (lm == nullptr) {

@@ -21,6 +21,15 @@ enum class SensorKind : std::uint8_t {
 
 const char* to_string(SensorKind kind);
 
+// What each component of Measurement::z holds, per kind: the decoders (message_decoder.cpp)
+// write them and the fusers read them by these names, so the layout is stated once.
+struct AttitudeZ { enum : std::size_t { roll, pitch, yaw, p, q, r }; };    // rad, rad/s
+struct VelocityZ { enum : std::size_t { u, v, w }; };                      // body, m/s
+struct DepthZ { enum : std::size_t { depth }; };                           // m, down
+struct RangeZ { enum : std::size_t { range }; };                           // m
+struct OdometryZ { enum : std::size_t { velocity, yaw_rate, delta_left, delta_right }; };
+struct LandmarkZ { enum : std::size_t { range, bearing }; };               // m, rad
+
 struct Measurement {
   static constexpr int kMaxDim = 6;
 

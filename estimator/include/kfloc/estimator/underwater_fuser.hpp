@@ -137,9 +137,9 @@ class UnderwaterFuser {
     out.utime = m.utime;
     if (m.kind == SensorKind::Attitude) {
       if (initialized_) predict_to(m.utime);
-      input_.roll = m.z[0];
-      input_.pitch = m.z[1];
-      input_.yaw = m.z[2];
+      input_.roll = m.z[AttitudeZ::roll];
+      input_.pitch = m.z[AttitudeZ::pitch];
+      input_.yaw = m.z[AttitudeZ::yaw];
       have_attitude_ = true;
       out.result = FuseResult::Input;
       return;
@@ -157,12 +157,12 @@ class UnderwaterFuser {
     }
     switch (m.kind) {
       case SensorKind::Velocity: {
-        const filter::Vector<3> z(m.z[0], m.z[1], m.z[2]);
+        const filter::Vector<3> z(m.z[VelocityZ::u], m.z[VelocityZ::v], m.z[VelocityZ::w]);
         fuse(dvl_, z, params_.dvl_noise.covariance_for(dvl_, filter_.state()), dvl_gate_, out);
         break;
       }
       case SensorKind::Depth: {
-        const filter::Vector<1> z(m.z[0]);
+        const filter::Vector<1> z(m.z[DepthZ::depth]);
         fuse(depth_, z, params_.depth_noise.covariance_for(depth_, filter_.state()), scalar_gate_,
              out);
         break;
@@ -173,7 +173,7 @@ class UnderwaterFuser {
           out.result = FuseResult::RejectedUnknownId;
           return;
         }
-        const filter::Vector<1> z(m.z[0]);
+        const filter::Vector<1> z(m.z[RangeZ::range]);
         fuse(beacon->model, z, beacon->noise.covariance_for(beacon->model, filter_.state()),
              scalar_gate_, out);
         if (out.result == FuseResult::RejectedGate) {
