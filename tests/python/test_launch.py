@@ -603,3 +603,27 @@ def test_a_launcher_without_logger_runs_its_selection_only(env, tmp_path):
     assert "host sim: starting simulator (no logger here)" in (out / "launch.log").read_text()
     bad = run_launch(env, path, "--out", tmp_path / "bad", "--skip", "nobody")
     assert bad.returncode == 2 and "--skip names no" in bad.stderr
+
+
+def test_loss_is_counted_by_seq_on_the_channels_that_number_every_message():
+    import kfloc
+    from kfloc_py.launch.rates import RateCounter
+
+    def truth(seq):
+        m = kfloc.truth_t()
+        m.utime, m.seq, m.vehicle = seq * 10000, seq, "underwater"
+        return m.encode()
+
+    def dvl(seq):
+        m = kfloc.dvl_t()
+        m.utime, m.seq = seq * 200000, seq
+        return m.encode()
+
+    counter = RateCounter()
+    for seq in (0, 1, 2, 5, 6, 0, 1, 3):  # 3 and 4 lost; a restart from 0; 2 lost
+        counter.count("SIM_TRUTH", 0, truth(seq))
+    for seq in (0, 1, 4):  # sample instants: a gap is a designed dropout, not loss
+        counter.count("SENSOR_DVL", 0, dvl(seq))
+    counter.count("OTHER", 0, b"not an lcm message at all")
+    assert counter.gaps.lost == {"SIM_TRUTH": 3}
+    assert counter.counts["SIM_TRUTH"] == 8

@@ -236,11 +236,13 @@ class Launcher:
                  else f"{elapsed:.1f} s")
         rates = sorted(self.rates.rates().items(), key=lambda kv: (-kv[1], kv[0]))
         total = sum(r for _, r in rates)
-        channels = " ".join(f"{ch} {_rate(r)}" for ch, r in rates if r > 0)
+        lost = self.rates.gaps.lost
+        channels = " ".join(f"{ch} {_rate(r)}" + (f" (lost {lost[ch]})" if lost[ch] else "")
+                            for ch, r in rates if r > 0)
         state = "stopping  " if self.stop_reason else ""
         host = f"host {self.run.host}  " if self.run.host else ""
         return (f"{host}{state}{clock}  up {up}/{len(procs)}  restarts {restarts}  "
-                f"{_rate(total)} msg/s  {channels}").rstrip()
+                f"{_rate(total)} msg/s  lost {sum(lost.values())}  {channels}").rstrip()
 
     # --- the run ----------------------------------------------------------------------
 
@@ -416,10 +418,12 @@ class Launcher:
             "failed": failed,
             "processes": [p.summary() for p in procs],
             "messages": dict(sorted(self.rates.counts.items())),
+            "lost": dict(sorted(self.rates.gaps.lost.items())),
         }
         (self.run.out / "launch.json").write_text(json.dumps(summary, indent=2) + "\n")
+        lost = sum(self.rates.gaps.lost.values())
         self.say(f"{'FAILED: ' + ', '.join(failed) if failed else 'done'} after {wall:.1f} s; "
-                 f"{self.rates.total()} messages; {self.run.out}")
+                 f"{self.rates.total()} messages, {lost} lost (by seq); {self.run.out}")
         self.launch_log.close()
         return code
 
