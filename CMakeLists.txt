@@ -31,9 +31,9 @@ if(KFLOC_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
-# Installed executables find liblcm (shipped inside the lcm Python wheel) and our libraries.
+# Installed executables find liblcm (installed beside them from the lcm Python wheel,
+# apps/CMakeLists.txt) through $ORIGIN: the install can move to another prefix or machine.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -71,13 +71,16 @@ if(KFLOC_BUILD_BENCHMARKS)
   endif()
 endif()
 
-# Exported CMake package: find_package(kfloc) gives kfloc::filter and kfloc::lcmtypes.
+# Exported CMake package: find_package(kfloc [COMPONENTS filter lcmtypes]) gives kfloc::filter
+# and kfloc::lcmtypes.
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/kflocConfig.cmake.in
   ${PROJECT_BINARY_DIR}/kflocConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/kflocConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
-install(EXPORT kflocTargets NAMESPACE kfloc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)
+# One export set per component, so that the filter alone needs no LCM.
+install(EXPORT kflocFilterTargets NAMESPACE kfloc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)
+install(EXPORT kflocLcmtypesTargets NAMESPACE kfloc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)
 install(FILES ${PROJECT_BINARY_DIR}/kflocConfig.cmake ${PROJECT_BINARY_DIR}/kflocConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kfloc)

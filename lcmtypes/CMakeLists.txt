@@ -37,6 +37,6 @@ else()
   message(WARNING "No Java compiler found: the lcm-spy types jar is not built")
 endif()
 
-install(TARGETS kfloc_lcmtypes EXPORT kflocTargets)
+install(TARGETS kfloc_lcmtypes EXPORT kflocLcmtypesTargets)
 lcm_install_headers(${kfloc_cpp_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   RELATIVE_PATH ${PROJECT_BINARY_DIR}/lcmtypes)

@@ -6,5 +6,5 @@ target_include_directories(kfloc_filter INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kfloc_filter INTERFACE Eigen3::Eigen Boost::headers)
 set_target_properties(kfloc_filter PROPERTIES EXPORT_NAME filter)
-install(TARGETS kfloc_filter EXPORT kflocTargets)
+install(TARGETS kfloc_filter EXPORT kflocFilterTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

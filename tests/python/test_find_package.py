@@ -1,4 +1,6 @@
-"""A separate CMake project builds against an installed kfloc with find_package(kfloc)."""
+"""An installed kfloc: every process starts with an empty environment, the configurations
+come along, and separate CMake projects build against it with find_package(kfloc): the
+message types with LCM, the filter core alone with nothing but Eigen and Boost headers."""
 import subprocess
 import sys
 import sysconfig
@@ -11,10 +13,40 @@ def lcm_cmake_dir():
     return pathlib.Path(sysconfig.get_paths()["platlib"]) / "lib" / "lcm" / "cmake"
 
 
-def test_consumer_project_builds_and_runs(build_dir, root, tmp_path):
-    prefix = tmp_path / "install"
+PROCESSES = ["kfloc-simulator", "kfloc-driver", "kfloc-batch-generate", "kfloc-estimator",
+             "kfloc-replay"]
+
+
+@pytest.fixture(scope="module")
+def prefix(build_dir, tmp_path_factory):
+    prefix = tmp_path_factory.mktemp("kfloc") / "install"
     subprocess.run(["cmake", "--install", str(build_dir), "--prefix", str(prefix)],
                    check=True, capture_output=True)
+    return prefix
+
+
+def test_installed_processes_start_with_an_empty_environment(prefix):
+    for name in PROCESSES:
+        run = subprocess.run(["env", "-i", str(prefix / "bin" / name), "--help"],
+                             capture_output=True, text=True)
+        assert run.returncode == 0 and "Usage" in run.stdout, (name, run.stderr)
+    config = prefix / "share" / "kfloc" / "config"
+    assert (config / "underwater.yaml").is_file() and (config / "launch" / "underwater.yaml").is_file()
+
+
+def test_filter_only_consumer_needs_no_lcm(prefix, root, tmp_path):
+    build = tmp_path / "filter_consumer"
+    configure = subprocess.run(["cmake", "-S", str(root / "tests" / "data" / "consumer_filter"),
+                                "-B", str(build), f"-DCMAKE_PREFIX_PATH={prefix}"],
+                               capture_output=True, text=True)
+    assert configure.returncode == 0, configure.stdout + configure.stderr
+    built = subprocess.run(["cmake", "--build", str(build)], capture_output=True, text=True)
+    assert built.returncode == 0, built.stdout + built.stderr
+    run = subprocess.run([str(build / "filter_consumer")], capture_output=True, text=True)
+    assert run.returncode == 0 and "n=1.000" in run.stdout, run.stdout + run.stderr
+
+
+def test_consumer_project_builds_and_runs(prefix, root, tmp_path):
     assert (prefix / "lib" / "cmake" / "kfloc" / "kflocConfig.cmake").is_file()
     assert (prefix / "share" / "java" / "kfloc-types.jar").is_file()
     consumer_build = tmp_path / "consumer"
