@@ -57,6 +57,7 @@ add_subdirectory(common)
 add_subdirectory(scenario)
 add_subdirectory(sensors)
 add_subdirectory(estimator)
+add_subdirectory(bridges)
 add_subdirectory(apps)
 
 if(KFLOC_BUILD_TESTS)

@@ -141,3 +141,44 @@ TEST(EstimatorConfig, EitherFilterAcceptsTheWholeSectionAndRejectsTypos) {
 
 }  // namespace
 }  // namespace kfloc::estimator
+
+namespace kfloc::estimator {
+namespace {
+
+// On a vehicle utime is the wall clock in epoch microseconds (docs/vehicle.md): the same
+// data 57 years later gives the same estimates, only their utime shifted.
+TEST(EstimatorNode, EpochTimeMessagesGiveTheSameEstimates) {
+  auto data = testing::make_dataset(30.0, 12);
+  RecordingPublisher from_zero, from_epoch;
+  auto a = make_node(from_zero, "ekf");
+  for (const auto& m : as_messages(data)) {
+    a->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
+  }
+  constexpr Utime kEpoch = 1'800'000'000'000'000;  // 2027-01-15, a whole number of seconds
+  for (auto& m : data.measurements) m.utime += kEpoch;
+  auto b = make_node(from_epoch, "ekf");
+  for (const auto& m : as_messages(data)) {
+    b->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
+  }
+  std::vector<estimate_t> ea, eb;
+  for (const auto* pub : {&from_zero, &from_epoch}) {
+    auto& out = pub == &from_zero ? ea : eb;
+    for (const auto& m : pub->messages) {
+      if (m.channel != "EST_EKF") continue;
+      estimate_t e;
+      e.decode(m.bytes.data(), 0, static_cast<int>(m.bytes.size()));
+      out.push_back(e);
+    }
+  }
+  ASSERT_GT(ea.size(), 1000u);
+  ASSERT_EQ(ea.size(), eb.size());
+  for (std::size_t i = 0; i < ea.size(); ++i) {
+    ASSERT_EQ(eb[i].utime, ea[i].utime + kEpoch) << i;
+    ASSERT_EQ(eb[i].state, ea[i].state) << i;
+  }
+  EXPECT_TRUE(b->core().initialized());
+  EXPECT_EQ(+b->status().health, +estimator_status_t::HEALTH_OK);
+}
+
+}  // namespace
+}  // namespace kfloc::estimator

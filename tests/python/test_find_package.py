@@ -14,7 +14,7 @@ def lcm_cmake_dir():
 
 
 PROCESSES = ["kfloc-simulator", "kfloc-driver", "kfloc-batch-generate", "kfloc-estimator",
-             "kfloc-replay"]
+             "kfloc-replay", "kfloc-bridge"]
 
 
 @pytest.fixture(scope="module")
