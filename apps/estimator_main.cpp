@@ -63,11 +63,23 @@ int main(int argc, char** argv) {
     spdlog::info("{} ({}) listening on {} channels", name, algorithm, node.channels().size());
 
     kfloc::Utime last_log = kfloc::monotonic_utime();
+    // Input silence (wall time): a status every second says so (EstimatorNode::on_idle).
+    constexpr kfloc::Utime kIdleStatusPeriod = 1000000;
+    kfloc::Utime last_input = kfloc::monotonic_utime(), last_idle = last_input;
+    std::int64_t received = 0;
     while (!kfloc::shutdown_requested()) {
       if (!kfloc::handle_for(*lcm, 100)) {
         if (kfloc::shutdown_requested()) break;
         spdlog::error("LCM receive failed");
         return 1;
+      }
+      const kfloc::Utime now = kfloc::monotonic_utime();
+      if (node.counters().received != received) {
+        received = node.counters().received;
+        last_input = now;
+      } else if (now - last_input >= kIdleStatusPeriod && now - last_idle >= kIdleStatusPeriod) {
+        last_idle = now;
+        node.on_idle(kfloc::to_seconds(now - last_input));
       }
       if (kfloc::monotonic_utime() - last_log > 10000000) {
         last_log = kfloc::monotonic_utime();

@@ -67,9 +67,10 @@ std::int64_t replay_following_inputs(lcm::LogFile& in, Nodes& nodes, LogPublishe
   }
   for (std::size_t i = 0; i < nodes.size() && !log.empty(); ++i) {
     const auto order = kfloc::estimator::follow_inputs(log, *nodes[i]);
-    spdlog::info("{}: {} inputs in {} batches; {} of them not in the log, {} in the log not "
-                 "taken live", nodes[i]->inputs_channel(), order.recorded, order.batches,
-                 order.missing, order.unheard);
+    spdlog::info("{}: {} inputs in {} batches; {} of them not in the log, {} in the log but "
+                 "not in the record (after its last batch, or never taken)",
+                 nodes[i]->inputs_channel(), order.recorded, order.batches, order.missing,
+                 order.unheard);
     if (order.missing > 0) {
       spdlog::warn("{}: the log lost {} inputs of the live run: the replay cannot match it",
                    nodes[i]->inputs_channel(), order.missing);

@@ -179,6 +179,13 @@ void EstimatorNode::send_inputs() {
   inputs_.clear();
 }
 
+void EstimatorNode::on_idle(double silent_s) {
+  estimator_status_t msg = status_.idle_status(output_.next_status_seq(), silent_s);
+  output_.status(msg);
+  status_.reported_idle();
+  send_inputs();
+}
+
 void EstimatorNode::flush() {
   publish_status_if_due();
   send_inputs();

@@ -100,6 +100,23 @@ void StatusReporter::reported() {
   reported_jumps_ = core_.clock_jumps();
 }
 
+estimator_status_t StatusReporter::idle_status(std::int64_t seq, double silent_s) const {
+  estimator_status_t msg = status(seq);
+  for (auto& a : msg.sensors) a.stale = true;
+  if (core_.initialized()) {
+    msg.health = estimator_status_t::HEALTH_DEGRADED;
+    msg.message = fmt::format("no input for {:.1f} s", silent_s);
+  } else {
+    msg.message = fmt::format("waiting for data to initialise: no input for {:.1f} s", silent_s);
+  }
+  return msg;
+}
+
+void StatusReporter::reported_idle() {
+  reported();
+  for (auto& s : sensors_) s.reported_stale = true;
+}
+
 estimator_status_t StatusReporter::status(std::int64_t seq) const {
   estimator_status_t msg;
   const Utime now = core_.newest();

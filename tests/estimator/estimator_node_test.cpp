@@ -182,3 +182,44 @@ TEST(EstimatorNode, EpochTimeMessagesGiveTheSameEstimates) {
 
 }  // namespace
 }  // namespace kfloc::estimator
+
+namespace kfloc::estimator {
+namespace {
+
+estimator_status_t last_status(const RecordingPublisher& pub) {
+  const auto it = std::find_if(pub.messages.rbegin(), pub.messages.rend(),
+                               [](const Message& m) { return m.channel == "STATUS_EKF"; });
+  estimator_status_t s;
+  EXPECT_NE(it, pub.messages.rend());
+  s.decode(it->bytes.data(), 0, static_cast<int>(it->bytes.size()));
+  return s;
+}
+
+TEST(EstimatorNode, InputSilenceIsReportedAndTheFirstInputAfterItToo) {
+  const auto input = as_messages(testing::make_dataset(20.0, 13));
+  RecordingPublisher pub;
+  auto node = make_node(pub, "ekf");
+  for (std::size_t i = 0; i + 1 < input.size(); ++i) {
+    node->on_message(input[i].channel, input[i].bytes.data(),
+                     static_cast<int>(input[i].bytes.size()), 0);
+  }
+  ASSERT_EQ(+last_status(pub).health, +estimator_status_t::HEALTH_OK);
+  node->on_idle(2.5);
+  const auto idle = last_status(pub);
+  EXPECT_EQ(+idle.health, +estimator_status_t::HEALTH_DEGRADED);
+  EXPECT_EQ(idle.message, "no input for 2.5 s");
+  for (const auto& a : idle.sensors) EXPECT_TRUE(a.stale) << a.sensor;
+  const std::size_t before = pub.messages.size();
+  const auto& last = input.back();
+  node->on_message(last.channel, last.bytes.data(), static_cast<int>(last.bytes.size()), 0);
+  // That sensor is back: reported with the message that brought it, not at the next tick.
+  ASSERT_GT(pub.messages.size(), before);
+  const auto back = last_status(pub);
+  EXPECT_GT(back.seq, idle.seq);
+  int fresh = 0;
+  for (const auto& a : back.sensors) fresh += !a.stale;
+  EXPECT_GE(fresh, 1);
+}
+
+}  // namespace
+}  // namespace kfloc::estimator

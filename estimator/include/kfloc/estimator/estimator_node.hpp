@@ -48,6 +48,11 @@ class EstimatorNode final : private RecordSink {
   // Publishes the status if due (end of a log, shutdown): every measurement is fused on
   // arrival, so nothing else is pending.
   void flush();
+  // No input at all for `silent_s` wall seconds (the live process calls it from its wait
+  // loop; replay never does): a status that says so, every sensor stale, so that a vehicle
+  // whose sensors all stopped is seen at once and the launcher's heartbeat knows the process
+  // is alive. The first input afterwards reports the recovery at once.
+  void on_idle(double silent_s);
 
   using Counters = TotalCounts;
   const Counters& counters() const { return counters_.totals(); }

@@ -43,6 +43,9 @@ class StatusReporter {
   estimator_status_t status(std::int64_t seq) const;
   // A status went out: changes are judged against it from now on.
   void reported();
+  // The status of an input silence: every sensor stale, and so reported.
+  estimator_status_t idle_status(std::int64_t seq, double silent_s) const;
+  void reported_idle();
 
  private:
   struct Freshness {
