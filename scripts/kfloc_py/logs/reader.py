@@ -77,6 +77,51 @@ class Channel:
     def receive_us(self) -> np.ndarray:
         return np.asarray(self.timestamps, dtype=np.int64)
 
+    def arrays(self, order: str = "log") -> dict:
+        """The channel as numpy arrays, one per message field: scalars as 1-d arrays,
+        fixed-size arrays (position[3], covariance[3][3]) as (n, ...) arrays; strings and
+        variable-length fields as object arrays. Plus "receive_us", the logger's receive
+        time. `order`: "log" keeps the log's order (receive time, as the logger wrote it);
+        "utime" sorts by the messages' utime, stably (equal utimes stay in log order), for
+        a time series of measurement time; a live log's messages arrive out of utime order
+        whenever latencies differ."""
+        msgs, receive = self.messages, self.receive_us
+        index = np.arange(len(msgs))
+        if order == "utime":
+            index = np.argsort(np.array([m.utime for m in msgs], dtype=np.int64), kind="stable")
+        elif order != "log":
+            raise ValueError(f"order must be 'log' or 'utime', got {order!r}")
+        out = {"receive_us": receive[index] if len(msgs) else np.zeros(0, np.int64)}
+        for field in (self._cls.__slots__ if self._cls is not None else ()):
+            values = [getattr(msgs[i], field) for i in index]
+            try:
+                column = np.asarray(values)
+                if column.dtype == object:
+                    raise ValueError
+            except ValueError:  # ragged (variable length) or mixed: keep each value
+                column = np.empty(len(values), dtype=object)
+                column[:] = values
+            out[field] = column
+        return out
+
+    def dataframe(self, order: str = "log"):
+        """The channel as a pandas DataFrame (pip install kfloc[dataframe]): a column per
+        scalar field, position[3] as position_0 .. position_2 and so on; other fields as
+        object columns. Rows in `order` as in arrays()."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("Channel.dataframe() needs pandas: pip install kfloc[dataframe]") from None
+        columns = {}
+        for name, a in self.arrays(order).items():
+            if a.dtype != object and a.ndim > 1:
+                flat = a.reshape(len(a), -1)
+                for k in range(flat.shape[1]):
+                    columns[f"{name}_{k}"] = flat[:, k]
+            else:
+                columns[name] = a if a.ndim == 1 else list(a)
+        return pd.DataFrame(columns)
+
 
 @dataclasses.dataclass
 class Log:
