@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.21)  # install(IMPORTED_RUNTIME_ARTIFACTS)
 project(kfloc VERSION 0.1.0 LANGUAGES C CXX)
 
 # One build for everything: libraries, processes, tests, benchmarks.

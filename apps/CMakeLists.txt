@@ -16,6 +16,12 @@ install(TARGETS kfloc-simulator kfloc-driver kfloc-batch-generate kfloc-estimato
 # LCM comes from its Python wheel (README): its library is installed beside ours, so that the
 # installed processes start with nothing else set (their RPATH is $ORIGIN/../lib).
 install(IMPORTED_RUNTIME_ARTIFACTS lcm LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# And the wheel's lcm-logger (LCM linked in statically), which records a run on the vehicle
+# (scripts/units' logger unit).
+find_program(KFLOC_LCM_LOGGER lcm-logger HINTS "${lcm_DIR}/../../../bin" NO_DEFAULT_PATH)
+if(KFLOC_LCM_LOGGER)
+  install(PROGRAMS ${KFLOC_LCM_LOGGER} DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 # The scenarios, presets and launch files: launch files find their scenario beside them
 # (${config_dir}) and the processes on PATH.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kfloc/config)

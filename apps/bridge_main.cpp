@@ -51,7 +51,13 @@ int main(int argc, char** argv) {
       spdlog::error("give exactly one of --device PATH and --udp PORT");
       return kExitUsage;
     }
-    if (!device.empty()) baud_constant(baud);  // a bad rate is a usage error before opening
+    try {  // bad values are usage errors (exit 2: not restarted), before anything opens
+      if (!device.empty()) baud_constant(baud);
+      protocol_named(protocol);
+    } catch (const std::invalid_argument& e) {
+      spdlog::error("{}", e.what());
+      return kExitUsage;
+    }
     const auto lcm = open_lcm(process.lcm_url);
     BridgeNode node(protocol_named(protocol), latency,
                     [&](const std::string& ch, const std::vector<std::uint8_t>& bytes) {
@@ -59,8 +65,15 @@ int main(int argc, char** argv) {
                         spdlog::warn("publishing on {} failed", ch);
                       }
                     }, channel);
-    ByteSource source = device.empty() ? ByteSource::open_udp(udp_address, *udp_port)
-                                       : ByteSource::open_device(device, baud);
+    std::optional<ByteSource> opened;
+    try {
+      opened.emplace(device.empty() ? ByteSource::open_udp(udp_address, *udp_port)
+                                    : ByteSource::open_device(device, baud));
+    } catch (const std::invalid_argument& e) {
+      spdlog::error("{}", e.what());
+      return kExitUsage;
+    }
+    ByteSource& source = *opened;
     spdlog::info("{} from {}, latency {} s", protocol, source.name(), latency);
     std::array<char, 4096> buf{};
     Utime last_log = monotonic_utime();
@@ -70,6 +83,12 @@ int main(int argc, char** argv) {
       if (r == ByteSource::Read::End) {
         spdlog::info("{}: end of input", source.name());
         break;
+      }
+      if (r == ByteSource::Read::Lost) {  // exit 1: the launcher or systemd restarts it
+        node.finish(wall_utime());
+        log_counts(node.counters());
+        spdlog::error("{}: the device went away (unplugged or hung up)", source.name());
+        return kExitFailure;
       }
       if (r == ByteSource::Read::Data) {
         node.on_bytes(buf.data(), got, wall_utime());

@@ -63,10 +63,12 @@ int main(int argc, char** argv) {
     spdlog::info("{} ({}) listening on {} channels", name, algorithm, node.channels().size());
 
     kfloc::Utime last_log = kfloc::monotonic_utime();
-    // Input silence (wall time): a status every second says so (EstimatorNode::on_idle).
+    // No accepted input (wall time): a status every second says so (EstimatorNode::on_idle).
+    // Accepted, not received: inputs that are all refused (malformed, late, future) do not
+    // advance the data clock, and without this the status would stop with them.
     constexpr kfloc::Utime kIdleStatusPeriod = 1000000;
     kfloc::Utime last_input = kfloc::monotonic_utime(), last_idle = last_input;
-    std::int64_t received = 0;
+    kfloc::Utime newest = node.core().newest();
     while (!kfloc::shutdown_requested()) {
       if (!kfloc::handle_for(*lcm, 100)) {
         if (kfloc::shutdown_requested()) break;
@@ -74,8 +76,8 @@ int main(int argc, char** argv) {
         return 1;
       }
       const kfloc::Utime now = kfloc::monotonic_utime();
-      if (node.counters().received != received) {
-        received = node.counters().received;
+      if (node.core().newest() != newest) {
+        newest = node.core().newest();
         last_input = now;
       } else if (now - last_input >= kIdleStatusPeriod && now - last_idle >= kIdleStatusPeriod) {
         last_idle = now;

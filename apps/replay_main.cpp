@@ -71,16 +71,18 @@ std::int64_t replay_following_inputs(lcm::LogFile& in, Nodes& nodes, LogPublishe
                  "not in the record (after its last batch, or never taken)",
                  nodes[i]->inputs_channel(), order.recorded, order.batches, order.missing,
                  order.unheard);
-    if (order.missing > 0) {
-      spdlog::warn("{}: the log lost {} inputs of the live run: the replay cannot match it",
-                   nodes[i]->inputs_channel(), order.missing);
+    if (!order.complete()) {
+      spdlog::warn("{}: the replay cannot match the live run: {} inputs lost by the logger, {} "
+                   "batches of the record lost, {} restarts of the live estimator",
+                   nodes[i]->inputs_channel(), order.missing, order.lost_batches,
+                   order.restarts);
     }
-    for (const std::size_t k : order.events) {
+    for (const auto& in_order : order.events) {
       if (kfloc::shutdown_requested()) break;
-      const auto& e = log[k];
+      const auto& e = log[in_order.event];
       publisher.set_timestamp(e.timestamp);
       nodes[i]->on_message(e.channel, e.data.data(), static_cast<int>(e.data.size()),
-                           e.timestamp);
+                           in_order.arrival);
     }
     nodes[i]->flush();
   }
@@ -129,9 +131,12 @@ int main(int argc, char** argv) {
       const std::string name = names.empty() ? filters[i] : names[i];
       const std::string section = sections.empty() ? "estimator" : sections[i];
       auto core = kfloc::estimator::make_estimator(scenario, filters[i], section);
+      auto options = kfloc::estimator::read_node_options(scenario.child(section), name);
+      // The input order is a live run's record; a replay's own would only shadow the live
+      // INPUTS_<NAME> that its output copies.
+      options.record_inputs = false;
       nodes.push_back(std::make_unique<kfloc::estimator::EstimatorNode>(
-          std::move(core), kfloc::estimator::read_node_options(scenario.child(section), name),
-          publisher));
+          std::move(core), options, publisher));
       scenario.child(section).finish();
       const auto channels = nodes.back()->channels();
       subscribed.emplace_back(channels.begin(), channels.end());

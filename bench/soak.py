@@ -7,7 +7,8 @@ simulated time at --speed. Every U(--kill-every) wall seconds one driver or esti
 run, drawn at random (--seed), gets SIGKILL; the launcher restarts it. Every 2 s the resident
 memory of each estimator process is sampled from /proc. After the run the log is read back:
 
-  loss       per channel with a seq, messages missing inside one sender's run (a restarted
+  loss       per channel whose seq counts every message (SIM_TRUTH, SIM_NOISE_*, EST_*,
+             STATUS_*), messages missing inside one sender's run (a restarted
              sender counts from 0 again: that starts a new run, it is not loss)
   recovery   per kill, the simulated seconds until every estimator's position error (against
              SIM_TRUTH, interpolated) is back under --recovered m; for a killed estimator from
@@ -37,8 +38,9 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 NETNS_SETUP = ("ip link set lo up && ip link set lo multicast on && "
                "ip route add 224.0.0.0/4 dev lo")
-# Messages whose second field is not a seq (or that have none).
-NO_SEQ = ("SIM_SCENARIO", "INNOV_", "STATUS_", "INPUTS_")
+# Channels whose seq counts every message of its sender (as scripts/launch counts loss):
+# SENSOR_* numbers sample instants, where designed dropouts leave gaps.
+CONTIGUOUS = ("SIM_TRUTH", "SIM_NOISE_", "EST_", "STATUS_")
 
 
 def processes_in(netns_inode):
@@ -115,10 +117,10 @@ def run(args, out_dir):
 
 
 def channels_of(name):
-    """The channels with a seq that the process `name` publishes."""
+    """The channels with a contiguous seq that the process `name` publishes."""
     if name in ("ekf", "ukf"):
-        return ["EST_" + name.upper()]
-    return ["SENSOR_" + name.upper(), "SIM_NOISE_" + name.upper()]
+        return ["EST_" + name.upper(), "STATUS_" + name.upper()]
+    return ["SIM_NOISE_" + name.upper()]
 
 
 def read_log(path, kills):
@@ -149,7 +151,7 @@ def read_log(path, kills):
             m = estimate_t.decode(e.data)
             if not m.after_update:  # the 10 Hz periodic estimates are enough to judge
                 est[c[4:].lower()].append((m.utime, tuple(m.position)))
-        if c.startswith(NO_SEQ) or len(e.data) < 24:
+        if not c.startswith(CONTIGUOUS) or len(e.data) < 24:
             continue
         seq = struct.unpack(">q", e.data[16:24])[0]
         count[c] += 1

@@ -72,7 +72,7 @@ void BridgeNode::on_line(std::string_view line, Utime receive_utime) {
   ParsedLine p;
   switch (protocol_) {
     case Protocol::Pd6: p = parse_pd6(line); break;
-    case Protocol::NmeaAttitude: p = nmea_.parse(line); break;
+    case Protocol::NmeaAttitude: p = nmea_.parse(line, receive_utime); break;
     case Protocol::Csv: p = parse_csv(line); break;
   }
   switch (p.status) {

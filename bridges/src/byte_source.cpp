@@ -40,7 +40,8 @@ ByteSource ByteSource::open_device(const std::string& path, int baud) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) fail("cannot open " + path);
   ByteSource source(fd, false, path);
-  if (::isatty(fd)) {  // a serial port or pty: raw bytes, 8 data bits, no parity, 1 stop bit
+  source.terminal_ = ::isatty(fd) != 0;
+  if (source.terminal_) {  // a serial port or pty: raw bytes, 8 data bits, no parity, 1 stop bit
     termios t{};
     if (::tcgetattr(fd, &t) != 0) fail("cannot read the settings of " + path);
     ::cfmakeraw(&t);
@@ -70,7 +71,8 @@ ByteSource ByteSource::open_udp(const std::string& address, int port) {
 }
 
 ByteSource::ByteSource(ByteSource&& other) noexcept
-    : fd_(other.fd_), datagrams_(other.datagrams_), name_(std::move(other.name_)) {
+    : fd_(other.fd_), datagrams_(other.datagrams_), terminal_(other.terminal_),
+      name_(std::move(other.name_)) {
   other.fd_ = -1;
 }
 
@@ -93,8 +95,12 @@ ByteSource::Read ByteSource::read(char* buf, std::size_t size, int timeout_ms, s
     return Read::Data;
   }
   if (n < 0 && (errno == EAGAIN || errno == EINTR)) return Read::Nothing;
-  // 0: the end of a file; EIO: a pty whose other side closed. A UDP socket never ends.
-  if (n == 0 || errno == EIO) return datagrams_ ? Read::Nothing : Read::End;
+  // 0: the end of a file, or a hung-up tty; EIO: a pty whose other side closed, or an
+  // unplugged USB serial adapter. A UDP socket never ends.
+  if (n == 0 || errno == EIO) {
+    if (datagrams_) return Read::Nothing;
+    return terminal_ ? Read::Lost : Read::End;
+  }
   fail("cannot read " + name_);
 }
 

@@ -5,7 +5,10 @@
 
 namespace kfloc::bridges {
 namespace {
+// Devices pad fields with spaces (some PD6 firmware does): trimmed, then an optional '+'.
 std::string_view without_plus(std::string_view f) {
+  while (!f.empty() && f.front() == ' ') f.remove_prefix(1);
+  while (!f.empty() && f.back() == ' ') f.remove_suffix(1);
   return !f.empty() && f.front() == '+' ? f.substr(1) : f;
 }
 }  // namespace

@@ -35,7 +35,7 @@ bool nmea_checksum_ok(std::string_view s) {
   return sum == static_cast<unsigned char>(hi * 16 + lo);
 }
 
-ParsedLine NmeaAttitude::parse(std::string_view line) {
+ParsedLine NmeaAttitude::parse(std::string_view line, Utime receive_utime) {
   if (line.empty() || line.front() != '$') return ParsedLine::malformed("not an NMEA sentence");
   if (!nmea_checksum_ok(line)) return {LineStatus::BadChecksum, {}, "checksum missing or wrong"};
   const auto f = split_fields(body(line));
@@ -45,18 +45,29 @@ ParsedLine NmeaAttitude::parse(std::string_view line) {
     const auto heading = parse_number(f[1]);
     if (!heading) return ParsedLine::malformed("HDT heading is not a number");
     heading_deg_ = *heading;
+    heading_utime_ = receive_utime;
     return ParsedLine::ignored();  // the attitude comes with the next PASHR
   }
   if (f[0] != "PASHR") return ParsedLine::ignored();
   if (f.size() < 6) return ParsedLine::malformed("PASHR with too few fields");
-  std::optional<double> heading = f[2].empty() ? heading_deg_ : parse_number(f[2]);
-  if (!f[2].empty() && f[3] != "T") return ParsedLine::malformed("PASHR heading is not true");
+  double heading_deg = 0.0;
+  if (f[2].empty()) {  // the last HDT's, while it is fresh
+    if (!heading_deg_ || saturating_sub(receive_utime, heading_utime_) > kMaxHeadingAge) {
+      return ParsedLine::malformed("PASHR without heading and no recent HDT");
+    }
+    heading_deg = *heading_deg_;
+  } else {
+    if (f[3] != "T") return ParsedLine::malformed("PASHR heading is not true");
+    const auto h = parse_number(f[2]);
+    if (!h) return ParsedLine::malformed("PASHR heading is not a number");
+    heading_deg = *h;
+  }
   const auto roll = parse_number(f[4]), pitch = parse_number(f[5]);
-  if (!heading || !roll || !pitch) return ParsedLine::malformed("PASHR angle is not a number");
+  if (!roll || !pitch) return ParsedLine::malformed("PASHR angle is not a number");
   ahrs_t m{};
   m.attitude[0] = wrap_angle(*roll * kDeg);
   m.attitude[1] = *pitch * kDeg;
-  m.attitude[2] = wrap_angle(*heading * kDeg);
+  m.attitude[2] = wrap_angle(heading_deg * kDeg);
   return ParsedLine::ok(m);
 }
 

@@ -60,14 +60,15 @@ void EstimatorNode::on_message(const std::string& channel, const void* data, int
                                Utime arrival_wall) {
   const Utime started = monotonic_utime();
   counters_.message();
-  bool matched = false;
+  bool matched = false, handled = false;
   const auto& specs = core_->sensors();
-  for (std::size_t i = 0; i < specs.size(); ++i) {
+  for (std::size_t i = 0; i < specs.size() && !handled; ++i) {
     if (specs[i].channel != channel) continue;
     matched = true;
-    if (handle(static_cast<int>(i), data, size, arrival_wall)) break;
+    handled = handle(static_cast<int>(i), data, size, arrival_wall);
   }
   if (!matched) counters_.unknown_channel();
+  if (matched && !handled) counters_.unknown_beacon();  // every sensor of it said: not mine
   publish_status_if_due();
   status_.processing_latency(to_seconds(monotonic_utime() - started));
 }

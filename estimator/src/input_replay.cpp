@@ -37,12 +37,18 @@ FollowedInputs follow_inputs(const std::vector<LoggedEvent>& log, const Estimato
   }
   FollowedInputs out;
   out.batches = static_cast<std::int64_t>(batches.size());
+  for (std::size_t i = 1; i < batches.size(); ++i) {
+    const std::int64_t step = batches[i].seq - batches[i - 1].seq;
+    if (step > 1) out.lost_batches += step - 1;
+    if (step <= 0) ++out.restarts;
+  }
   for (const auto& b : batches) {
     for (int k = 0; k < b.n; ++k) {
-      const auto c = static_cast<std::size_t>(b.channel[static_cast<std::size_t>(k)]);
+      const int raw = b.channel[static_cast<std::size_t>(k)];
       ++out.recorded;
       // The live estimator's channel list is the node's, as both come from the same section.
-      if (c >= b.channels.size() || c >= channels.size() || b.channels[c] != channels[c]) {
+      const auto c = static_cast<std::size_t>(raw);
+      if (raw < 0 || c >= b.channels.size() || c >= channels.size() || b.channels[c] != channels[c]) {
         throw std::runtime_error(node.inputs_channel() + ": recorded for other input channels");
       }
       auto it = by_key.find({static_cast<int>(c), b.message_utime[static_cast<std::size_t>(k)],
@@ -51,7 +57,7 @@ FollowedInputs follow_inputs(const std::vector<LoggedEvent>& log, const Estimato
         ++out.missing;
         continue;
       }
-      out.events.push_back(it->second.front());
+      out.events.push_back({it->second.front(), b.receive_utime[static_cast<std::size_t>(k)]});
       it->second.pop_front();
     }
   }

@@ -88,10 +88,23 @@ Decoded decode_odometry(const SensorSpec&, const void* data, int size, Measureme
 }
 
 // One measurement per observation, id = landmark id (-1: unknown).
+// The observation count comes from the sender: before LCM allocates that many, it must fit
+// the bytes (fingerprint 8, utime 8, seq 8, count 4, then 4 + 8 + 8 per observation), or a
+// 28-byte message could claim a gigabyte.
+bool lrf_count_fits(const void* data, int size) {
+  constexpr int kHeader = 28, kObservation = 20;
+  if (size < kHeader) return false;
+  const auto* b = static_cast<const unsigned char*>(data);
+  const std::int32_t n = static_cast<std::int32_t>((std::uint32_t{b[24]} << 24) |
+                                                   (std::uint32_t{b[25]} << 16) |
+                                                   (std::uint32_t{b[26]} << 8) | b[27]);
+  return n >= 0 && n <= (size - kHeader) / kObservation;
+}
+
 Decoded decode_lrf(const SensorSpec&, const void* data, int size, Measurement& m,
                    DecodedMessage& out) {
   lrf_scan_t msg{};
-  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  if (!lrf_count_fits(data, size) || !decode_exact(data, size, msg)) return Decoded::Malformed;
   m.utime = msg.utime;
   m.seq = msg.seq;
   int part = 0;

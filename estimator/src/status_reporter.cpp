@@ -105,9 +105,10 @@ estimator_status_t StatusReporter::idle_status(std::int64_t seq, double silent_s
   for (auto& a : msg.sensors) a.stale = true;
   if (core_.initialized()) {
     msg.health = estimator_status_t::HEALTH_DEGRADED;
-    msg.message = fmt::format("no input for {:.1f} s", silent_s);
+    msg.message = fmt::format("no accepted input for {:.1f} s", silent_s);
   } else {
-    msg.message = fmt::format("waiting for data to initialise: no input for {:.1f} s", silent_s);
+    msg.message =
+        fmt::format("waiting for data to initialise: no accepted input for {:.1f} s", silent_s);
   }
   return msg;
 }

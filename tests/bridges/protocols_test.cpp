@@ -45,6 +45,12 @@ TEST(Pd6, InstrumentReferencedStatusVAndTheMissingMarkerMeanNoLock) {
   EXPECT_FALSE(dvl(parse_pd6(":BS,-32768,-32768,-32768,A")).bottom_lock);
 }
 
+TEST(Pd6, FieldsPaddedWithSpacesAreRead) {
+  const dvl_t m = dvl(parse_pd6(":BS, +00120, +01000, -00050,A"));
+  EXPECT_DOUBLE_EQ(m.velocity[0], 1.0);
+  EXPECT_TRUE(m.bottom_lock);
+}
+
 TEST(Pd6, OtherSentencesAreIgnoredAndBadOnesRefused) {
   EXPECT_EQ(parse_pd6(":SA,+00.50,-01.20,045.00").status, LineStatus::Ignored);
   EXPECT_EQ(parse_pd6(":TS,15121008301200,35.0,+15.0,0000.0,1500.0,0").status, LineStatus::Ignored);
@@ -85,9 +91,12 @@ TEST(NmeaAttitude, APashrWithoutHeadingTakesTheLastHdt) {
   NmeaAttitude parser;
   EXPECT_EQ(parser.parse(nmea("PASHR,1,,,1.0,2.0")).status, LineStatus::Malformed);  // no HDT yet
   EXPECT_EQ(parser.parse(nmea("HEHDT,90.0,T")).status, LineStatus::Ignored);
-  const ParsedLine p = parser.parse(nmea("PASHR,1,,,1.0,2.0"));
+  const ParsedLine p = parser.parse(nmea("PASHR,1,,,1.0,2.0"), 1'000'000);
   ASSERT_EQ(p.status, LineStatus::Parsed) << p.why;
   EXPECT_NEAR(std::get<ahrs_t>(p.reading).attitude[2], M_PI / 2, 1e-12);
+  // The heading source went silent: after 2 s its heading is not used any more.
+  EXPECT_EQ(parser.parse(nmea("PASHR,1,,,1.0,2.0"), NmeaAttitude::kMaxHeadingAge + 1).status,
+            LineStatus::Malformed);
 }
 
 TEST(CsvLines, DepthAndRangesAndNothingElse) {

@@ -207,18 +207,24 @@ TEST(EstimatorNode, InputSilenceIsReportedAndTheFirstInputAfterItToo) {
   node->on_idle(2.5);
   const auto idle = last_status(pub);
   EXPECT_EQ(+idle.health, +estimator_status_t::HEALTH_DEGRADED);
-  EXPECT_EQ(idle.message, "no input for 2.5 s");
+  EXPECT_EQ(idle.message, "no accepted input for 2.5 s");
   for (const auto& a : idle.sensors) EXPECT_TRUE(a.stale) << a.sensor;
+  // Input resumes 5 s of data time later with the depth sensor only.
   const std::size_t before = pub.messages.size();
-  const auto& last = input.back();
-  node->on_message(last.channel, last.bytes.data(), static_cast<int>(last.bytes.size()), 0);
-  // That sensor is back: reported with the message that brought it, not at the next tick.
+  depth_t d{};
+  d.utime = node->core().newest() + 5'000'000;
+  d.seq = 999999;
+  d.depth = 10.0;
+  const auto resumed = encode("SENSOR_DEPTH", d);
+  // (5 s of wall time passed too: the data clock takes the step, docs/estimator-inputs.md.)
+  node->on_message(resumed.channel, resumed.bytes.data(), static_cast<int>(resumed.bytes.size()),
+                   5'000'000);
+  // Reported with the message that brought it, not at the next tick: depth fresh, the sensors
+  // still silent stale.
   ASSERT_GT(pub.messages.size(), before);
   const auto back = last_status(pub);
   EXPECT_GT(back.seq, idle.seq);
-  int fresh = 0;
-  for (const auto& a : back.sensors) fresh += !a.stale;
-  EXPECT_GE(fresh, 1);
+  for (const auto& a : back.sensors) EXPECT_EQ(a.stale != 0, a.sensor != "depth") << a.sensor;
 }
 
 }  // namespace

@@ -45,13 +45,19 @@ TEST(InputReplay, FollowingTheRecordedOrderReproducesTheLiveEstimatesBitForBit) 
     const auto input = as_messages(testing::make_dataset(20.0, 21, 0.02));
     RecordingPublisher live_out;
     auto live = make_node(live_out, algorithm);
-    for (const auto& m : input) {
-      live->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
+    // Wall-clock arrivals of the live estimator (the data clock judges with them).
+    const auto arrival = [](std::size_t i) { return Utime{1'000'000} + 500 * static_cast<Utime>(i); };
+    for (std::size_t i = 0; i < input.size(); ++i) {
+      const auto& m = input[i];
+      live->on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), arrival(i));
     }
     live->flush();
-    // The logger's file: the inputs in another interleaving, plus what the estimator published.
+    // The logger's file: the inputs in another interleaving, stamped with its own times, plus
+    // what the estimator published.
     std::vector<LoggedEvent> log;
-    for (const auto& m : interleaved_differently(input, 5)) log.push_back({m.channel, 0, m.bytes});
+    for (const auto& m : interleaved_differently(input, 5)) {
+      log.push_back({m.channel, static_cast<std::int64_t>(log.size()) * 777, m.bytes});
+    }
     for (const auto& m : live_out.messages) log.push_back({m.channel, 0, m.bytes});
 
     RecordingPublisher replay_out, plain_out;
@@ -61,9 +67,13 @@ TEST(InputReplay, FollowingTheRecordedOrderReproducesTheLiveEstimatesBitForBit) 
     EXPECT_EQ(order.missing, 0);
     EXPECT_EQ(order.unheard, 0);
     EXPECT_GT(order.batches, 30);  // with every status, 2 Hz over 20 s
-    for (const std::size_t k : order.events) {
-      replay->on_message(log[k].channel, log[k].data.data(),
-                         static_cast<int>(log[k].data.size()), 0);
+    EXPECT_TRUE(order.complete());
+    for (std::size_t k = 0; k < order.events.size(); ++k) {
+      ASSERT_EQ(order.events[k].arrival, arrival(k)) << "the live arrival, not the logger's time";
+    }
+    for (const auto& in : order.events) {
+      const auto& e = log[in.event];
+      replay->on_message(e.channel, e.data.data(), static_cast<int>(e.data.size()), in.arrival);
     }
     replay->flush();
     const std::string upper = algorithm == std::string("ekf") ? "EKF" : "UKF";
@@ -99,6 +109,28 @@ TEST(InputReplay, InputsTheLogLostAreCountedAndALogWithoutTheRecordIsAnError) {
   const FollowedInputs order = follow_inputs(log, *replay);
   EXPECT_EQ(order.missing, static_cast<std::int64_t>((input.size() + 6) / 10));
   EXPECT_EQ(order.events.size(), input.size() - static_cast<std::size_t>(order.missing));
+  EXPECT_FALSE(order.complete());
+  // A lost batch of the record: its inputs are unknown, and it is said.
+  std::vector<LoggedEvent> gap;
+  bool dropped = false;
+  for (const auto& e : log) {
+    if (!dropped && e.channel == "INPUTS_EKF" && &e != &log.back()) {
+      dropped = true;
+      continue;
+    }
+    gap.push_back(e);
+  }
+  const FollowedInputs with_gap = follow_inputs(gap, *replay);
+  EXPECT_EQ(with_gap.lost_batches, 0) << "the first batch dropped leaves no gap in seq";
+  std::vector<LoggedEvent> middle;
+  int batch = 0;
+  for (const auto& e : log) {
+    if (e.channel == "INPUTS_EKF" && batch++ == 3) continue;
+    middle.push_back(e);
+  }
+  const FollowedInputs missing_batch = follow_inputs(middle, *replay);
+  EXPECT_EQ(missing_batch.lost_batches, 1);
+  EXPECT_FALSE(missing_batch.complete());
 }
 
 }  // namespace

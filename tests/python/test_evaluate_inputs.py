@@ -32,3 +32,14 @@ def test_each_reason_under_its_own_name_from_the_last_status():
                                 "unknown_id": 1, "numeric": 1, "input_or_init": 0}
     assert counts["ahrs"]["input_or_init"] == 50
     assert inputs.input_counts(None) == {}
+
+
+def test_a_scan_has_no_input_or_init_count():
+    import kfloc
+    s = kfloc.estimator_status_t()
+    # One scan message of many observations: outcomes outnumber messages.
+    s.sensors = [aiding("lrf", received=10, fused_count=35, rejected_gate=4)]
+    s.num_sensors = 1
+    s = kfloc.estimator_status_t.decode(s.encode())
+    counts = inputs.input_counts(SimpleNamespace(messages=[s]))
+    assert counts["lrf"]["fused"] == 35 and counts["lrf"]["input_or_init"] is None

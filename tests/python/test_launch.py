@@ -620,10 +620,14 @@ def test_loss_is_counted_by_seq_on_the_channels_that_number_every_message():
         return m.encode()
 
     counter = RateCounter()
-    for seq in (0, 1, 2, 5, 6, 0, 1, 3):  # 3 and 4 lost; a restart from 0; 2 lost
+    for seq in (0, 1, 2, 5, 6, 4, 0, 1, 3):  # 3 lost, 4 late; a restart from 0; 2 lost
         counter.count("SIM_TRUTH", 0, truth(seq))
     for seq in (0, 1, 4):  # sample instants: a gap is a designed dropout, not loss
         counter.count("SENSOR_DVL", 0, dvl(seq))
     counter.count("OTHER", 0, b"not an lcm message at all")
-    assert counter.gaps.lost == {"SIM_TRUTH": 3}
-    assert counter.counts["SIM_TRUTH"] == 8
+    assert counter.gaps.lost == {"SIM_TRUTH": 2}
+    counter.count("SIM_TRUTH", 0, truth(10_000))
+    counter.count("SIM_TRUTH", 0, truth(0))  # far behind: a restart, not a late message
+    counter.count("SIM_TRUTH", 0, truth(1))
+    assert counter.gaps.lost == {"SIM_TRUTH": 2 + 10_000 - 3 - 1}
+    assert counter.counts["SIM_TRUTH"] == 12

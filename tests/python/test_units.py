@@ -35,6 +35,17 @@ def test_the_shipped_launch_file_for_one_host(root, prefix, tmp_path):
     assert f"ExecStart={prefix}/bin/kfloc-estimator --config {prefix}/share/kfloc/config/underwater.yaml" in ekf
     assert "Restart=on-failure" in ekf and "RestartPreventExitStatus=2" in ekf
     assert "kfloc-ekf.service" in (tmp_path / "kfloc.target").read_text()
+    # The installed lcm-logger, not the build machine's Python environment.
+    assert f"ExecStart={prefix}/bin/lcm-logger " in (tmp_path / "kfloc-lcm-logger.service").read_text()
+
+
+def test_option_forms_and_literal_dollars():
+    assert units.realtime_options(["x", "--rt-priority=30", "--cpu", "2", "--cpu=3"]) == [
+        "CPUSchedulingPolicy=fifo", "CPUSchedulingPriority=30", "LimitRTPRIO=99",
+        "CPUAffinity=2 3", "AmbientCapabilities=CAP_SYS_NICE"]
+    assert units.realtime_options(["x", "--rt-priority"]) == []  # a dangling flag: nothing
+    text = units.service("d", ["/bin/echo", "$HOME", "50%"], None, {})
+    assert "ExecStart=/bin/echo '$$HOME' 50%%" in text
 
 
 def test_restart_policy_and_realtime_options(prefix, tmp_path):
@@ -55,7 +66,7 @@ processes:
     out = tmp_path / "units"
     names = units.generate(launch, out, prefix=prefix, user="kfloc")
     ekf = (out / "kfloc-ekf.service").read_text()
-    for line in ("Restart=always", "RestartSec=0.5", "StartLimitBurst=3", "User=kfloc",
+    for line in ("Restart=always", "RestartSec=0.5", "StartLimitBurst=4", "User=kfloc",
                  "CPUSchedulingPolicy=fifo", "CPUSchedulingPriority=40", "CPUAffinity=1",
                  "LimitMEMLOCK=infinity", "AmbientCapabilities=CAP_SYS_NICE CAP_IPC_LOCK"):
         assert line in ekf.splitlines(), line

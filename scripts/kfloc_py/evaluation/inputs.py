@@ -25,8 +25,10 @@ def input_counts(status_channel) -> dict:
     for a in last.sensors:
         c = {"received": int(a.received),
              **{name: int(getattr(a, field)) for field, name in REASONS.items()}}
-        # The rest went to the process model (AHRS, odometry) or to initialisation.
-        c["input_or_init"] = c["received"] - sum(v for k, v in c.items()
-                                                 if k not in ("received", "out_of_range"))
+        # The rest went to the process model (AHRS, odometry) or to initialisation. Not
+        # defined where messages and outcomes differ in number: an LRF scan is one message of
+        # many observations, and a malformed message is invalid without being received.
+        rest = c["received"] - sum(v for k, v in c.items() if k not in ("received", "out_of_range"))
+        c["input_or_init"] = rest if rest >= 0 and not a.sensor.startswith("lrf") else None
         out[a.sensor] = c
     return out

@@ -52,7 +52,8 @@ def inputs_table(doc) -> str:
     rows = [["estimator", "sensor", "received"] + [r.replace("_", " ") for r in reasons]]
     for n, r in doc["estimators"].items():
         for sensor, c in r.get("inputs", {}).items():
-            rows.append([n, sensor, str(c["received"])] + [str(c[k]) for k in reasons])
+            rows.append([n, sensor, str(c["received"])]
+                        + ["-" if c[k] is None else str(c[k]) for k in reasons])
     return markdown_table(rows) if len(rows) > 1 else "(no STATUS_* channels)"
 
 

@@ -2,8 +2,8 @@
 INPUTS_<name>, LCM's receive time) minus when lcm-logger received the same message (the log
 event's timestamp). Both are wall-clock epoch microseconds. With the logger on the sending
 host (and the hosts' clocks synchronised) this is the delay of the link; with both on one
-host it is the difference between two receivers of the same packet, about zero. In a replay's
-output the estimator's receive times are the log's own timestamps: exactly zero."""
+host it is the difference between two receivers of the same packet, about zero. A replay's
+output has no INPUTS of its own (kfloc-replay does not record them)."""
 from __future__ import annotations
 
 import collections
@@ -20,6 +20,8 @@ def transport_delay(log, name) -> dict:
     received = {}
     for b in batches.messages:
         for k in range(b.n):
+            if not 0 <= b.channel[k] < len(b.channels):
+                continue  # a corrupt record: nothing to match it with
             key = (b.channels[b.channel[k]], b.message_utime[k], b.message_seq[k])
             received.setdefault(key, b.receive_utime[k])  # a copy: the first one counts
     delays = collections.defaultdict(list)

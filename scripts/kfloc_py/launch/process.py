@@ -184,15 +184,14 @@ class ManagedProcess:
             self._signal_group(signal.SIGINT)
 
     def hung(self, now, last_heard):
-        """True when the heartbeat channel, heard since this start, has been silent for
-        longer than its timeout. Before its first message since the start a process is not
-        judged: an estimator waits for its sensors and publishes nothing until they come."""
+        """True when the heartbeat channel has been silent for longer than its timeout,
+        counted from the later of this start and the channel's last message (a kfloc
+        estimator publishes its status every second even without input)."""
         if (self.state != STATE_RUNNING or not self.heartbeat_channel or self.stop_requested
                 or self.hang_killed):
             return False
-        if last_heard is None or last_heard < (self.started_at or now):
-            return False
-        return now - last_heard > self.heartbeat_timeout
+        since = max(self.started_at or now, last_heard or 0.0)
+        return now - since > self.heartbeat_timeout
 
     def kill_hung(self):
         """SIGKILL to a hung process: its exit then goes through the restart policy like

@@ -33,22 +33,34 @@ def contiguous_fingerprints():
 
 class SeqGaps:
     """Messages missing inside each channel's seq, for the channels of CONTIGUOUS_TYPES. A
-    seq that goes back starts a new run (a sender restarted from 0); a gap also shows the
-    outage of a sender that was restarted on (a driver keeps the seq of its sample instants)."""
+    message that arrives late (behind the newest by less than RESTART_BEHIND) takes back one
+    it was counted lost for; seq 0, or a seq far behind, starts a new run (a sender restarted
+    from 0); a
+    gap also shows the outage of a sender that was restarted on (a driver keeps the seq of
+    its sample instants)."""
 
     def __init__(self, fingerprints=None):
         self.fingerprints = contiguous_fingerprints() if fingerprints is None else fingerprints
         self.last = {}
         self.lost = collections.Counter()
 
+    # A seq this far behind the newest is a restarted sender, closer a late (reordered) one.
+    RESTART_BEHIND = 1000
+
     def count(self, channel, data):
         if len(data) < 24 or data[:8] not in self.fingerprints:
             return
         seq = struct.unpack(">q", data[16:24])[0]
-        prev = self.last.get(channel)
-        if prev is not None and seq > prev + 1:
-            self.lost[channel] += seq - prev - 1
-        self.last[channel] = seq
+        newest = self.last.get(channel)
+        if newest is None or seq > newest:
+            if newest is not None:
+                self.lost[channel] += seq - newest - 1
+            self.last[channel] = seq
+        elif seq != 0 and newest - seq < self.RESTART_BEHIND:
+            if self.lost[channel] > 0:  # it was counted lost when the later ones came
+                self.lost[channel] -= 1
+        else:
+            self.last[channel] = seq
 
 
 class RateCounter:

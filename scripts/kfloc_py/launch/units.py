@@ -23,17 +23,29 @@ from .launcher import DEFAULT_LCM_URL, find_logger
 RESTART = {"never": "no", "on-failure": "on-failure", "always": "always"}
 
 
+def _option_values(args, name):
+    """The values of `--name V` and `--name=V` in args, in order."""
+    values = []
+    for i, a in enumerate(args):
+        if a == name and i + 1 < len(args):
+            values.append(args[i + 1])
+        elif a.startswith(name + "="):
+            values.append(a.split("=", 1)[1])
+    return values
+
+
 def realtime_options(command):
     """systemd settings for an estimator's real-time options on its command line."""
     out, caps = [], []
     args = list(command)
-    if "--rt-priority" in args:
-        priority = args[args.index("--rt-priority") + 1]
+    priorities = _option_values(args, "--rt-priority")
+    if priorities:
+        priority = priorities[-1]
         if priority != "0":
             out += ["CPUSchedulingPolicy=fifo", f"CPUSchedulingPriority={priority}",
                     "LimitRTPRIO=99"]
             caps.append("CAP_SYS_NICE")
-    cpus = [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--cpu"]
+    cpus = _option_values(args, "--cpu")
     if cpus:
         out.append("CPUAffinity=" + " ".join(cpus))
     if "--mlock" in args:
@@ -45,16 +57,18 @@ def realtime_options(command):
 
 
 def _escaped(text):
-    """systemd expands %-specifiers in ExecStart= and Environment=: a literal % is %%."""
-    return text.replace("%", "%%")
+    """systemd expands %-specifiers and $VARIABLES in ExecStart= (and % in Environment=):
+    a literal % is %%, a literal $ is $$."""
+    return text.replace("%", "%%").replace("$", "$$")
 
 
 def service(description, argv, user, environment, restart="on-failure", restart_delay=1.0,
             max_restarts=5, extra=()):
     lines = ["[Unit]", f"Description={description}", "PartOf=kfloc.target",
              "After=network-online.target", "Wants=network-online.target",
-             # max_restarts within ten minutes, then systemd gives up (the launcher's limit).
-             "StartLimitIntervalSec=600", f"StartLimitBurst={max(1, max_restarts)}", "",
+             # max_restarts within ten minutes, then systemd gives up (the launcher's limit);
+             # systemd counts the first start too.
+             "StartLimitIntervalSec=600", f"StartLimitBurst={max_restarts + 1}", "",
              "[Service]", "Type=simple", f"ExecStart={_escaped(' '.join(shlex.quote(a) for a in argv))}",
              f"Restart={restart}", f"RestartSec={restart_delay:g}",
              # kfloc's exit code 2 is a configuration error: retrying does not mend it.
@@ -93,8 +107,10 @@ def generate(launch_path, out, host=None, prefix="/opt/kfloc", user=None):
             p.max_restarts, realtime_options(p.command)))
         names.append(unit)
     logger = "kfloc-lcm-logger.service"
+    installed_logger = prefix / "bin" / "lcm-logger"  # cmake --install puts the wheel's there
+    logger_exe = str(installed_logger) if installed_logger.is_file() else find_logger()
     (out / logger).write_text(service(
-        "kfloc lcm-logger: records every channel", [find_logger(), "--flush-interval=100",
+        "kfloc lcm-logger: records every channel", [logger_exe, "--flush-interval=100",
                                                    "--invert-channels", "--channel=LCM_SELF_TEST"],
         user, environment, "always", 1.0, 5,
         ["StateDirectory=kfloc", "WorkingDirectory=/var/lib/kfloc"]))

@@ -16,10 +16,12 @@ class ByteSource {
   ByteSource& operator=(ByteSource&&) = delete;
   ~ByteSource();
 
-  enum class Read { Data, Nothing, End };
+  // End: a file's end. Lost: a serial port or pty that went away (unplugged, hung up).
+  enum class Read { Data, Nothing, End, Lost };
   // Waits up to timeout_ms for bytes; `got` is how many were read into buf.
   Read read(char* buf, std::size_t size, int timeout_ms, std::size_t& got);
   bool datagrams() const { return datagrams_; }
+  bool terminal() const { return terminal_; }
   const std::string& name() const { return name_; }
 
  private:
@@ -27,6 +29,7 @@ class ByteSource {
       : fd_(fd), datagrams_(datagrams), name_(std::move(name)) {}
   int fd_ = -1;
   bool datagrams_ = false;
+  bool terminal_ = false;
   std::string name_;
 };
 

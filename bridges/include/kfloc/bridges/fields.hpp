@@ -1,6 +1,7 @@
 #pragma once
 // Splitting a protocol line into comma-separated fields and reading numbers from them
-// strictly: the whole field must be the number (a leading '+' allowed), nothing else.
+// strictly: the whole field, spaces around it aside, must be the number (a leading '+'
+// allowed), nothing else.
 
 #include <optional>
 #include <string_view>

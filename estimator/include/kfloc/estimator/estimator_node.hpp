@@ -42,13 +42,14 @@ class EstimatorNode final : private RecordSink {
 
   // Channels to subscribe to.
   std::vector<std::string> channels() const;
-  // Handles one received message. `arrival_wall` is the wall-clock arrival time (us) for
-  // latency statistics only: it never influences the estimates.
+  // Handles one received message. `arrival_wall` is the wall-clock arrival time (us): for
+  // the data clock's future check and clock-jump confirmation (docs/estimator-inputs.md) and
+  // the input record; the estimates depend on it only through those verdicts.
   void on_message(const std::string& channel, const void* data, int size, Utime arrival_wall);
   // Publishes the status if due (end of a log, shutdown): every measurement is fused on
   // arrival, so nothing else is pending.
   void flush();
-  // No input at all for `silent_s` wall seconds (the live process calls it from its wait
+  // No accepted input for `silent_s` wall seconds (the live process calls it from its wait
   // loop; replay never does): a status that says so, every sensor stale, so that a vehicle
   // whose sensors all stopped is seen at once and the launcher's heartbeat knows the process
   // is alive. The first input afterwards reports the recovery at once.
@@ -85,7 +86,7 @@ class EstimatorNode final : private RecordSink {
   InputCounters counters_;
   OutputPublisher output_;
   StatusReporter status_;
-  DecodedMessage decoded_;  // reused: decoding allocates nothing in steady state
+  DecodedMessage decoded_;  // reused across messages
   InputOrder inputs_;
   std::vector<int> channel_of_sensor_;  // index into channels() per configured sensor
   Utime next_publish_ = -1;

@@ -34,6 +34,8 @@ class InputCounters {
   // Any message on a subscribed channel, before it is matched to a sensor.
   void message() { ++totals_.received; }
   void unknown_channel() { ++totals_.unknown_channel; }
+  // A range on a subscribed channel whose beacon id no configured sensor has.
+  void unknown_beacon() { ++totals_.unknown_id; }
   // A message of `sensor` that decoded (a scan counts once, whatever it holds).
   void received(int sensor) { ++of(sensor).received; }
   // Bytes that are not a message of the sensor's type: invalid for the sensor.

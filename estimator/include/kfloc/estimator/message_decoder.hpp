@@ -27,7 +27,8 @@ struct DecodedMessage {
   // interval): false makes every part out of range.
   bool plausible = true;
   // One measurement, or one per observation of a scan (Measurement::part numbers them).
-  // Reused from message to message: steady-state decoding does not allocate.
+  // Reused from message to message: steady-state decoding allocates nothing, except for an
+  // LRF scan, whose observations LCM decodes into a vector of their own.
   std::vector<Measurement> parts;
 };
 
