@@ -57,6 +57,25 @@ def bridge_through_pty(bin_dir, protocol, channel, chunks):
                          for m in msgs]}
 
 
+def unplugged(bin_dir):
+    """The pty's other side closes under a running bridge, as an unplugged USB serial adapter:
+    the bridge must fail (exit 1) so that its supervisor restarts it."""
+    master, slave = os.openpty()
+    bridge = subprocess.Popen([f"{bin_dir}/kfloc-bridge", "--protocol", "pd6", "--device",
+                               os.ttyname(slave), "--lcm-url", URL],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(0.5)
+    os.close(slave)
+    os.close(master)
+    try:
+        out, _ = bridge.communicate(timeout=5)
+    except subprocess.TimeoutExpired:
+        bridge.kill()
+        out, _ = bridge.communicate()
+        return {"code": "hung", "out": out}
+    return {"code": bridge.returncode, "out": out}
+
+
 def listen(bin_dir, _config):
     pd6 = bridge_through_pty(bin_dir, "pd6", "SENSOR_DVL", [
         "\x00\x17 line noise\r\n",
@@ -70,7 +89,7 @@ def listen(bin_dir, _config):
         pashr[:-1] + ("0" if pashr[-1] != "0" else "1") + "\r\n",  # bad checksum
         nmea("GPGGA,1,2,3") + "\r\n",
         pashr + "\r\n"])
-    print(json.dumps({"pd6": pd6, "nmea": attitude}))
+    print(json.dumps({"pd6": pd6, "nmea": attitude, "unplugged": unplugged(bin_dir)}))
 
 
 def test_pd6_and_nmea_lines_through_a_pty(build_dir):
@@ -90,6 +109,8 @@ def test_pd6_and_nmea_lines_through_a_pty(build_dir):
     deg = 3.141592653589793 / 180
     assert [round(a / deg, 9) for a in m["attitude"]] == [1.0, -2.0, 10.0]
     assert "lines 3: published 1, ignored 1, malformed 0, bad checksum 1" in att["out"]
+    gone = data["unplugged"]
+    assert gone["code"] == 1 and "went away" in gone["out"], gone
 
 
 if __name__ == "__main__":
