@@ -8,7 +8,6 @@
 
 namespace kfloc::estimator {
 namespace {
-Utime period_us(double rate_hz) { return rate_hz > 0 ? to_utime(1.0 / rate_hz) : 0; }
 // Largest LRF scan decoded without growing the reused buffer.
 constexpr std::size_t kReservedParts = 256;
 }  // namespace
@@ -131,7 +130,7 @@ void EstimatorNode::on_time(Utime t) {
   // After a confirmed clock jump the engine starts empty, so the measurement that made it
   // is fused in order and this is the first call on the new time base.
   if (core_->clock_jumps() != jumps_seen_) start_new_time_base();
-  const Utime period = period_us(options_.publish_rate);
+  const Utime period = period_of(options_.publish_rate);
   if (period <= 0) return;
   constexpr Utime kMaxCatchUpTicks = 10;
   if (next_publish_ < 0) {

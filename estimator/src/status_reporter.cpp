@@ -6,10 +6,6 @@
 #include <cmath>
 
 namespace kfloc::estimator {
-namespace {
-Utime period_us(double rate_hz) { return rate_hz > 0 ? to_utime(1.0 / rate_hz) : 0; }
-}  // namespace
-
 StatusReporter::StatusReporter(const EstimatorCore& core, const InputCounters& counters,
                                StatusOptions options)
     : core_(core), counters_(counters), options_(std::move(options)),
@@ -77,7 +73,7 @@ bool StatusReporter::changed() const {
 bool StatusReporter::due() {
   const Utime now = core_.newest();
   if (!valid_utime(now)) return false;  // nothing accepted yet
-  const Utime status_period = period_us(options_.status_rate);
+  const Utime status_period = period_of(options_.status_rate);
   bool due = changed();
   if (status_period > 0) {
     if (next_status_ < 0) next_status_ = (now / status_period + 1) * status_period;

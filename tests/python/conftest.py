@@ -23,6 +23,16 @@ def build_dir():
     return BUILD
 
 
+@pytest.fixture(scope="session")
+def installed_prefix(build_dir, tmp_path_factory):
+    """`cmake --install` of the build tree into a temporary prefix, once per test run."""
+    import subprocess
+    prefix = tmp_path_factory.mktemp("kfloc") / "install"
+    subprocess.run(["cmake", "--install", str(build_dir), "--prefix", str(prefix)],
+                   check=True, capture_output=True)
+    return prefix
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_makereport(item, call):
     """With KFLOC_NO_SKIP=1 (scripts/test sets it on CI) a test that would skip fails: on

@@ -61,6 +61,18 @@ def capture(bin_dir, config, sensors, speed, duration):
     return raw, truth["count"], truth["first"], codes
 
 
+def payloads(path, channels):
+    """{channel: [message bytes in log order]} of the given channels of an lcm-log."""
+    import lcm
+    out = {c: [] for c in channels}
+    log = lcm.EventLog(str(path), "r")
+    for e in log:
+        if e.channel in out:
+            out[e.channel].append(e.data)
+    log.close()
+    return out
+
+
 def listener_env(build_dir):
     """Environment of the listener: generated types, our scripts and this folder."""
     env = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{ROOT / 'scripts'}:"

@@ -18,11 +18,8 @@ PROCESSES = ["kfloc-simulator", "kfloc-driver", "kfloc-batch-generate", "kfloc-e
 
 
 @pytest.fixture(scope="module")
-def prefix(build_dir, tmp_path_factory):
-    prefix = tmp_path_factory.mktemp("kfloc") / "install"
-    subprocess.run(["cmake", "--install", str(build_dir), "--prefix", str(prefix)],
-                   check=True, capture_output=True)
-    return prefix
+def prefix(installed_prefix):
+    return installed_prefix
 
 
 def test_installed_processes_start_with_an_empty_environment(prefix):

@@ -12,20 +12,10 @@ import sys
 
 import pytest
 
+import sim_capture
 from kfloc_py.launch import netns
 
 CHANNELS = ["EST_EKF", "INNOV_EKF", "EST_UKF", "INNOV_UKF"]
-
-
-def channels(path):
-    import lcm
-    out = {c: [] for c in CHANNELS}
-    log = lcm.EventLog(str(path), "r")
-    for e in log:
-        if e.channel in out:
-            out[e.channel].append(e.data)
-    log.close()
-    return out
 
 
 def test_replay_following_the_recorded_inputs_equals_the_live_run(root, build_dir, tmp_path):
@@ -49,7 +39,8 @@ def test_replay_following_the_recorded_inputs_equals_the_live_run(root, build_di
                             capture_output=True, text=True, timeout=60)
     assert replay.returncode == 0, replay.stderr
     assert "not in the log" in replay.stderr and "lost" not in replay.stderr, replay.stderr
-    live, again = channels(run / "run.lcmlog"), channels(replayed)
+    live = sim_capture.payloads(run / "run.lcmlog", CHANNELS)
+    again = sim_capture.payloads(replayed, CHANNELS)
     for c in CHANNELS:
         assert len(live[c]) > 300, (c, len(live[c]))
         assert again[c] == live[c], c

@@ -16,6 +16,8 @@ import sys
 
 import pytest
 
+import sim_capture
+
 SPEED, SIM_SECONDS = 1, 6
 LINK = "10.201.{}.{}/24"
 SENSORS = ["SENSOR_" + s for s in ("DVL", "AHRS", "DEPTH", "RANGE1", "RANGE2", "RANGE3", "RANGE4")]
@@ -102,17 +104,6 @@ def seqs(path):
     return out
 
 
-def channels(path, names):
-    import lcm
-    out = {n: [] for n in names}
-    log = lcm.EventLog(str(path), "r")
-    for e in log:
-        if e.channel in out:
-            out[e.channel].append(e.data)
-    log.close()
-    return out
-
-
 def test_with_ttl_1_every_message_crosses_and_the_remote_estimates_are_exact(
         root, build_dir, hosts, tmp_path):
     log_a, log, kernel = run_split(root, build_dir, hosts, tmp_path, ttl=1)
@@ -133,7 +124,7 @@ def test_with_ttl_1_every_message_crosses_and_the_remote_estimates_are_exact(
                              "--estimates-only"], capture_output=True, text=True, timeout=60)
     assert replay.returncode == 0 and "lost" not in replay.stderr, replay.stderr
     names = ["EST_EKF", "INNOV_EKF", "EST_UKF", "INNOV_UKF"]
-    live, again = channels(log, names), channels(replayed, names)
+    live, again = sim_capture.payloads(log, names), sim_capture.payloads(replayed, names)
     for n in names:
         assert len(live[n]) > 300 and again[n] == live[n], n
     # The sender's log: B's receive times against A's (one machine, one clock).

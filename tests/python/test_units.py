@@ -10,11 +10,8 @@ from kfloc_py.launch import units
 
 
 @pytest.fixture(scope="module")
-def prefix(build_dir, tmp_path_factory):
-    prefix = tmp_path_factory.mktemp("units") / "install"
-    subprocess.run(["cmake", "--install", str(build_dir), "--prefix", str(prefix)],
-                   check=True, capture_output=True)
-    return prefix
+def prefix(installed_prefix):
+    return installed_prefix
 
 
 def verify(paths):

@@ -33,6 +33,8 @@ constexpr double to_seconds(Utime t) { return static_cast<double>(t) * 1e-6; }
 constexpr Utime to_utime(double seconds) {
   return static_cast<Utime>(seconds * 1e6 + (seconds >= 0 ? 0.5 : -0.5));
 }
+// The period of a rate in Hz, us; 0 for a rate of 0 (off).
+constexpr Utime period_of(double rate_hz) { return rate_hz > 0 ? to_utime(1.0 / rate_hz) : 0; }
 // to_utime() for any double: clamped to [-kMaxUtime, kMaxUtime], NaN to 0 (a cast of an
 // out-of-range double to int64 is undefined behaviour).
 constexpr Utime to_utime_clamped(double seconds) {
