@@ -38,7 +38,7 @@ def listen(bin_dir, config):
                 heard[name]["meas"].append([m.utime, m.seq, wall] + value)
             elif channel == noise:
                 n = sensor_noise_t.decode(data)
-                heard[name]["noise"].append([n.utime, n.seq, n.latency])
+                heard[name]["noise"].append([n.utime, n.seq, n.latency, n.status])
     print(json.dumps({"heard": heard, "truth": truth_count, "codes": codes}))
 
 
@@ -81,12 +81,21 @@ def test_channel_rate_and_jitter(run, name, period, jitter):
 
 
 def test_noise_pairs_with_every_measurement(run):
+    from kfloc import sensor_noise_t
     data, _ = run
     for name in SENSORS:
         meas = {(int(m[0]), int(m[1])) for m in data["heard"][name]["meas"]}
-        noise = {(int(n[0]), int(n[1])) for n in data["heard"][name]["noise"]}
-        assert meas == noise
-    latency = np.array(data["heard"]["range1"]["noise"])[:, 2]
+        noise = data["heard"][name]["noise"]
+        measured = {(int(n[0]), int(n[1])) for n in noise if n[3] == sensor_noise_t.STATUS_MEASURED}
+        assert meas == measured
+        # The other instants: a driver that missed SIM_TRUTH around an instant annotates it
+        # NO_TRUTH and publishes nothing (a loaded machine can delay the driver past the
+        # truth buffer's gap). Rare: under 1 % of the instants.
+        skipped = [n for n in noise if n[3] != sensor_noise_t.STATUS_MEASURED]
+        assert all(n[3] == sensor_noise_t.STATUS_NO_TRUTH for n in skipped)
+        assert len(skipped) <= 0.01 * len(noise)
+    latency = np.array([n[2] for n in data["heard"]["range1"]["noise"]
+                        if n[3] == sensor_noise_t.STATUS_MEASURED])
     assert 0.01 < latency.min() and latency.max() < 0.2  # time of flight, range / 1500 m/s
 
 

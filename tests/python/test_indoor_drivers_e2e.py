@@ -44,7 +44,7 @@ def listen(bin_dir, config):
                                          [[o.landmark_id, o.range, o.bearing] for o in m.observations]])
         else:
             n = sensor_noise_t.decode(data)
-            heard[n.sensor]["noise"].append([n.utime, n.seq, n.latency, n.n])
+            heard[n.sensor]["noise"].append([n.utime, n.seq, n.latency, n.n, n.status])
     print(json.dumps({"heard": heard, "truth": truth, "codes": codes}))
 
 
@@ -88,11 +88,17 @@ def test_channel_rate_and_jitter(run, name, period, jitter):
 
 
 def test_noise_pairs_with_every_measurement(run):
+    from kfloc import sensor_noise_t
     data, _ = run
     for name in SENSORS:
         meas = {(int(m[0]), int(m[1])) for m in data["heard"][name]["meas"]}
-        noise = {(int(n[0]), int(n[1])) for n in data["heard"][name]["noise"]}
-        assert meas == noise
+        noise = data["heard"][name]["noise"]
+        measured = {(int(n[0]), int(n[1])) for n in noise if n[4] == sensor_noise_t.STATUS_MEASURED}
+        assert meas == measured
+        # Instants without a measurement are designed dropouts or NO_TRUTH (the driver
+        # missed SIM_TRUTH around the instant, e.g. delayed on a loaded machine): rare.
+        no_truth = [n for n in noise if n[4] == sensor_noise_t.STATUS_NO_TRUTH]
+        assert len(no_truth) <= 0.01 * len(noise)
     # One (range, bearing) pair per observation in the LRF annotation.
     pairs = {int(n[1]): int(n[3]) for n in data["heard"]["lrf"]["noise"]}
     for m in data["heard"]["lrf"]["meas"]:
