@@ -59,6 +59,9 @@ estimator:
     acceleration_noise: [0.008, 0.008, 0.008]
     max_step: 0.05         # s: longer predictions are split
   ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
+  # EKF covariance correction: joseph (robust under rounding, the default) or standard
+  # (cheaper; the same filter to rounding on this model, docs/models.md).
+  ekf: {covariance_update: joseph}
   initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   # The drivers' correlated (t_gap) errors as Gauss-Markov states (docs/models.md): the

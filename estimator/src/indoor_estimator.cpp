@@ -116,7 +116,7 @@ std::unique_ptr<EstimatorCore> make_indoor_estimator(const Config& scenario,
   if (!have_odometry) section.fail("sensors", "needs a sensor of type odometry (the motion input)");
 
   return make_engine_core<IndoorFuser, Process>(
-      algorithm, read_unscented_params(section), std::move(params), std::move(specs),
+      algorithm, read_filter_settings(section), std::move(params), std::move(specs),
       read_engine_options(section, 0.1), "indoor");
 }
 

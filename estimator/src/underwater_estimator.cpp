@@ -116,7 +116,7 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   }
 
   return make_engine_core<UnderwaterFuser, Process>(
-      algorithm, read_unscented_params(section), std::move(params), std::move(specs),
+      algorithm, read_filter_settings(section), std::move(params), std::move(specs),
       read_engine_options(section, 0.3), "underwater");
 }
 

@@ -74,6 +74,84 @@ TEST(LinearExactness, EkfEqualsKalmanFilter) {
   EXPECT_LT(max_difference_to_kf(ekf, LinearCv{}, additive_q), 1e-9);
 }
 
+TEST(LinearExactness, EkfWithTheStandardCovarianceUpdateEqualsKalmanFilter) {
+  Ekf<LinearCv> ekf(CovarianceUpdate::Standard);
+  EXPECT_EQ(ekf.covariance_update(), CovarianceUpdate::Standard);
+  EXPECT_LT(max_difference_to_kf(ekf, LinearCv{}, additive_q), 1e-9);
+}
+
+// On a well-conditioned nonlinear problem (the deployed 11-state underwater model, ranges and
+// DVL) the Joseph and the standard covariance update give the same filter to rounding.
+TEST(CovarianceUpdate, JosephAndStandardAgreeOnAWellConditionedProblem) {
+  using namespace models;
+  SensorErrors errors;
+  for (auto& t : errors.terms) t = {0.02, 0.5};
+  const UnderwaterSensorErrorProcess process(Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(),
+                                             false, errors);
+  const std::array<RangeToBeaconT<11>, 2> beacons = {RangeToBeaconT<11>({0, 0, 0}),
+                                                     RangeToBeaconT<11>({100, 20, 5})};
+  const DvlT<11> dvl;
+  Ekf<UnderwaterSensorErrorProcess> joseph(CovarianceUpdate::Joseph);
+  Ekf<UnderwaterSensorErrorProcess> standard(CovarianceUpdate::Standard);
+  State<11> x = State<11>::Zero();
+  x.head<6>() << 30, 40, 10, 1.0, 0.1, 0.0;
+  ASSERT_TRUE(joseph.initialize(x, Covariance<11>::Identity()));
+  ASSERT_TRUE(standard.initialize(x, Covariance<11>::Identity()));
+  Gaussian g(3);
+  Attitude att;
+  for (int k = 0; k < 2000; ++k) {
+    att.yaw = 0.3 * std::sin(k * 1e-3);
+    ASSERT_EQ(joseph.predict(process, att, 0.01), PredictStatus::Ok);
+    ASSERT_EQ(standard.predict(process, att, 0.01), PredictStatus::Ok);
+    const auto& b = beacons[static_cast<std::size_t>(k % 2)];
+    const Vector<1> z = b.h(joseph.state()) + Vector<1>(0.1 * g.normal());
+    ASSERT_EQ(joseph.update(b, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+    ASSERT_EQ(standard.update(b, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+    if (k % 20 == 0) {
+      const Vector<3> v = dvl.h(joseph.state()) + Vector<3>(0.01, -0.01, 0.0);
+      ASSERT_EQ(joseph.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+      ASSERT_EQ(standard.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+    }
+  }
+  EXPECT_LT((joseph.state() - standard.state()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((joseph.covariance() - standard.covariance()).cwiseAbs().maxCoeff(),
+            1e-9 * joseph.covariance().cwiseAbs().maxCoeff());
+}
+
+// The positive-definiteness test of every step is a hand-written Cholesky factorisation:
+// it must give Eigen's factor and refuse what Eigen refuses.
+template <int N>
+void expect_cholesky_like_eigen(Gaussian& g) {
+  for (int k = 0; k < 50; ++k) {
+    Jacobian<N, N> A;
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) A(i, j) = g.normal();
+    }
+    Covariance<N> P = A * A.transpose() + 1e-3 * Covariance<N>::Identity();
+    Covariance<N> L;
+    ASSERT_TRUE(detail::cholesky_lower<N>(P, L));
+    const Covariance<N> Le = Eigen::LLT<Covariance<N>>(P).matrixL();
+    EXPECT_LT((L - Le).cwiseAbs().maxCoeff(), 1e-10 * Le.cwiseAbs().maxCoeff()) << N;
+    // An indefinite matrix (one negative eigenvalue) and a NaN are refused.
+    const Eigen::SelfAdjointEigenSolver<Covariance<N>> eig(P);
+    Vector<N> lambda = eig.eigenvalues();
+    lambda[k % N] = -1e-6;
+    const Covariance<N> indefinite =
+        eig.eigenvectors() * lambda.asDiagonal() * eig.eigenvectors().transpose();
+    EXPECT_FALSE(detail::cholesky_lower<N>(indefinite, L)) << N;
+    P(N - 1, N - 1) = kNaN;
+    EXPECT_FALSE(detail::cholesky_lower<N>(P, L)) << N;
+  }
+}
+
+TEST(PositiveDefiniteness, CholeskyMatchesEigenAndRefusesIndefinite) {
+  Gaussian g(8);
+  expect_cholesky_like_eigen<1>(g);
+  expect_cholesky_like_eigen<3>(g);
+  expect_cholesky_like_eigen<6>(g);
+  expect_cholesky_like_eigen<11>(g);
+}
+
 TEST(LinearExactness, UkfEqualsKalmanFilterForSeveralScalings) {
   for (const UnscentedParams p : {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 1.0},
                                   UnscentedParams{0.1, 2.0, 0.0}}) {

@@ -94,6 +94,23 @@ TEST(DiffDriveProcess, JacobiansMatchNumericDifferentiation) {
   }
 }
 
+// The EKF propagates P with the model's structured F P F'; it must equal the dense product.
+TEST(DiffDriveProcess, StructuredCovariancePropagationEqualsDenseProduct) {
+  static_assert(filter::has_covariance_propagation_v<DiffDriveProcess>);
+  const DiffDriveProcess p(0.5, full_noise());
+  Gaussian g(62);
+  for (const auto& u : inputs()) {
+    const State<3> x(40.0 * g.uniform(), 30.0 * g.uniform(), kPi * (2.0 * g.uniform() - 1.0));
+    Covariance<3> A;
+    for (int i = 0; i < 9; ++i) A(i / 3, i % 3) = g.normal();
+    const Covariance<3> P = A * A.transpose() + Covariance<3>::Identity() * 0.1;
+    Covariance<3> structured;
+    p.propagate_covariance(x, P, u, 0.02, structured);
+    const Covariance<3> dense = p.F(x, u, 0.02) * P * p.F(x, u, 0.02).transpose();
+    EXPECT_LT((structured - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
+  }
+}
+
 TEST(DiffDriveProcess, InputFromTheWheels) {
   const DiffDriveProcess p(0.5);
   const auto u = p.from_wheels(0.10, 0.12);

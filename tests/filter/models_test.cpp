@@ -205,6 +205,41 @@ TEST(UnderwaterSensorErrors, JacobiansMatchNumeric) {
   }
 }
 
+// The EKF propagates P with the model's structured F P F'; it must equal the dense product,
+// for both state sizes and for dt that changes between calls (the decay factors are cached
+// per dt).
+template <int N>
+void expect_structured_propagation_equals_dense(Gaussian& g, const UnderwaterProcessT<N>& process) {
+  for (int k = 0; k < 20; ++k) {
+    Jacobian<N, N> A;
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) A(i, j) = g.normal();
+    }
+    const Covariance<N> P = A * A.transpose() + Covariance<N>::Identity();
+    const Attitude a = random_attitude(g);
+    const double dt = k % 2 == 0 ? 0.01 : 0.2 * g.uniform();
+    const Jacobian<N, N> F = process.F(State<N>::Zero(), a, dt);
+    Covariance<N> structured;
+    process.propagate_covariance(State<N>::Zero(), P, a, dt, structured);
+    const Covariance<N> dense = F * P * F.transpose();
+    EXPECT_LT((structured - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << k;
+    if constexpr (N == uw::kSensorErrorStateDim) {
+      for (int i = 0; i < 5; ++i) {
+        EXPECT_DOUBLE_EQ(F(uw::kBu + i, uw::kBu + i),
+                         std::exp(-dt / process.sensor_errors().terms[static_cast<std::size_t>(i)].tau));
+      }
+    }
+  }
+}
+
+TEST(UnderwaterProcess, StructuredCovariancePropagationEqualsDenseProduct) {
+  static_assert(filter::has_covariance_propagation_v<UnderwaterProcess>);
+  Gaussian g(21);
+  expect_structured_propagation_equals_dense<6>(g, UnderwaterProcess(Eigen::Matrix3d::Identity() * 0.01));
+  expect_structured_propagation_equals_dense<11>(
+      g, UnderwaterSensorErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_sensor_errors()));
+}
+
 // A Gauss-Markov error started at its stationary variance keeps it over any sequence of
 // steps (exact discretisation), and its autocovariance after s seconds is sigma^2 e^(-s/tau).
 TEST(UnderwaterSensorErrors, GaussMarkovStaysStationaryAndDecorrelatesWithTau) {

@@ -43,32 +43,45 @@ inline EngineOptions read_engine_options(const Config& section, double default_l
   return options;
 }
 
-// The `ukf` subsection. Read (and so validated) whichever filter runs, so that one section
-// serves both and a typo there is caught by an EKF run too.
-inline filter::UnscentedParams read_unscented_params(const Config& section) {
-  filter::UnscentedParams ut;
+// The filters' own settings: the `ukf` subsection (sigma-point scaling) and the `ekf`
+// subsection (`covariance_update: joseph | standard`, default joseph). Both are read (and so
+// validated) whichever filter runs, so that one section serves both and a typo there is
+// caught by either run.
+struct FilterSettings {
+  filter::UnscentedParams ukf;
+  filter::CovarianceUpdate ekf_update = filter::CovarianceUpdate::Joseph;
+};
+
+inline FilterSettings read_filter_settings(const Config& section) {
+  FilterSettings s;
   if (const auto u = section.optional_child("ukf")) {
-    ut.alpha = u->get_positive("alpha", ut.alpha);
-    ut.beta = u->get_nonnegative("beta", ut.beta);
-    ut.kappa = u->get<double>("kappa", ut.kappa);
+    s.ukf.alpha = u->get_positive("alpha", s.ukf.alpha);
+    s.ukf.beta = u->get_nonnegative("beta", s.ukf.beta);
+    s.ukf.kappa = u->get<double>("kappa", s.ukf.kappa);
   }
-  return ut;
+  if (const auto e = section.optional_child("ekf")) {
+    const std::string update = e->get_choice("covariance_update", {"joseph", "standard"}, "joseph");
+    s.ekf_update = update == "joseph" ? filter::CovarianceUpdate::Joseph
+                                      : filter::CovarianceUpdate::Standard;
+  }
+  return s;
 }
 
 // EngineCore<Fuser<Ekf|Ukf<Process>>> for `algorithm` ("ekf" or "ukf").
 template <template <class> class Fuser, class Process, class Params>
 std::unique_ptr<EstimatorCore> make_engine_core(const std::string& algorithm,
-                                                const filter::UnscentedParams& ut, Params params,
+                                                const FilterSettings& filters, Params params,
                                                 std::vector<SensorSpec> specs,
                                                 EngineOptions options, const std::string& model) {
   if (algorithm == "ekf") {
     using F = Fuser<filter::Ekf<Process>>;
-    return std::make_unique<EngineCore<F>>(F(filter::Ekf<Process>(), std::move(params)), options,
-                                           std::move(specs), model, algorithm);
+    return std::make_unique<EngineCore<F>>(
+        F(filter::Ekf<Process>(filters.ekf_update), std::move(params)), options, std::move(specs),
+        model, algorithm);
   }
   using F = Fuser<filter::Ukf<Process>>;
-  return std::make_unique<EngineCore<F>>(F(filter::Ukf<Process>(ut), std::move(params)), options,
-                                         std::move(specs), model, algorithm);
+  return std::make_unique<EngineCore<F>>(F(filter::Ukf<Process>(filters.ukf), std::move(params)),
+                                         options, std::move(specs), model, algorithm);
 }
 
 }  // namespace kfloc::estimator

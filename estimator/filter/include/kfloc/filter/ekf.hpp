@@ -12,8 +12,11 @@
 //   predict, additive noise:      x <- f(x,u,dt);      P <- F P F' + Q
 //   predict, non-additive noise:  x <- f(x,u,0,dt);    P <- F P F' + G Qw G'
 //   innovate:  zhat = h(x);  nu = residual(z, zhat);  S = H P H' + R;  nis = nu' S^-1 nu
-//   correct:   K = P H' S^-1 (LLT solve, no inverse);  x <- normalize(x + K nu)
-//              P <- (I - K H) P (I - K H)' + K R K'   (Joseph form: stays PSD under rounding)
+//   correct:   K = P H' S^-1 (S^-1 from its Cholesky factor);  x <- normalize(x + K nu)
+//              Joseph (default):  P <- (I - K H) P (I - K H)' + K R K'   (stays PSD under
+//                                 rounding and is first-order insensitive to errors in K)
+//              Standard:          P <- (I - K H) P                         (cheaper)
+//              both in O(N^2 M): with C = P H', (I - K H) P = P - K C'.
 // P is symmetrised after every step and checked for positive definiteness; a step that would
 // make x or P non-finite or P indefinite is refused and leaves the filter untouched.
 // The filter holds only fixed-size members: copying it is a complete snapshot, and no step
@@ -48,25 +51,27 @@ class Ekf : public detail::Belief<Process> {
 
   // initialize(x0, P0), state(), covariance(), revision(): see detail/belief.hpp.
 
+  explicit Ekf(CovarianceUpdate update = CovarianceUpdate::Joseph) : update_(update) {}
+
+  CovarianceUpdate covariance_update() const { return update_; }
+
   PredictStatus predict(const Process& process, const typename Process::Input& u, double dt) {
     if (!std::isfinite(dt) || dt < 0.0) return PredictStatus::RejectedInvalid;
-    const Jacobian<N, N> F = process.F(x_, u, dt);
     StateType x;
     CovarianceType P;
+    propagate_covariance(process, u, dt, P);
     if constexpr (has_noise_input_v<Process>) {
       constexpr int W = Process::W;
       x = process.f(x_, u, Noise<W>::Zero(), dt);
       const Jacobian<N, W> G = process.G(x_, u, dt);
       const Covariance<W> Qw = process.noise_covariance(x_, u, dt);
-      P.noalias() = F * P_ * F.transpose();
       P.noalias() += G * Qw * G.transpose();
     } else {
       x = process.f(x_, u, dt);
-      P.noalias() = F * P_ * F.transpose();
       P += process.Q(x_, u, dt);
     }
     if (!detail::all_finite(x) || !detail::all_finite(P)) return PredictStatus::RejectedInvalid;
-    return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+    return this->commit_finite(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
   }
 
   template <class Meas>
@@ -99,14 +104,18 @@ class Ekf : public detail::Belief<Process> {
   UpdateStatus correct(const Innovation<N, M>& inn) {
     if (!inn.valid()) return detail::to_update_status(inn);
     if (inn.revision != revision_) return UpdateStatus::RejectedStale;
-    // K = P H' S^-1  <=>  S K' = H P  (S symmetric): one LLT solve, no inverse.
-    const Jacobian<N, M> K = inn.S_llt.solve(inn.cross_covariance.transpose()).transpose();
+    const Jacobian<N, M> K = inn.cross_covariance * inn.S_inverse;  // K = P H' S^-1
     const StateType x = x_ + K * inn.nu;
-    Jacobian<N, N> IKH = Jacobian<N, N>::Identity();
-    IKH.noalias() -= K * inn.H;
-    CovarianceType P;
-    P.noalias() = IKH * P_ * IKH.transpose();
-    P.noalias() += K * inn.R * K.transpose();
+    // C = P H'. (I - K H) P = P - K C'; every product below is N x M or M x M, so the update
+    // costs O(N^2 M) instead of the O(N^3) of forming I - K H.
+    CovarianceType P = P_;
+    P.noalias() -= K * inn.cross_covariance.transpose();
+    if (update_ == CovarianceUpdate::Joseph) {
+      // ((I - K H) P)(I - K H)' + K R K' = B - (B H') K' + K R K',  B = (I - K H) P.
+      const Jacobian<N, M> BHt = P * inn.H.transpose();
+      P.noalias() -= BHt * K.transpose();
+      P.noalias() += K * inn.R * K.transpose();
+    }
     return this->commit(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;
   }
 
@@ -118,6 +127,24 @@ class Ekf : public detail::Belief<Process> {
     if (!inn.passes_gate()) return UpdateStatus::RejectedGate;
     return correct(inn);
   }
+
+ private:
+  // P <- F P F': the model's own propagation when it has one (it knows the structure of F,
+  // e.g. the identity blocks of a constant-velocity model), else the dense product, as
+  // coefficient-wise loops (lazyProduct) so that Eigen does not take its large-matrix path
+  // (packing, blocking) for N x N products above its size threshold.
+  void propagate_covariance(const Process& process, const typename Process::Input& u, double dt,
+                            CovarianceType& P) const {
+    if constexpr (has_covariance_propagation_v<Process>) {
+      process.propagate_covariance(x_, P_, u, dt, P);
+    } else {
+      const Jacobian<N, N> F = process.F(x_, u, dt);
+      const Jacobian<N, N> FP = F.lazyProduct(P_);
+      P.noalias() = FP.lazyProduct(F.transpose());
+    }
+  }
+
+  CovarianceUpdate update_;
 };
 
 }  // namespace kfloc::filter

@@ -24,6 +24,9 @@ namespace kfloc::filter {
 enum class PredictStatus { Ok, RejectedInvalid, NumericFailure };
 enum class UpdateStatus { Fused, RejectedGate, RejectedInvalid, NumericFailure, RejectedStale };
 enum class InnovationStatus { Ok, RejectedInvalid, NumericFailure };
+// The EKF's covariance correction: Joseph form (robust) or the standard form (cheaper; equal in
+// exact arithmetic for the optimal gain).
+enum class CovarianceUpdate { Joseph, Standard };
 
 inline const char* to_string(PredictStatus s) {
   switch (s) {
@@ -63,14 +66,14 @@ struct Innovation {
   Jacobian<N, M> cross_covariance = Jacobian<N, M>::Zero();  // P H' (EKF) or P_xz (UKF)
   Jacobian<M, N> H = Jacobian<M, N>::Zero();                 // EKF only (Joseph form)
   Covariance<M> R = Covariance<M>::Zero();                   // EKF only (Joseph form)
-  Eigen::LLT<Covariance<M>> S_llt;
+  Covariance<M> S_inverse = Covariance<M>::Zero();  // from the Cholesky factor of S
   std::uint64_t revision = 0;  // filter revision the innovation belongs to
 };
 
 namespace detail {
 
-// Factorises S and fills nis / test_ratio; marks the innovation as a numeric failure when S is
-// not finite or not positive definite. S^-1 is never formed: nis = nu' (LLT solve of nu).
+// Factorises S, inverts it, and fills nis / test_ratio; marks the innovation as a numeric
+// failure when S is not finite or not positive definite.
 template <int N, int M>
 void finish_innovation(Innovation<N, M>& inn, double gate) {
   inn.gate = gate;
@@ -79,12 +82,24 @@ void finish_innovation(Innovation<N, M>& inn, double gate) {
     return;
   }
   symmetrize<M>(inn.S);
-  inn.S_llt.compute(inn.S);
-  if (inn.S_llt.info() != Eigen::Success) {
+  // S^-1 = L^-T L^-1 from the Cholesky factor (the test that S is positive definite); M is 1
+  // to 3, so the small inverse is cheaper than solving with the factor for every use.
+  Covariance<M> L;
+  if (!cholesky_lower<M>(inn.S, L)) {
     inn.status = InnovationStatus::NumericFailure;
     return;
   }
-  inn.nis = inn.nu.dot(inn.S_llt.solve(inn.nu));
+  Covariance<M> Linv = Covariance<M>::Zero();
+  for (int j = 0; j < M; ++j) {
+    Linv(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < M; ++i) {
+      double s = 0.0;
+      for (int k = j; k < i; ++k) s -= L(i, k) * Linv(k, j);
+      Linv(i, j) = s / L(i, i);
+    }
+  }
+  inn.S_inverse.noalias() = Linv.transpose() * Linv;
+  inn.nis = inn.nu.dot(inn.S_inverse * inn.nu);
   inn.test_ratio = gate == std::numeric_limits<double>::infinity() ? 0.0 : inn.nis / gate;
   inn.status = InnovationStatus::Ok;
 }

@@ -3,6 +3,8 @@
 //   has_noise_input_v<P>   P has non-additive process noise (static constexpr int W)
 //   noise_dim_v<P>         W, or 0 for additive models
 //   has_distance_v<Meas>   Meas has double distance(const State&) const (adaptive noise)
+//   has_covariance_propagation_v<P>   P has propagate_covariance(x, P, u, dt, out),
+//                                     out = F P F' from the structure of F (the EKF uses it)
 #include <type_traits>
 #include <utility>
 
@@ -31,6 +33,17 @@ struct has_distance<Meas, std::void_t<decltype(std::declval<const Meas&>().dista
                               std::declval<const State<Meas::N>&>()))>> : std::true_type {};
 template <class Meas>
 inline constexpr bool has_distance_v = has_distance<Meas>::value;
+
+template <class P, class = void>
+struct has_covariance_propagation : std::false_type {};
+template <class P>
+struct has_covariance_propagation<
+    P, std::void_t<decltype(std::declval<const P&>().propagate_covariance(
+           std::declval<const State<P::N>&>(), std::declval<const Covariance<P::N>&>(),
+           std::declval<const typename P::Input&>(),
+           0.0, std::declval<Covariance<P::N>&>()))>> : std::true_type {};
+template <class P>
+inline constexpr bool has_covariance_propagation_v = has_covariance_propagation<P>::value;
 
 // The distance a distance-adaptive noise policy uses: the model's distance(x), or 0.
 template <class Meas>

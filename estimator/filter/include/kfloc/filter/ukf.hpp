@@ -16,10 +16,12 @@
 //   spread includes Q and several updates after one predict each see the latest belief
 //     Z_k = h(chi_k);  zhat = mean_Wm(Z);  dz_k = residual(Z_k, zhat),  dx_k = residual(chi_k, x)
 //     S = sum Wc dz dz' + R;  P_xz = sum Wc dx dz';  nu = residual(z, zhat)
-//   correct: K = P_xz S^-1 (LLT solve);  x <- normalize(x + K nu);  P <- P - K S K'
-// Means take angle components on the circle (weighted_mean). A failed Cholesky factorisation
-// (P, the augmented P or S not positive definite) returns NumericFailure and keeps the
-// previous belief; the corrected P is checked for positive definiteness before it is kept.
+//   correct: K = P_xz S^-1 (S^-1 from its Cholesky factor);  x <- normalize(x + K nu);  P <- P - K S K'
+// Means take angle components on the circle (weighted_mean). Every P the filter keeps has
+// passed a Cholesky factorisation (the positive-definiteness check of its commit); the sigma
+// points of P are drawn from that factor, so P is factorised once per step, not twice. A
+// failed factorisation (the augmented P, S, or a new P not positive definite) returns
+// NumericFailure and keeps the previous belief.
 #include <cmath>
 #include <cstdint>
 
@@ -81,9 +83,7 @@ class Ukf : public detail::Belief<Process> {
       }
       P.setZero();
     } else {
-      if (!ut_predict_.sigma_points(x_, P_, &Process::normalize, chi)) {
-        return PredictStatus::NumericFailure;
-      }
+      ut_predict_.from_factor(x_, this->factor(), &Process::normalize, chi);
       for (int k = 0; k < K; ++k) Y.col(k) = process.f(StateType(chi.col(k)), u, dt);
       P = process.Q(x_, u, dt);
     }
@@ -95,6 +95,7 @@ class Ukf : public detail::Belief<Process> {
       const StateType r = Process::residual(Y.col(k), x);
       P.noalias() += wc[k] * r * r.transpose();
     }
+    // Finite points give a finite mean and covariance unless the sums overflow: commit checks.
     return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
   }
 
@@ -115,10 +116,7 @@ class Ukf : public detail::Belief<Process> {
       return inn;
     }
     SigmaPoints<N> chi;
-    if (!ut_state_.sigma_points(x_, P_, &Process::normalize, chi)) {
-      inn.status = InnovationStatus::NumericFailure;
-      return inn;
-    }
+    ut_state_.from_factor(x_, this->factor(), &Process::normalize, chi);
     Eigen::Matrix<double, M, K> Z;
     for (int k = 0; k < K; ++k) Z.col(k) = meas.h(StateType(chi.col(k)));
     const auto& wm = ut_state_.mean_weights();
@@ -141,8 +139,7 @@ class Ukf : public detail::Belief<Process> {
   UpdateStatus correct(const Innovation<N, M>& inn) {
     if (!inn.valid()) return detail::to_update_status(inn);
     if (inn.revision != revision_) return UpdateStatus::RejectedStale;
-    // K = P_xz S^-1  <=>  S K' = P_xz'.
-    const Jacobian<N, M> Kg = inn.S_llt.solve(inn.cross_covariance.transpose()).transpose();
+    const Jacobian<N, M> Kg = inn.cross_covariance * inn.S_inverse;  // K = P_xz S^-1
     const StateType x = x_ + Kg * inn.nu;
     CovarianceType P = P_;
     P.noalias() -= Kg * inn.S * Kg.transpose();

@@ -70,15 +70,22 @@ class UnscentedTransform {
   bool sigma_points(const Vector<n>& x, const Covariance<n>& P, Normalize&& normalize,
                     SigmaPoints<n>& out) const {
     if (!detail::all_finite(P) || !detail::all_finite(x)) return false;
-    const Eigen::LLT<Covariance<n>> llt(P);
-    if (llt.info() != Eigen::Success) return false;
-    const Covariance<n> L = llt.matrixL();
+    Covariance<n> L;
+    if (!detail::cholesky_lower<n>(P, L)) return false;
+    from_factor(x, L, normalize, out);
+    return true;
+  }
+
+  // The same from the lower Cholesky factor L of P = L L' (a filter's belief keeps the factor
+  // its positive-definiteness check computed).
+  template <class Normalize>
+  void from_factor(const Vector<n>& x, const Covariance<n>& L, Normalize&& normalize,
+                   SigmaPoints<n>& out) const {
     out.col(0) = x;
     for (int i = 0; i < n; ++i) {
       out.col(1 + i) = normalize(Vector<n>(x + gamma_ * L.col(i)));
       out.col(1 + n + i) = normalize(Vector<n>(x - gamma_ * L.col(i)));
     }
-    return true;
   }
 
   bool sigma_points(const Vector<n>& x, const Covariance<n>& P, SigmaPoints<n>& out) const {

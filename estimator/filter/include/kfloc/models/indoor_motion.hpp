@@ -124,6 +124,20 @@ class DiffDriveProcess : public filter::ProcessModelBase<indoor::kStateDim, indo
     return J;
   }
 
+  // out = F P F' from the structure of F = I + f e_theta', f = (F(0,2), F(1,2), 0):
+  //   F P F' = P + f P_theta' + P_theta f' + P_theta,theta f f',  P_theta = column theta of P.
+  void propagate_covariance(const StateT& x, const filter::Covariance<N>& P, const Input& u,
+                            double /*dt*/, filter::Covariance<N>& out) const {
+    const double chord = u.ds * chord_factor(u.dth);
+    const double phi = x[indoor::kTheta] + 0.5 * u.dth;
+    const Eigen::Vector3d f(-chord * std::sin(phi), chord * std::cos(phi), 0.0);
+    const Eigen::Vector3d p = P.col(indoor::kTheta);
+    out = P;
+    out.noalias() += f * p.transpose();
+    out.noalias() += p * f.transpose();
+    out.noalias() += (P(indoor::kTheta, indoor::kTheta) * f) * f.transpose();
+  }
+
   filter::Jacobian<N, W> G(const StateT& x, const Input& u, double /*dt*/) const {
     const double k = chord_factor(u.dth);
     const double dk = chord_factor_derivative(u.dth);

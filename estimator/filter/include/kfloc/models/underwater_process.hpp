@@ -23,6 +23,7 @@
 // treating every sample as independent.
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -132,6 +133,24 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     return J;
   }
 
+  // out = F P F' from the structure of F = [I, A, 0; 0, I, 0; 0, 0, D], A = R dt,
+  // D = diag(phi): rows p += A rows v, then columns p += columns v A', then rows and columns
+  // of the error states scaled by phi. O(N) 3 x 3 products instead of two dense N x N ones.
+  void propagate_covariance(const StateT& /*x*/, const filter::Covariance<N>& P, const Input& u,
+                            double dt, filter::Covariance<N>& out) const {
+    const Eigen::Matrix3d A = u.rotation() * dt;
+    out = P;
+    out.template topRows<3>().noalias() += A * P.template middleRows<3>(uw::kU);
+    out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose();
+    if constexpr (kHasSensorErrors) {
+      for (int i = 0; i < 5; ++i) {
+        const double phi = decay(i, dt);
+        out.row(uw::kBu + i) *= phi;
+        out.col(uw::kBu + i) *= phi;
+      }
+    }
+  }
+
   filter::Covariance<N> Q(const StateT& x, const Input& u, double dt) const {
     const Eigen::Matrix3d& R = u.rotation();
     const double dt2 = dt * dt;
@@ -156,13 +175,22 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   }
 
  private:
+  // phi = exp(-dt / tau) per term, recomputed only when dt changed since the last call: the UKF
+  // evaluates f at 2N + 1 sigma points with the same dt, and F and Q need phi again. (As with
+  // Attitude::rotation(), the cache makes one model object unsafe to share between threads.)
   double decay(int term, double dt) const {
-    return std::exp(-dt / errors_.terms[static_cast<std::size_t>(term)].tau);
+    if (dt != decay_dt_) {
+      for (std::size_t i = 0; i < decay_.size(); ++i) decay_[i] = std::exp(-dt / errors_.terms[i].tau);
+      decay_dt_ = dt;
+    }
+    return decay_[static_cast<std::size_t>(term)];
   }
 
   Eigen::Matrix3d Sa_;
   bool use_attitude_covariance_;
   SensorErrors errors_;
+  mutable double decay_dt_ = std::numeric_limits<double>::quiet_NaN();  // NaN != any dt
+  mutable std::array<double, 5> decay_{};
 };
 
 // The vehicle alone, and the vehicle with its sensors' correlated errors.

@@ -21,16 +21,15 @@ class Belief {
   bool initialize(const StateType& x0, const CovarianceType& P0) {
     if (!all_finite(x0) || !all_finite(P0) || !P0.isApprox(P0.transpose(), 1e-9)) return false;
     CovarianceType P = P0;
-    symmetrize<N>(P);
-    if (!is_positive_definite<N>(P)) return false;
-    x_ = Process::normalize(x0);
-    P_ = P;
-    ++revision_;
-    return true;
+    return commit_finite(x0, P);
   }
 
   const StateType& state() const { return x_; }
   const CovarianceType& covariance() const { return P_; }
+  // The lower Cholesky factor L of covariance() = L L', computed by the positive-definiteness
+  // check of the step that set it: the UKF draws its next sigma points from it instead of
+  // factorising again.
+  const CovarianceType& factor() const { return L_; }
   // Incremented by every change of the belief. Innovations record it so that correct() refuses
   // one computed before the last change. (A copy keeps the number: do not apply an innovation
   // of one copy to another.)
@@ -40,10 +39,18 @@ class Belief {
   // Accepts (x, P) when finite and P (symmetrised) is positive definite.
   bool commit(const StateType& x, CovarianceType P) {
     if (!all_finite(x) || !all_finite(P)) return false;
+    return commit_finite(x, P);
+  }
+
+  // commit() for a candidate the caller has already found finite: the check is paid once.
+  bool commit_finite(const StateType& x, CovarianceType& P) {
     symmetrize<N>(P);
-    if (!is_positive_definite<N>(P)) return false;
+    // The factorisation is the positive-definiteness test.
+    CovarianceType L;
+    if (!cholesky_lower<N>(P, L)) return false;
     x_ = Process::normalize(x);
     P_ = P;
+    L_ = L;
     ++revision_;
     return true;
   }
@@ -51,6 +58,7 @@ class Belief {
   StateType x_ = StateType::Zero();
   CovarianceType P_ = CovarianceType::Identity();
   std::uint64_t revision_ = 0;
+  CovarianceType L_ = CovarianceType::Identity();
 };
 
 }  // namespace kfloc::filter::detail

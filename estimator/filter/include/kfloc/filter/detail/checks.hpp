@@ -1,5 +1,7 @@
 #pragma once
 // Numerical guards shared by the filters: finiteness, symmetry, positive definiteness.
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
@@ -24,13 +26,49 @@ void symmetrize(Eigen::Matrix<double, N, N>& P) {
   }
 }
 
+// Lower Cholesky factor L of a symmetric P = L L' (reads the lower triangle of a FINITE P);
+// false, leaving L unspecified, when a pivot is not > 0, i.e. P is not positive definite. This
+// is the positive-definiteness test of every filter step, so it is written for speed: the loops
+// run over a compile-time N (unrolled), and it factorises P = L1 D L1' first (L1 unit lower),
+// which puts one division and no square root on the chain from pivot to pivot; the N square
+// roots of L = L1 sqrt(D) are independent and come last.
+template <int N>
+bool cholesky_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& L) {
+  double d[N];
+  double w[N];  // w_k = L1(j, k) d_k for the current row j
+  for (int j = 0; j < N; ++j) {
+    double dj = P(j, j);
+    for (int k = 0; k < j; ++k) {
+      w[k] = L(j, k) * d[k];
+      dj -= L(j, k) * w[k];
+    }
+    if (!(dj > 0.0)) return false;
+    d[j] = dj;
+    const double inv = 1.0 / dj;
+    for (int i = j + 1; i < N; ++i) {
+      double s = P(i, j);
+      for (int k = 0; k < j; ++k) s -= L(i, k) * w[k];
+      L(i, j) = s * inv;
+    }
+  }
+  for (int j = 0; j < N; ++j) {
+    const double sj = std::sqrt(d[j]);
+    L(j, j) = sj;
+    for (int i = j + 1; i < N; ++i) {
+      L(i, j) *= sj;
+      L(j, i) = 0.0;
+    }
+  }
+  return true;
+}
+
 // True when P is finite and its Cholesky factorisation succeeds (P symmetric PD up to the
-// factorisation's test; LLT reads only the lower triangle, so symmetrise first).
+// factorisation's test; only the lower triangle is read, so symmetrise first).
 template <int N>
 bool is_positive_definite(const Eigen::Matrix<double, N, N>& P) {
   if (!all_finite(P)) return false;
-  Eigen::LLT<Eigen::Matrix<double, N, N>> llt(P);
-  return llt.info() == Eigen::Success;
+  Eigen::Matrix<double, N, N> L;
+  return cholesky_lower<N>(P, L);
 }
 
 }  // namespace kfloc::filter::detail
