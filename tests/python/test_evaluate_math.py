@@ -200,7 +200,7 @@ def test_position_nees_of_a_planar_estimator_uses_the_xy_block():
     assert dof == 3 and abs(values.mean() - 3.0) < 4 * np.sqrt(6.0 / n)
 
 
-def test_scan_outliers_are_judged_per_observation():
+def test_scan_outliers_are_judged_per_observation(tmp_path):
     """An LRF scan's SIM_NOISE flags the whole scan when one observation is false; gating is
     judged per observation, matched by the measured value (innovations.injected)."""
     import kfloc
@@ -218,19 +218,23 @@ def test_scan_outliers_are_judged_per_observation():
     scans = [noise(100, [5.0, 0.1, nan, nan, 7.0, -0.2], [5.01, 0.11, 3.3, 0.5, 7.02, -0.21]),
              noise(200, [6.0, 0.3], [6.02, 0.29])]
 
-    class Log:
-        def channel(self, name):
-            return type("Ch", (), {"messages": scans})() if name == "SIM_NOISE_LRF" else None
+    import lcm
+    from kfloc_py.logs import reader
+    out = lcm.EventLog(str(tmp_path / "scans.lcmlog"), "w", overwrite=True)
+    for m in scans:
+        out.write_event(m.utime, "SIM_NOISE_LRF", m.encode())
+    out.close()
+    log = reader.read_log(tmp_path / "scans.lcmlog")
 
     s = innovations.SensorInnovations("lrf")
     for u, z, fused in [(100, (5.01, 0.11), True), (100, (3.3, 0.5), False), (100, (7.02, -0.21), True),
                         (200, (6.02, 0.29), False), (300, (1.0, 0.0), True), (100, (9.9, 0.0), True)]:
         s.utime.append(u), s.nz.append(2), s.measurement.append(z), s.fused.append(fused)
-    known, outl, count = innovations.injected(Log(), s)
+    known, outl, count = innovations.injected(log, s)
     assert known.tolist() == [True, True, True, True, False, False]  # no scan / no match
     assert outl.tolist() == [False, True, False, False, False, False]
     assert count == 1  # one false detection in the log
     # An old log without the measured value: nothing can be matched inside a scan.
     s.measurement = [()] * len(s.utime)
-    known, _, _ = innovations.injected(Log(), s)
+    known, _, _ = innovations.injected(log, s)
     assert known.tolist() == [False, False, False, True, False, False]

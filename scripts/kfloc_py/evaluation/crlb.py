@@ -63,11 +63,11 @@ def measurement_jacobian(kind: str, position: np.ndarray, beacon=None) -> np.nda
     raise ValueError(kind)
 
 
-def joseph_update(P, H, R):
+def joseph_update(P, H, R, identity=None):
     HP = H @ P
     S = HP @ H.T + R
     K = (HP / S[0, 0]).T if len(S) == 1 else np.linalg.solve(S, HP).T   # scalar: no solve
-    A = np.eye(len(P)) - K @ H
+    A = (np.eye(len(P)) if identity is None else identity) - K @ H
     return A @ P @ A.T + K @ R @ K.T
 
 
@@ -76,30 +76,59 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
     """Bound covariance at every evaluation time. `measurements`: (t, kind, R, beacon)
     tuples; `accel_psd`: Sa as a 3x3 matrix or a scalar sigma_a (Sa = sigma_a^2 I).
     Measurements at an evaluation time count before it (estimates at a measurement's
-    utime are published after its update)."""
+    utime are published after its update).
+
+    The recursion is sequential; what does not depend on P (the event order, truth at every
+    event, each step's F and Q, each measurement's H) is computed for all events at once
+    beforehand, so the loop does only the covariance products."""
     q = np.asarray(accel_psd, dtype=float)
     if q.ndim == 0:
         q = np.eye(3) * float(q) ** 2
-    events = [(t, 0, kind, R, b) for (t, kind, R, b) in measurements]
-    events += [(t, 1, None, None, None) for t in eval_t]
-    events.sort(key=lambda e: (e[0], e[1]))
-    times = np.array([e[0] for e in events])
+    n_meas, n_eval = len(measurements), len(eval_t)
+    times = np.concatenate([np.array([m[0] for m in measurements], dtype=float),
+                            np.asarray(eval_t, dtype=float)])
+    is_eval = np.concatenate([np.zeros(n_meas, bool), np.ones(n_eval, bool)])
+    order = np.lexsort((is_eval, times))   # by time, measurements first; stable
+    times, is_eval = times[order], is_eval[order]
+    if len(times) == 0:
+        return np.zeros((0,) + P0.shape)
     tr = truth.at(times)
     Rot = rotation_body_to_world(tr.attitude)
+    # A step predicts from the latest earlier time (t0 or the first event at the start) over
+    # dt > 0, with the rotation of the event before it.
+    start = times[0] if t0 is None else t0
+    t_prev = np.maximum.accumulate(np.concatenate([[start], times[:-1]]))
+    dt = times - t_prev
+    step = dt > 0
+    R_step = np.concatenate([Rot[:1], Rot[:-1]])[step]
+    d = dt[step][:, None, None]
+    F = np.broadcast_to(np.eye(6), (len(d), 6, 6)).copy()
+    F[:, :3, 3:] = R_step * d
+    Q = np.zeros((len(d), 6, 6))
+    RS = R_step @ q
+    Q[:, :3, :3] = RS @ np.swapaxes(R_step, 1, 2) * (d ** 3 / 3)
+    Q[:, :3, 3:] = RS * (d ** 2 / 2)
+    Q[:, 3:, :3] = np.swapaxes(Q[:, :3, 3:], 1, 2)
+    Q[:, 3:, 3:] = q * d
+    step_index = np.cumsum(step) - 1
+    meas = [measurements[i] for i in order[~is_eval]]
+    H = [measurement_jacobian(kind, p, beacon)
+         for (_, kind, _, beacon), p in zip(meas, tr.position[~is_eval])]
     P = P0.copy()
-    t_prev = events[0][0] if t0 is None else t0
-    out = []
-    for k, (t, is_eval, kind, Rm, beacon) in enumerate(events):
-        dt = t - t_prev
-        if dt > 0:
-            F, Q = process_model(Rot[k - 1] if k else Rot[0], dt, q)
-            P = F @ P @ F.T + Q
-            t_prev = t
-        if is_eval:
-            out.append(P.copy())
+    out = np.empty((n_eval,) + P0.shape)
+    j = m = 0
+    I = np.eye(len(P0))
+    for k in range(len(times)):
+        if step[k]:
+            Fk = F[step_index[k]]
+            P = Fk @ P @ Fk.T + Q[step_index[k]]
+        if is_eval[k]:
+            out[j] = P
+            j += 1
         else:
-            P = joseph_update(P, measurement_jacobian(kind, tr.position[k], beacon), Rm)
-    return np.array(out)
+            P = joseph_update(P, H[m], meas[m][2], I)
+            m += 1
+    return out
 
 
 def bound_sensors(names) -> list:

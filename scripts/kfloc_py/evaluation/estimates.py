@@ -6,7 +6,7 @@ import dataclasses
 import numpy as np
 
 from ..logs import reader
-from ..logs.truth import Truth, wrap_angle
+from ..logs.truth import Truth, last_of_each, wrap_angle
 
 # What a state component means, by the names estimators give them: (truth field,
 # index, is an angle). A state whose names are not all here has no full-state NEES.
@@ -49,31 +49,47 @@ def load_estimates(ch: reader.Channel) -> EstimateSeries:
     """All estimates of a channel. Several estimates with one utime (for example one
     after each of several updates at the same instant) keep only the last: it is the
     filter's final answer for that instant, and one estimate per timestamp keeps the
-    TUM export's association with truth exact."""
-    last = {}
-    invalid = 0
-    for ts, m in zip(ch.timestamps, ch.messages):
-        if not reader.finite(m.position, m.position_covariance, m.state):
-            invalid += 1
-            continue
-        last[m.utime] = (ts, m)
-    keys = sorted(last)
-    ms = [last[k][1] for k in keys]
-    if not ms:
+    TUM export's association with truth exact. From the channel's columns: an estimate
+    is dropped as invalid when its position, position covariance or state is not finite."""
+    c = ch.columns()
+    n_all = len(c["utime"])
+    finite = _all_finite(c["position"]) & _all_finite(c["position_covariance"]) & _all_finite(c["state"])
+    good = np.flatnonzero(finite)
+    invalid = int(n_all - len(good))
+    if len(good) == 0:
         raise ValueError(f"{ch.name}: no finite estimates")
-    names = list(ms[-1].state_names)
-    same = all(list(m.state_names) == names for m in ms)
+    rows = good[last_of_each(c["utime"][good])]
+    names = list(c["state_names"][rows[-1]])
+    same = _all_rows_equal(c["state_names"][rows], names)
+    state = cov = None
+    if same and names:
+        state = np.array(_stack(c["state"][rows]), dtype=float)
+        cov = np.array(_stack(c["covariance"][rows]), dtype=float)
+    last = rows[-1]
     return EstimateSeries(
-        channel=ch.name, filter=ms[-1].filter, algorithm=ms[-1].algorithm, model=ms[-1].model,
-        utime=np.array(keys, dtype=np.int64),
-        receive_us=np.array([last[k][0] for k in keys], dtype=np.int64),
-        position=np.array([m.position for m in ms], dtype=float),
-        position_cov=np.array([m.position_covariance for m in ms], dtype=float),
-        state_names=names,
-        state=np.array([m.state for m in ms], dtype=float) if same and names else None,
-        cov=np.array([m.covariance for m in ms], dtype=float) if same and names else None,
-        attitude=np.array([m.attitude for m in ms], dtype=float),
-        dropped_invalid=invalid, dropped_duplicate=len(ch.messages) - invalid - len(ms))
+        channel=ch.name, filter=str(c["filter"][last]), algorithm=str(c["algorithm"][last]),
+        model=str(c["model"][last]),
+        utime=c["utime"][rows].astype(np.int64), receive_us=c["receive_us"][rows].astype(np.int64),
+        position=c["position"][rows].astype(float), position_cov=c["position_covariance"][rows].astype(float),
+        state_names=names, state=state, cov=cov, attitude=c["attitude"][rows].astype(float),
+        dropped_invalid=invalid, dropped_duplicate=n_all - invalid - len(rows))
+
+
+def _all_finite(column) -> np.ndarray:
+    """Per row: every value finite (an object column holds rows of different shapes)."""
+    if column.dtype == object:
+        return np.array([bool(np.all(np.isfinite(np.asarray(v, dtype=float)))) for v in column], dtype=bool)
+    return np.isfinite(column.reshape(len(column), -1)).all(axis=1)
+
+
+def _all_rows_equal(column, names: list) -> bool:
+    if column.dtype == object:
+        return all(list(v) == names for v in column)
+    return column.shape[1:] == (len(names),) and bool((column == np.asarray(names, dtype=str)).all())
+
+
+def _stack(column):
+    return list(column) if column.dtype == object else column
 
 
 def state_meaning(names):

@@ -117,7 +117,7 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     for n in crlb.bound_sensors(sensor_samples.sensor_names(log)):  # (not decoding the AHRS: no use)
         ch = log.channel(kinds.sensor_channel(n))
         if ch is not None:
-            meas_t[n] = np.array([m.utime for m in ch.messages], dtype=float) * 1e-6
+            meas_t[n] = ch.columns()["utime"].astype(float) * 1e-6
     meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
     if not meas:
         return None
@@ -153,13 +153,13 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
 def evaluate_log(path, opts: Options):
     log = reader.read_log(path)
     tch = log.channel("SIM_TRUTH")
-    if tch is None or not tch.messages:
+    if tch is None or not len(tch.columns()["utime"]):
         raise ValueError(f"{path}: no SIM_TRUTH: nothing to evaluate against")
-    truth = Truth.from_messages(tch.messages)
+    truth = Truth.from_channel(tch)
     sc_msg, scenario = _scenario(log)
     results, series = {}, []
     for name, ch in sorted(log.of_type("estimate_t").items()):
-        if not name.startswith("EST_") or not ch.messages:  # (every message corrupt: as if absent)
+        if not name.startswith("EST_") or not len(ch.columns()["utime"]):  # (all corrupt: as if absent)
             continue
         r, s = evaluate_estimator(log, ch, truth, opts)
         results[s.name] = r

@@ -11,6 +11,7 @@ from scipy import stats as sps
 from ..common import stats
 from ..logs import reader
 from ..sensors import kinds
+from ..logs.truth import last_of_each
 from . import consistency
 
 
@@ -28,24 +29,51 @@ class SensorInnovations:
 
 
 def load_innovations(ch) -> tuple[dict, int]:
-    """sensor -> SensorInnovations; and the count of malformed messages dropped."""
-    out = collections.OrderedDict()
-    invalid = 0
-    for m in ch.messages:
-        S = np.asarray(m.innovation_covariance, dtype=float).reshape(m.nz, m.nz) if m.nz else None
-        if m.nz <= 0 or not reader.finite(m.innovation, m.nis) or not np.all(np.isfinite(S)):
-            invalid += 1
-            continue
-        s = out.setdefault(m.sensor, SensorInnovations(m.sensor))
-        s.utime.append(m.utime)
-        s.nis.append(m.nis)
-        s.nz.append(m.nz)
-        s.gate.append(m.gate)
-        s.fused.append(m.fused)
-        s.measurement.append(tuple(getattr(m, "measurement", ())))
-        d = np.diag(S)
+    """sensor -> SensorInnovations (in order of each sensor's first update); and the count of
+    malformed messages dropped (no measurement dimension, or an innovation, NIS or S that is
+    not finite). From the channel's columns, one group per innovation size."""
+    parts = []   # (positions, columns, valid, normalized) per layout
+    for pos, c in ch.column_groups():
+        inn = c["innovation"].astype(float)              # (k, nz): one nz per group
+        S = c["innovation_covariance"].astype(float)     # (k, nz, nz)
+        valid = (c["nz"] > 0) & np.isfinite(inn).all(axis=1) & np.isfinite(c["nis"]) & \
+            np.isfinite(S).all(axis=(1, 2))
         with np.errstate(divide="ignore", invalid="ignore"):
-            s.normalized.append(np.asarray(m.innovation) / np.sqrt(d))
+            normalized = inn / np.sqrt(np.diagonal(S, axis1=1, axis2=2))
+        parts.append((pos, c, valid, normalized))
+    invalid = int(sum((~v).sum() for _, _, v, _ in parts))
+    # Every valid update in log order, with the sensor's name.
+    order = np.concatenate([p[v] for p, _, v, _ in parts]) if parts else np.zeros(0, np.int64)
+    names = np.concatenate([c["sensor"][v] for _, c, v, _ in parts]) if parts else np.zeros(0, str)
+    out = collections.OrderedDict()
+    if len(order) == 0:
+        return out, invalid
+    srt = np.argsort(order, kind="stable")
+    names = names[srt]
+    uniq, first = np.unique(names, return_index=True)
+    for sensor in uniq[np.argsort(first)]:
+        s = SensorInnovations(str(sensor))
+        rows = {k: [] for k in ("pos", "utime", "nis", "nz", "gate", "fused", "measurement", "normalized")}
+        for pos, c, valid, normalized in parts:
+            w = valid & (c["sensor"] == sensor)
+            if not w.any():
+                continue
+            rows["pos"].append(pos[w])
+            for f in ("utime", "nis", "nz", "gate", "fused"):
+                rows[f].append(c[f][w])
+            rows["measurement"].append(c["measurement"].astype(float)[w])
+            rows["normalized"].append(normalized[w])
+        at = np.argsort(np.concatenate(rows["pos"]), kind="stable")
+        join = lambda f: np.concatenate(rows[f])[at]
+        s.utime, s.nis, s.nz, s.gate, s.fused = join("utime"), join("nis"), join("nz"), join("gate"), join("fused")
+        if len({a.shape[1] for a in rows["measurement"]}) == 1:   # one size per sensor: arrays
+            s.measurement, s.normalized = join("measurement"), join("normalized")
+        else:
+            s.measurement = [r for a in rows["measurement"] for r in a]
+            s.measurement = [s.measurement[i] for i in at]
+            s.normalized = [r for a in rows["normalized"] for r in a]
+            s.normalized = [s.normalized[i] for i in at]
+        out[s.sensor] = s
     return out, invalid
 
 
@@ -60,8 +88,27 @@ def injected(log, s: SensorInnovations) -> tuple[np.ndarray, np.ndarray, int] | 
     ch = log.channel(kinds.noise_channel(s.sensor))
     if ch is None:
         return None
-    # Only measured samples were published, so only they can be behind an update.
-    by_utime = {m.utime: m for m in ch.messages if getattr(m, "status", 0) == 0}
+    c = ch.columns()
+    utime = np.asarray(s.utime, dtype=np.int64)
+    nz = np.asarray(s.nz, dtype=float)
+    # Only measured samples were published, so only they can be behind an update; the
+    # last annotation of a utime counts.
+    measured = np.flatnonzero(c["status"] == 0)
+    rows = measured[last_of_each(c["utime"][measured])]
+    keys = c["utime"][rows]
+    j = np.clip(np.searchsorted(keys, utime), 0, max(len(keys) - 1, 0))
+    found = (np.asarray(keys[j] == utime) if len(keys) else np.zeros(len(utime), bool))
+    n = np.asarray(c["n"][rows][j] if len(keys) else np.zeros(len(utime)), dtype=float)
+    if not (found & (n > nz)).any():   # one observation per message: judged as a whole
+        outl = found & np.asarray(c["outlier"][rows][j] if len(keys) else found, dtype=bool)
+        return found, outl, int(np.count_nonzero(c["outlier"]))
+    return _injected_per_observation(ch.messages, s)
+
+
+def _injected_per_observation(messages, s: SensorInnovations):
+    """injected() for a sensor with several observations per message (the LRF: a few
+    scans a second, so message by message)."""
+    by_utime = {m.utime: m for m in messages if getattr(m, "status", 0) == 0}
     known = np.zeros(len(s.utime), dtype=bool)
     outl = np.zeros(len(s.utime), dtype=bool)
     multi = False
@@ -73,8 +120,8 @@ def injected(log, s: SensorInnovations) -> tuple[np.ndarray, np.ndarray, int] | 
             known[i], outl[i] = True, bool(m.outlier)
             continue
         multi = True
-        measured = np.asarray(m.measured, dtype=float).reshape(-1, nz)
-        clean = np.asarray(m.clean, dtype=float).reshape(-1, nz)
+        measured = np.asarray(m.measured, dtype=float).reshape(-1, int(nz))
+        clean = np.asarray(m.clean, dtype=float).reshape(-1, int(nz))
         if len(z) != nz:
             continue
         j = np.flatnonzero(np.all(measured == np.asarray(z), axis=1))
@@ -83,9 +130,9 @@ def injected(log, s: SensorInnovations) -> tuple[np.ndarray, np.ndarray, int] | 
     if multi:
         nz = int(s.nz[0])
         count = sum(int((~np.all(np.isfinite(np.asarray(m.clean, dtype=float).reshape(-1, nz)),
-                                 axis=1)).sum()) for m in ch.messages if m.n % nz == 0)
+                                 axis=1)).sum()) for m in messages if m.n % nz == 0)
     else:
-        count = sum(bool(m.outlier) for m in ch.messages)
+        count = sum(bool(m.outlier) for m in messages)
     return known, outl, count
 
 

@@ -21,10 +21,11 @@ from ..common import stats
 def clock_map(log):
     """(a, b, residual_sd) with wall_us = a + b utime from SIM_TRUTH, or None."""
     ch = log.channel("SIM_TRUTH")
-    if ch is None or len(ch.messages) < 2:
+    c = ch.columns() if ch is not None else None
+    if c is None or len(c["utime"]) < 2:
         return None
-    u = np.array([m.utime for m in ch.messages], dtype=float)
-    w = ch.receive_us.astype(float)
+    u = c["utime"].astype(float)
+    w = c["receive_us"].astype(float)
     b, a = np.polyfit(u - u[0], w - w[0], 1)
     res = (w - w[0]) - (a + b * (u - u[0]))
     # Delivery only ever delays: anchor the line on the earliest deliveries.

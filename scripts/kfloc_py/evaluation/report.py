@@ -137,7 +137,7 @@ def plot_innovation_hist(path, s):
     fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3 * rows), squeeze=False)
     x = np.linspace(-5, 5, 200)
     for ax, name in zip(axes.flat, sensors):
-        v = np.concatenate([np.ravel(a) for a in s.innov[name].normalized]) if s.innov[name].normalized else []
+        v = np.concatenate([np.ravel(a) for a in s.innov[name].normalized]) if len(s.innov[name].normalized) else []
         v = np.asarray(v)
         v = v[np.isfinite(v)]
         inside = v[np.abs(v) <= 5]

@@ -29,8 +29,9 @@ def transport_delay(log, name) -> dict:
         ch = log.channel(channel)
         if ch is None:
             continue
-        for m, logged in zip(ch.messages, ch.receive_us):
-            at = received.get((channel, m.utime, m.seq))
+        c = ch.columns()
+        for utime, seq, logged in zip(c["utime"].tolist(), c["seq"].tolist(), c["receive_us"].tolist()):
+            at = received.get((channel, utime, seq))
             if at is not None:
                 delays[channel].append((at - int(logged)) * 1e-6)
     return {c.removeprefix("SENSOR_").lower(): stats.percentiles(d)

@@ -20,6 +20,15 @@ def wrap_angle(a):
     return np.where(w == -np.pi, np.pi, w)
 
 
+def last_of_each(keys: np.ndarray) -> np.ndarray:
+    """Indices of the last occurrence of every distinct key, in ascending key order (what a
+    dict filled in order, `last[key] = row`, and read in sorted key order gives)."""
+    keys = np.asarray(keys)
+    rev = keys[::-1]
+    _, first_in_rev = np.unique(rev, return_index=True)
+    return len(keys) - 1 - first_in_rev
+
+
 @dataclasses.dataclass
 class Truth:
     t: np.ndarray               # s since mission start (utime / 1e6), strictly increasing
@@ -45,6 +54,21 @@ class Truth:
             velocity_world=np.array([m.velocity_world for m in ms], dtype=float),
             velocity_body=np.array([m.velocity_body for m in ms], dtype=float),
             angular_rate=np.array([m.angular_rate for m in ms], dtype=float))
+
+    @staticmethod
+    def from_channel(ch) -> "Truth":
+        """From SIM_TRUTH's columns (logs/reader.py): the same values as from_messages of
+        its messages, without a Python object per message."""
+        c = ch.columns()
+        if len(c["utime"]) == 0:
+            raise ValueError("no SIM_TRUTH messages in the log: cannot evaluate against truth")
+        k = last_of_each(c["utime"])
+        return Truth(
+            t=c["utime"][k].astype(float) * 1e-6,
+            position=c["position"][k].astype(float), attitude=c["attitude"][k].astype(float),
+            velocity_world=c["velocity_world"][k].astype(float),
+            velocity_body=c["velocity_body"][k].astype(float),
+            angular_rate=c["angular_rate"][k].astype(float))
 
     def covers(self, t) -> np.ndarray:
         """Mask of the query times inside the truth's time span (no extrapolation)."""
