@@ -35,7 +35,7 @@ from ..common.formatting import format_interval, format_mean_ci, markdown_table
 from ..common.jsonio import finite_or_null
 from ..evaluation import consistency, evaluate
 from ..sensors import kinds
-from . import run_statistics as mcs
+from . import executors, run_statistics as mcs
 from .binaries import kfloc_binary, run_checked
 from .overrides import derived_scenario
 from .progress import Progress
@@ -235,7 +235,12 @@ def main(argv=None) -> int:
     p.add_argument("--keep", action="store_true", help="keep the temporary directory with the logs")
     p.add_argument("--fixed-sigma", action="store_true",
                    help="print the RMS adaptive range sigma over the LRF's observations of seed --seed0 and exit")
+    p.add_argument("--cluster", metavar="ADDRESS",
+                   help="run the seeds on the Dask distributed cluster whose scheduler is at ADDRESS "
+                        "(tcp://host:8786; docs/results.md) instead of --jobs local processes")
     args = p.parse_args(argv)
+    if args.cluster and args.keep:
+        p.error("--keep cannot be used with --cluster (each seed's logs are on its worker)")
     if args.runs < 1 or args.jobs < 1:
         p.error("--runs and --jobs must be >= 1")
     if not args.scenario.is_file():
@@ -251,9 +256,8 @@ def main(argv=None) -> int:
         runs, failed = [], []
         t0 = time.monotonic()
         bar = Progress(len(seeds))
-        with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
-            futs = {pool.submit(run_one, s, str(derived), str(workdir), args.duration, args.skip, args.keep): s
-                    for s in seeds}
+        with executors.seed_pool("kfloc_py.montecarlo.indoor_experiments:run_one", derived, workdir, args.jobs, args.cluster) as pool:
+            futs = {pool.submit(s, args.duration, args.skip, args.keep): s for s in seeds}
             for f in concurrent.futures.as_completed(futs):
                 try:
                     runs.append(f.result())
@@ -264,7 +268,7 @@ def main(argv=None) -> int:
         runs.sort(key=lambda r: r["seed"])
         doc = {"schema": SCHEMA, "scenario": str(args.scenario), "overrides": args.sets, "seeds": seeds,
                "runs_ok": len(runs), "duration_s": args.duration, "skip_s": args.skip,
-               "wall_time_s": time.monotonic() - t0, "failed": failed, "instances": INSTANCES,
+               "wall_time_s": time.monotonic() - t0, "cluster": args.cluster, "failed": failed, "instances": INSTANCES,
                "thesis": THESIS}
         for f in failed:
             print(f"indoor-experiments: {f['error']}", file=sys.stderr)

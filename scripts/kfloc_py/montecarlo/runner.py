@@ -21,7 +21,7 @@ import yaml
 from ..common.formatting import format_interval, format_mean_ci, markdown_table
 from ..common.jsonio import finite_or_null
 from ..evaluation import evaluate, thesis
-from . import run_statistics as mcs
+from . import executors, run_statistics as mcs
 from .binaries import kfloc_binary, run_checked
 from .overrides import derived_scenario
 from .progress import Progress
@@ -213,14 +213,17 @@ def print_summary(doc: dict, out=sys.stdout):
 # --- driver -------------------------------------------------------------------------
 
 def run(scenario: pathlib.Path, runs: int, jobs: int, seed0: int, duration, sets: list, skip: float,
-        keep: bool, workdir: pathlib.Path, progress=True, with_crlb=True) -> dict:
+        keep: bool, workdir: pathlib.Path, progress=True, with_crlb=True, cluster: str | None = None) -> dict:
+    """Every seed through run_one on `jobs` local processes, or on the Dask cluster whose
+    scheduler is at `cluster` (montecarlo/executors.py), then the statistics over runs."""
     derived = derived_scenario(scenario, sets, workdir)
     seeds = list(range(seed0, seed0 + runs))
     results, failed = [], []
     t0 = time.monotonic()
     bar = Progress(runs) if progress else None
-    with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
-        futs = {pool.submit(run_one, s, str(derived), str(workdir), duration, skip, keep, with_crlb): s for s in seeds}
+    with executors.seed_pool("kfloc_py.montecarlo.runner:run_one", derived, workdir, jobs, cluster) as pool:
+        jobs = pool.slots
+        futs = {pool.submit(s, duration, skip, keep, with_crlb): s for s in seeds}
         for f in concurrent.futures.as_completed(futs):
             try:
                 results.append(f.result())
@@ -234,7 +237,7 @@ def run(scenario: pathlib.Path, runs: int, jobs: int, seed0: int, duration, sets
     results.sort(key=lambda r: r["seed"])
     doc = {"schema": SCHEMA, "scenario": str(scenario), "overrides": list(sets), "runs": runs,
            "runs_ok": len(results), "seeds": seeds, "seed0": seed0, "duration_s": duration, "skip_s": skip,
-           "jobs": jobs, "wall_time_s": wall,
+           "jobs": jobs, "cluster": cluster, "wall_time_s": wall,
            "stage_wall_s": {k: float(np.sum([r["wall"][k] for r in results])) for k in ("generate", "replay", "evaluate")}
            if results else {},
            "failed": failed}
@@ -263,7 +266,12 @@ def main(argv=None) -> int:
     p.add_argument("--keep", action="store_true", help="keep the temporary directory with the logs")
     p.add_argument("--no-crlb", action="store_true", help="skip the Cramer-Rao bound (a quarter of the evaluation time)")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--cluster", metavar="ADDRESS",
+                   help="run the seeds on the Dask distributed cluster whose scheduler is at ADDRESS "
+                        "(tcp://host:8786; docs/results.md) instead of --jobs local processes")
     args = p.parse_args(argv)
+    if args.cluster and args.keep:
+        p.error("--keep cannot be used with --cluster (each seed's logs are on its worker)")
     if args.runs < 1 or args.jobs < 1:
         p.error("--runs and --jobs must be >= 1")
     if args.duration is not None and not args.duration > 0:
@@ -275,8 +283,8 @@ def main(argv=None) -> int:
     try:
         doc = run(args.scenario, args.runs, args.jobs, args.seed0, args.duration, args.sets, args.skip,
                   args.keep, workdir, progress=not args.no_progress,
-                  with_crlb=not args.no_crlb)
-    except (OSError, ValueError, yaml.YAMLError) as e:
+                  with_crlb=not args.no_crlb, cluster=args.cluster)
+    except (OSError, ValueError, RuntimeError, yaml.YAMLError) as e:
         print(f"montecarlo: {e}", file=sys.stderr)
         shutil.rmtree(workdir, ignore_errors=True)
         return 2
