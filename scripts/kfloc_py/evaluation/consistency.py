@@ -63,7 +63,9 @@ def summary(values: np.ndarray, dof, alpha: float = 0.05) -> dict:
         return {"n": 0, "invalid": int((~ok).sum())}
     mean_dof = float(np.mean(k))
     n_eff = stats.effective_sample_size(v)
-    lo1, hi1 = sps.chi2.ppf(alpha / 2, k), sps.chi2.ppf(1 - alpha / 2, k)
+    # The per-sample interval for each distinct dof once (a run has one or two), not per value.
+    dofs, which = np.unique(k, return_inverse=True)
+    lo1, hi1 = sps.chi2.ppf(alpha / 2, dofs)[which], sps.chi2.ppf(1 - alpha / 2, dofs)[which]
     return {
         "n": int(n), "invalid": int((~ok).sum()), "dof": mean_dof,
         "average": float(np.mean(v)),

@@ -59,19 +59,24 @@ def load_estimates(ch: reader.Channel) -> EstimateSeries:
     if len(good) == 0:
         raise ValueError(f"{ch.name}: no finite estimates")
     rows = good[last_of_each(c["utime"][good])]
+    every = len(rows) == n_all   # nothing dropped: the columns as they are, not copies
+    take = (lambda col: np.asarray(col, dtype=float)) if every else (lambda col: np.asarray(col[rows], dtype=float))
     names = list(c["state_names"][rows[-1]])
     same = _all_rows_equal(c["state_names"][rows], names)
     state = cov = None
     if same and names:
-        state = np.array(_stack(c["state"][rows]), dtype=float)
-        cov = np.array(_stack(c["covariance"][rows]), dtype=float)
+        if c["state"].dtype == object:
+            state = np.array(_stack(c["state"][rows]), dtype=float)
+            cov = np.array(_stack(c["covariance"][rows]), dtype=float)
+        else:
+            state, cov = take(c["state"]), take(c["covariance"])
     last = rows[-1]
     return EstimateSeries(
         channel=ch.name, filter=str(c["filter"][last]), algorithm=str(c["algorithm"][last]),
         model=str(c["model"][last]),
         utime=c["utime"][rows].astype(np.int64), receive_us=c["receive_us"][rows].astype(np.int64),
-        position=c["position"][rows].astype(float), position_cov=c["position_covariance"][rows].astype(float),
-        state_names=names, state=state, cov=cov, attitude=c["attitude"][rows].astype(float),
+        position=take(c["position"]), position_cov=take(c["position_covariance"]),
+        state_names=names, state=state, cov=cov, attitude=take(c["attitude"]),
         dropped_invalid=invalid, dropped_duplicate=n_all - invalid - len(rows))
 
 

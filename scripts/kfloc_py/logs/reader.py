@@ -14,7 +14,9 @@ from __future__ import annotations
 import dataclasses
 import inspect
 import math
+import mmap
 import pathlib
+import struct
 
 import numpy as np
 
@@ -32,6 +34,16 @@ def _fingerprint_table():
 
 
 _TYPES = _fingerprint_table()
+_KNOWN = np.array([struct.unpack(">Q", fp)[0] for fp in _TYPES], dtype=np.uint64)
+
+
+def _fingerprints(buffer: np.ndarray, offset: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """The first 8 bytes of every message as a big-endian uint64 (0 for a shorter one)."""
+    out = np.zeros(len(offset), dtype=np.uint64)
+    ok = length >= 8
+    if ok.any():
+        out[ok] = buffer[offset[ok, None] + np.arange(8)].view(">u8").reshape(-1)
+    return out
 
 
 class Channel:
@@ -50,7 +62,7 @@ class Channel:
                  data: bytes = b"", offset=None, length=None, timestamp=None):
         self.name, self.type_name = name, type_name
         self._cls, self._undecodable = cls, undecodable if undecodable is not None else {}
-        self._bytes = data            # the whole log file; the channel's events are in it
+        self._bytes = data            # the whole log file (bytes or mmap); the channel's events are in it
         self._offset = np.asarray(offset if offset is not None else [], dtype=np.int64)
         self._length = np.asarray(length if length is not None else [], dtype=np.int64)
         self._timestamp = np.asarray(timestamp if timestamp is not None else [], dtype=np.int64)
@@ -213,19 +225,24 @@ def read_log(path) -> Log:
     path = pathlib.Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such log file")
-    data = path.read_bytes()
+    with open(path, "rb") as f:   # mapped, not copied: the channels read slices of it
+        try:
+            data = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+        except ValueError:   # an empty file cannot be mapped
+            data = b""
     channels: dict = {}
     undecodable: dict = {}
+    buffer = np.frombuffer(data, dtype=np.uint8)
     for name, ev in eventfile.scan(data).items():
-        head = [data[o:o + 8] for o in ev.offset.tolist()]   # the type fingerprint
-        known = np.array([h in _TYPES for h in head], dtype=bool)
+        head = _fingerprints(buffer, ev.offset, ev.length)
+        known = np.isin(head, _KNOWN) & (ev.length >= 8)
         if (~known).any():   # a type this build does not know: counted, never decoded
             undecodable[name] = int((~known).sum())
         if not known.any():
             continue
         # The channel carries the type of its first known message; a message of another
         # known type on it fails to decode and is counted then.
-        cls = _TYPES[head[int(np.flatnonzero(known)[0])]]
+        cls = _TYPES[struct.pack(">Q", int(head[int(np.flatnonzero(known)[0])]))]
         channels[name] = Channel(name, cls.__name__, cls, undecodable, data,
                                  ev.offset[known], ev.length[known], ev.timestamp[known])
     return Log(str(path), channels, undecodable, _classify_clock(channels))
