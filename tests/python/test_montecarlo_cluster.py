@@ -11,7 +11,7 @@ from kfloc_py.montecarlo import runner as mc
 distributed = pytest.importorskip("distributed")
 
 # What legitimately differs between two runs of the same seeds: times, and where they ran.
-NOT_RESULTS = ("wall_time_s", "stage_wall_s", "jobs", "cluster")
+NOT_RESULTS = ("wall_time_s", "stage_wall_s", "stage_cpu_s", "jobs", "cluster")
 
 
 @pytest.fixture(scope="module")

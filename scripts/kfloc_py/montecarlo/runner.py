@@ -10,6 +10,7 @@ import concurrent.futures
 import json
 import os
 import pathlib
+import resource
 import shutil
 import sys
 import tempfile
@@ -35,22 +36,26 @@ NEES_GRID_S = 1.0   # s: spacing of the common epochs of the per-epoch NEES aver
 def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip: float,
             keep: bool, with_crlb: bool = True) -> dict:
     """Generate, replay and evaluate one seed. Returns the evaluation document, the
-    per-epoch NEES on the common grid and the wall time of each stage."""
+    per-epoch NEES on the common grid and the wall and CPU time of each stage (CPU: the
+    programs' user + system time, this process's for the evaluation; unlike the wall time
+    it does not grow when other work shares the cores)."""
     w = pathlib.Path(workdir)
     raw, est = w / f"run_{seed:05d}_sensors.lcm", w / f"run_{seed:05d}.lcm"
+    c0 = _children_cpu()
     t0 = time.monotonic()
     gen = [kfloc_binary("kfloc-batch-generate"), "--config", scenario, "--seed", str(seed), "--out", str(raw)]
     if duration is not None:
         gen += ["--duration", repr(duration)]
     run_checked(gen + ["--log-level", "warn"], f"seed {seed}: kfloc-batch-generate")
-    t1 = time.monotonic()
+    t1, c1 = time.monotonic(), _children_cpu()
     run_checked([kfloc_binary("kfloc-replay"), "--config", scenario, "--in", str(raw), "--out", str(est),
                  "--filter", "ekf", "--filter", "ukf", "--log-level", "warn"], f"seed {seed}: kfloc-replay")
-    t2 = time.monotonic()
+    t2, c2 = time.monotonic(), _children_cpu()
     if not keep:
         raw.unlink()  # the replayed log holds the inputs too
+    p2 = time.process_time()
     doc, series, truth = evaluate.evaluate_log(str(est), evaluate.Options(skip=skip, crlb=with_crlb))
-    t3 = time.monotonic()
+    t3, p3 = time.monotonic(), time.process_time()
     grid = np.arange(0.0, truth.t[-1] - truth.t[0] + 1e-9, NEES_GRID_S)
     nees = {}
     for s in series:
@@ -59,7 +64,14 @@ def run_one(seed: int, scenario: str, workdir: str, duration: float | None, skip
     if not keep:
         est.unlink()
     return {"seed": seed, "doc": finite_or_null(doc), "nees_grid": nees,
-            "wall": {"generate": t1 - t0, "replay": t2 - t1, "evaluate": t3 - t2}}
+            "wall": {"generate": t1 - t0, "replay": t2 - t1, "evaluate": t3 - t2},
+            "cpu": {"generate": c1 - c0, "replay": c2 - c1, "evaluate": p3 - p2}}
+
+
+def _children_cpu() -> float:
+    """User + system CPU seconds of this process's finished child processes."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 # --- aggregation --------------------------------------------------------------------
@@ -239,6 +251,8 @@ def run(scenario: pathlib.Path, runs: int, jobs: int, seed0: int, duration, sets
            "runs_ok": len(results), "seeds": seeds, "seed0": seed0, "duration_s": duration, "skip_s": skip,
            "jobs": jobs, "cluster": cluster, "wall_time_s": wall,
            "stage_wall_s": {k: float(np.sum([r["wall"][k] for r in results])) for k in ("generate", "replay", "evaluate")}
+           if results else {},
+           "stage_cpu_s": {k: float(np.sum([r["cpu"][k] for r in results])) for k in ("generate", "replay", "evaluate")}
            if results else {},
            "failed": failed}
     if results:
