@@ -62,7 +62,7 @@ def test_a_failed_seed_is_reported_as_locally(cluster, root, build_dir, tmp_path
     bad = ["sensors.preset=no-such-preset"]   # kfloc-batch-generate refuses the scenario
     local = monte_carlo(root, tmp_path, "local", sets=bad)
     remote = monte_carlo(root, tmp_path, "remote", cluster=cluster, sets=bad)
-    assert remote["runs_ok"] == 0 and [f["seed"] for f in remote["failed"]] == [5, 6, 7]
+    assert remote["runs_ok"] == 0 and sorted(f["seed"] for f in remote["failed"]) == [5, 6, 7]   # as they end
     for f in remote["failed"]:
         assert f["error"].startswith(f"seed {f['seed']}: kfloc-batch-generate failed (exit 2)")
         assert "no-such-preset" in f["error"]
