@@ -70,11 +70,11 @@ def layout_of(cls, data: bytes) -> Layout:
                 if pos + 4 > len(data):
                     raise NoLayout(name)
                 (n,) = struct.unpack_from(">I", data, pos)
+                if n == 0:   # no terminating byte: the generated decoder's "" (irregular here)
+                    raise NoLayout(f"{name}: zero string length")
                 rec.append((f"{name}#{i}#len", ">u4"))
                 checks.append((f"{name}#{i}#len", n))
-                rec.append((f"{name}#{i}", f"V{n}" if n else "V1"))   # (n = 0: caught below)
-                if n == 0:
-                    raise NoLayout(f"{name}: zero string length")
+                rec.append((f"{name}#{i}", f"V{n}"))
                 parts.append(f"{name}#{i}")
                 pos += 4 + n
             fields.append((name, "string", parts, shape, None))

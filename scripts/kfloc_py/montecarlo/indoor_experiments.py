@@ -256,7 +256,8 @@ def main(argv=None) -> int:
         runs, failed = [], []
         t0 = time.monotonic()
         bar = Progress(len(seeds))
-        with executors.seed_pool("kfloc_py.montecarlo.indoor_experiments:run_one", derived, workdir, args.jobs, args.cluster) as pool:
+        with executors.seed_pool("kfloc_py.montecarlo.indoor_experiments:run_one", derived, workdir,
+                                 args.jobs, args.cluster) as pool:
             futs = {pool.submit(s, args.duration, args.skip, args.keep): s for s in seeds}
             for f in concurrent.futures.as_completed(futs):
                 try:
