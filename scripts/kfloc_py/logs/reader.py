@@ -133,15 +133,15 @@ class Channel:
         """Every field of the decoded messages as one array, in log order: scalars (n,),
         fixed-size arrays (n, ...); strings as str arrays; a field whose shape differs
         between messages (an innovation of 1 or 3 values) as an object array of each
-        message's array. Plus "receive_us". Decoded in bulk (logs/columns.py), cached."""
+        message's array. Plus "receive_us" (the first key). Decoded in bulk (logs/columns.py),
+        cached."""
         if self._columns is None:
             groups = self.column_groups()
             if len(groups) > 1 and all(len(p) == 1 for p, _ in groups):   # message by message
                 out = {f: _column([g[f][0] for _, g in groups]) for f in self._cls.__slots__}
             else:
                 out = columns.merge(groups, self._cls.__slots__)
-            out["receive_us"] = self.receive_us
-            self._columns = out
+            self._columns = {"receive_us": self.receive_us, **out}   # first, as arrays() always had it
         return self._columns
 
     def arrays(self, order: str = "log") -> dict:
