@@ -1,5 +1,6 @@
 # Runtime code shared by every process and layer: config loading with validation, logging,
-# clocks, signals, process options, LCM helpers, real-time settings, YAML emitting, angles.
+# clocks, signals, process options, LCM helpers, lcm-log reading and writing, real-time
+# settings, YAML emitting, angles.
 add_library(kfloc_common
   src/config.cpp
   src/logging.cpp
@@ -7,6 +8,8 @@ add_library(kfloc_common
   src/clock.cpp
   src/process.cpp
   src/lcm_io.cpp
+  src/log_reader.cpp
+  src/log_writer.cpp
   src/realtime.cpp
   src/yaml_emit.cpp
   src/angles.cpp)

@@ -8,6 +8,7 @@ add_library(kfloc_estimator
   src/input_counters.cpp
   src/input_order.cpp
   src/input_replay.cpp
+  src/log_replay.cpp
   src/output_publisher.cpp
   src/status_reporter.cpp
   src/estimator_node.cpp
