@@ -11,7 +11,8 @@ A measurement is one SENSOR_* event of the input log (what the estimator decodes
 or rejects); the CPU time is the replay process' user + system time (os.wait4), so other
 processes on a shared machine inflate it far less than the wall time. Prints the machine, the
 load average before and after, and one table row per (build, filter, output): median CPU
-seconds and measurements per CPU second, and the ratio to the first build.
+seconds and measurements per CPU second, and the first build's CPU time over this one's
+("-" where the first build lacks that output option).
 
 --profile records the last build's replays with perf (when installed) and splits their CPU
 samples into the filter core (kfloc::filter, kfloc::models, Eigen, libm: the predict and
@@ -35,7 +36,7 @@ OUTPUTS = {  # name: kfloc-replay flags
     "full": [],
     "no-innovations": ["--no-innovations"],
     "estimates-only": ["--estimates-only"],
-    "estimates-only,no-innovations": ["--estimates-only", "--no-innovations"],
+    "estimates-only+no-innovations": ["--estimates-only", "--no-innovations"],
 }
 SYNC = b"\xed\xa1\xda\x01"
 
@@ -92,13 +93,45 @@ def machine():
     return f"{platform.node()}: {os.cpu_count()} CPUs, {model}, {platform.system()} {platform.release()}"
 
 
-# perf self-time symbols of the filter core: the predict and update steps.
-FILTER_CORE = re.compile(r"kfloc::filter::|kfloc::models::|Eigen::")
+# perf self-time symbols of the filter core (the predict and update steps), judged by the
+# function's own scope with template arguments removed: FusionEngine<UnderwaterFuser<Ekf<..>>>
+# is the engine, not the filter.
+FILTER_CORE = re.compile(r"^(kfloc::filter::|kfloc::models::|Eigen::)")
 FILTER_DSO = re.compile(r"^libm[.-]")
+FILTER_PLT = re.compile(r"^(exp|log|sin|cos|sincos|tan|atan2?|sqrt|pow|hypot)f?@plt$")
+
+
+def without_templates(symbol):
+    out, depth = [], 0
+    for ch in symbol:
+        if ch == "<":
+            depth += 1
+        elif ch == ">" and depth > 0:
+            depth -= 1
+        elif depth == 0:
+            out.append(ch)
+    return "".join(out)
+
+
+def category(dso, kind, symbol):
+    name = without_templates(symbol)
+    if FILTER_CORE.match(name) or FILTER_DSO.match(dso) or FILTER_PLT.match(name):
+        return "filter core"
+    if kind == "k":
+        return "kernel (file I/O)"
+    if name.startswith(("kfloc::LogReader", "kfloc::LogWriter")):
+        return "log I/O"
+    if re.search(r"_t::_?_?(encode|decode)|OutputPublisher", name):
+        return "message encode/decode"
+    if name.startswith("kfloc::estimator::"):
+        return "engine, fusers, node"
+    if dso.startswith("libc"):
+        return "libc (memcpy, ...)"
+    return "other"
 
 
 def profile(build, config, log, out, algorithm, output):
-    """Percent of the replay's CPU samples in the filter core, and the largest other items."""
+    """{category: percent of the replay's CPU samples}."""
     data = out.with_suffix(".perf")
     subprocess.run(["perf", "record", "-q", "-o", str(data), "--",
                     *replay_argv(build, config, log, out, algorithm, output)],
@@ -106,18 +139,13 @@ def profile(build, config, log, out, algorithm, output):
     report = subprocess.run(["perf", "report", "-i", str(data), "--no-children", "--stdio",
                              "--sort", "dso,symbol", "-g", "none", "--percent-limit", "0"],
                             capture_output=True, text=True, check=True).stdout
-    core, rest = 0.0, []
+    shares = {}
     for line in report.splitlines():
         m = re.match(r"\s*([\d.]+)%\s+(\S+)\s+\[(.)\]\s+(.*)$", line)
-        if not m:
-            continue
-        pct, dso, _, symbol = float(m[1]), m[2], m[3], m[4].strip()
-        if FILTER_CORE.search(symbol) or FILTER_DSO.match(dso):
-            core += pct
-        else:
-            rest.append((pct, dso, symbol))
-    rest.sort(reverse=True)
-    return core, rest
+        if m:
+            c = category(m[2], m[3], m[4].strip())
+            shares[c] = shares.get(c, 0.0) + float(m[1])
+    return shares
 
 
 def main():
@@ -126,11 +154,13 @@ def main():
     ap.add_argument("--build", action="append", type=pathlib.Path,
                     help="build tree with bin/kfloc-replay (repeatable; default: build/)")
     ap.add_argument("--label", action="append", help="a name per --build for the table")
-    ap.add_argument("--config", type=pathlib.Path, default=ROOT / "config" / "underwater.yaml")
+    ap.add_argument("--config", type=pathlib.Path, default=ROOT / "config" / "underwater.yaml",
+                    help="scenario (default: the deployed config/underwater.yaml)")
     ap.add_argument("--duration", type=float, default=600.0, help="simulated seconds of the log")
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--seed", type=int, default=1, help="seed of the batch log")
     ap.add_argument("--repeat", type=int, default=5, help="runs per cell (median)")
-    ap.add_argument("--filter", action="append", choices=["ekf", "ukf"])
+    ap.add_argument("--filter", action="append", choices=["ekf", "ukf"],
+                    help="repeatable; default: both")
     ap.add_argument("--output", action="append", choices=list(OUTPUTS),
                     help="what the replay writes (repeatable; default: full)")
     ap.add_argument("--profile", action="store_true",
@@ -176,18 +206,20 @@ def main():
             cpu = statistics.median(t[0] for t in times[c])
             wall = statistics.median(t[1] for t in times[c])
             first = times.get((0, f, o))
-            ratio = (statistics.median(t[0] for t in first) / cpu) if first else float("nan")
+            ratio = f"{statistics.median(t[0] for t in first) / cpu:.2f}x" if first else "-"
             print(f"| {labels[b]} | {f.upper()} | {o} | {cpu:.3f} | {wall:.3f} | "
-                  f"{measurements / cpu / 1e3:.0f}k | {ratio:.2f}x |")
+                  f"{measurements / cpu / 1e3:.0f}k | {ratio} |")
         if args.profile:
-            print(f"\nwhere {labels[-1]}'s CPU time goes (perf self time)\n")
-            print("| filter | output | filter core % | rest % | largest items of the rest |")
+            print(f"\nwhere {labels[-1]}'s CPU time goes (perf, self time per function)\n")
+            print("| filter | output | filter core % | rest % | the rest, largest first |")
             print("|---|---|---|---|---|")
             for f in filters:
                 for o in outputs:
-                    core, rest = profile(builds[-1], args.config, log, tmp / "out.lcmlog", f, o)
-                    top = "; ".join(f"{s[:48]} {p:.1f}" for p, _, s in rest[:4])
-                    print(f"| {f.upper()} | {o} | {core:.1f} | {100 - core:.1f} | {top} |")
+                    shares = profile(builds[-1], args.config, log, tmp / "out.lcmlog", f, o)
+                    core = shares.pop("filter core", 0.0)
+                    rest = ", ".join(f"{c} {p:.1f}" for c, p in
+                                     sorted(shares.items(), key=lambda x: -x[1]))
+                    print(f"| {f.upper()} | {o} | {core:.1f} | {100 - core:.1f} | {rest} |")
 
 
 if __name__ == "__main__":
