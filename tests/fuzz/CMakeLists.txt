@@ -28,3 +28,4 @@ endfunction()
 
 kfloc_add_fuzz(estimator_node SOURCES estimator_node_fuzz.cpp LIBS kfloc_estimator)
 kfloc_add_fuzz(config SOURCES config_fuzz.cpp LIBS kfloc_estimator)
+kfloc_add_fuzz(log_reader SOURCES log_reader_fuzz.cpp LIBS kfloc_common)
