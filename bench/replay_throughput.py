@@ -54,8 +54,11 @@ def count_measurements(path):
     return n
 
 
-def cpu_seconds(argv):
-    """Runs argv; returns (user + system CPU seconds, wall seconds) of that process."""
+def cpu_seconds(argv, out):
+    """Runs argv; returns (user + system CPU seconds, wall seconds) of that process. The
+    previous run's output `out` is removed first: truncating it would charge the replay for
+    freeing its pages (and ext4 then flushes the rewritten file on close)."""
+    out.unlink(missing_ok=True)
     start = time.monotonic()
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)
@@ -133,6 +136,7 @@ def category(dso, kind, symbol):
 def profile(build, config, log, out, algorithm, output):
     """{category: percent of the replay's CPU samples}."""
     data = out.with_suffix(".perf")
+    out.unlink(missing_ok=True)
     subprocess.run(["perf", "record", "-q", "-o", str(data), "--",
                     *replay_argv(build, config, log, out, algorithm, output)],
                    check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -195,8 +199,9 @@ def main():
         for _ in range(args.repeat):
             for c in cells:
                 b, f, o = c
-                times[c].append(cpu_seconds(replay_argv(builds[b], args.config, log,
-                                                        tmp / "out.lcmlog", f, o)))
+                out = tmp / "out.lcmlog"
+                times[c].append(cpu_seconds(replay_argv(builds[b], args.config, log, out, f, o),
+                                            out))
         print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
         print(f"\nmedian of {args.repeat} runs each (CPU = user + system of kfloc-replay)\n")
         print("| build | filter | output | CPU s | wall s | measurements / CPU s | vs first build |")
