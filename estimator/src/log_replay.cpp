@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <exception>
 
 #include "kfloc/estimator/input_replay.hpp"
 
@@ -34,10 +35,17 @@ void LogOrderReplay::finish() {
 std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& nodes,
                                      bool copy_inputs, bool (*stop)()) {
   std::vector<LoggedEvent> log;
-  while (const LogEvent* e = in.next()) {
-    log.push_back({e->channel, e->timestamp, {e->data, e->data + e->size}});
-    out.set_timestamp(e->timestamp);
-    if (copy_inputs) out.publish(e->channel, e->data, e->size);
+  // A damaged log is replayed up to the damage, as in log order, and then reported.
+  std::exception_ptr damage;
+  try {
+    while (const LogEvent* e = in.next()) {
+      log.push_back({e->channel, e->timestamp, {e->data, e->data + e->size}});
+      out.set_timestamp(e->timestamp);
+      if (copy_inputs) out.publish(e->channel, e->data, e->size);
+    }
+  } catch (const LogError& e) {
+    if (e.kind() == LogError::Kind::Io) throw;
+    damage = std::current_exception();
   }
   for (std::size_t i = 0; i < nodes.size() && !log.empty(); ++i) {
     EstimatorNode& node = *nodes[i];
@@ -60,6 +68,7 @@ std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& no
     }
     node.flush();
   }
+  if (damage) std::rethrow_exception(damage);
   return static_cast<std::int64_t>(log.size());
 }
 

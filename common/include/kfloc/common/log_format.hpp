@@ -3,6 +3,7 @@
 // LogWriter: each event is a 28-byte big-endian header (sync word, event number, timestamp
 // in us, channel length, data length) followed by the channel name and the data.
 
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>

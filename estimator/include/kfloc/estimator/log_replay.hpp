@@ -57,6 +57,7 @@ class LogOrderReplay {
 // Each node sees its inputs in the order the live estimator of its name received them (its
 // INPUTS_<NAME>, input_replay.hpp), one node after the other; the whole log is held in
 // memory for that. Returns the number of events in the log. `stop` is polled between inputs.
+// A damaged log (LogError) is replayed up to the damage, then the error is thrown.
 std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& nodes,
                                      bool copy_inputs, bool (*stop)());
 
