@@ -82,16 +82,15 @@ std::string LogReader::where() const {
 
 const LogEvent* LogReader::next() {
   using log_format::kHeaderSize;
-  if (!fill(kHeaderSize)) {
-    if (end_ == begin_) return nullptr;  // the end of the log, between events
-  }
-  const std::uint8_t* h = buffer_.data() + begin_;
+  const bool whole_header = fill(kHeaderSize);
   const std::size_t available = end_ - begin_;
+  if (!whole_header && available == 0) return nullptr;  // the end of the log, between events
+  const std::uint8_t* h = buffer_.data() + begin_;
   const bool synced = available >= 4 && be32(h) == log_format::kSyncWord;
   if (!synced && events_ == 0) {
     fail(LogError::Kind::NotALog, "does not start with an LCM event: not an lcm-log file");
   }
-  if (available < kHeaderSize) {
+  if (!whole_header) {
     fail(LogError::Kind::Truncated,
          "the log ends inside the header of the event " + where() + "; the " +
              std::to_string(events_) + " events before it are complete");
