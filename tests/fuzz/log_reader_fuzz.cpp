@@ -30,7 +30,9 @@ const std::string& scratch_path() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = scratch_path();
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr || std::fwrite(data, 1, size, f) != size || std::fclose(f) != 0) std::abort();
+  if (f == nullptr) std::abort();
+  const bool written = size == 0 || std::fwrite(data, 1, size, f) == size;  // data may be null
+  if (std::fclose(f) != 0 || !written) std::abort();
   try {
     kfloc::LogReader log(path);
     std::size_t bytes = 0;
