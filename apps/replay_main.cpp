@@ -34,6 +34,10 @@ std::int64_t replay_in_log_order(kfloc::LogReader& in, kfloc::estimator::LogPubl
 
 int main(int argc, char** argv) {
   CLI::App app{"kfloc-replay: estimators over an lcm-log, as fast as possible"};
+  app.footer(
+      "Exit status: 0 done; 1 the input log is truncated or corrupt (reported with the byte "
+      "offset; the output holds the replay of the events before the damage) or a run-time "
+      "failure; 2 bad usage or configuration, or an input that is not an lcm-log.");
   kfloc::ProcessOptions common;
   kfloc::add_process_options(app, common);
   std::string config_path, in_path, out_path;
