@@ -35,8 +35,8 @@
 namespace kfloc::filter {
 
 template <class Process>
-class Ekf : public detail::Belief<Process> {
-  using Base = detail::Belief<Process>;
+class Ekf : public detail::Belief<Process, false> {
+  using Base = detail::Belief<Process, false>;
   using Base::P_;
   using Base::revision_;
   using Base::x_;

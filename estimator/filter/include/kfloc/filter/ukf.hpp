@@ -36,8 +36,8 @@
 namespace kfloc::filter {
 
 template <class Process>
-class Ukf : public detail::Belief<Process> {
-  using Base = detail::Belief<Process>;
+class Ukf : public detail::Belief<Process, true> {
+  using Base = detail::Belief<Process, true>;
   using Base::P_;
   using Base::revision_;
   using Base::x_;

@@ -3,13 +3,16 @@
 // finite and symmetric positive definite: a candidate that fails the checks is refused and the
 // previous belief stays.
 #include <cstdint>
+#include <type_traits>
 
 #include "kfloc/filter/detail/checks.hpp"
 #include "kfloc/filter/types.hpp"
 
 namespace kfloc::filter::detail {
 
-template <class Process>
+// KeepFactor: whether the belief keeps the Cholesky factor of P (the UKF draws its sigma points
+// from it; the EKF does not need it, and a smaller filter is a cheaper snapshot).
+template <class Process, bool KeepFactor>
 class Belief {
  public:
   static constexpr int N = Process::N;
@@ -29,7 +32,10 @@ class Belief {
   // The lower Cholesky factor L of covariance() = L L', computed by the positive-definiteness
   // check of the step that set it: the UKF draws its next sigma points from it instead of
   // factorising again.
-  const CovarianceType& factor() const { return L_; }
+  const CovarianceType& factor() const {
+    static_assert(KeepFactor, "this filter does not keep the factor of P");
+    return L_;
+  }
   // Incremented by every change of the belief. Innovations record it so that correct() refuses
   // one computed before the last change. (A copy keeps the number: do not apply an innovation
   // of one copy to another.)
@@ -50,7 +56,7 @@ class Belief {
     if (!cholesky_lower<N>(P, L)) return false;
     x_ = Process::normalize(x);
     P_ = P;
-    L_ = L;
+    if constexpr (KeepFactor) L_ = L;
     ++revision_;
     return true;
   }
@@ -58,7 +64,17 @@ class Belief {
   StateType x_ = StateType::Zero();
   CovarianceType P_ = CovarianceType::Identity();
   std::uint64_t revision_ = 0;
-  CovarianceType L_ = CovarianceType::Identity();
+  struct NoFactor {};
+  std::conditional_t<KeepFactor, CovarianceType, NoFactor> L_ = initial_factor();
+
+ private:
+  static auto initial_factor() {
+    if constexpr (KeepFactor) {
+      return CovarianceType(CovarianceType::Identity());
+    } else {
+      return NoFactor{};
+    }
+  }
 };
 
 }  // namespace kfloc::filter::detail
