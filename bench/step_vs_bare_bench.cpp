@@ -9,7 +9,8 @@
 // plus a small offset, so the belief stays in a steady state over millions of steps.
 // Before timing, both implementations run 500 steps from the same start and the largest
 // difference of their states is printed: the bare step is the same arithmetic minus the guards.
-// After the Google Benchmark output, a table gives kfloc / bare per model and filter.
+// After the Google Benchmark output, a table gives kfloc / bare per model and filter
+// (EKF: the default Joseph-form update; EKF-standard: CovarianceUpdate::Standard).
 // Results and command: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
@@ -153,6 +154,12 @@ void register_model(const std::string& name) {
     std::size_t k = 0;
     for (auto _ : st) kfloc_step(f, model, k++);
   });
+  benchmark::RegisterBenchmark((name + "/EKF-standard/kfloc").c_str(), [](benchmark::State& st) {
+    Ekf f(filter::CovarianceUpdate::Standard);
+    f.initialize(model.x0(), Covariance<Model::N>::Identity() * 0.5);
+    std::size_t k = 0;
+    for (auto _ : st) kfloc_step(f, model, k++);
+  });
   benchmark::RegisterBenchmark((name + "/EKF/bare").c_str(), [bare_ekf](benchmark::State& st) {
     BareE b = bare_ekf;
     std::size_t k = 0;
@@ -198,11 +205,11 @@ int main(int argc, char** argv) {
   std::printf("\n| model | filter | kfloc CPU (ns) | bare CPU (ns) | kfloc / bare |\n");
   std::printf("|---|---|---|---|---|\n");
   for (const auto& m : models) {
-    for (const char* f : {"EKF", "UKF"}) {
+    for (const std::string f : {"EKF", "EKF-standard", "UKF"}) {
       const auto a = reporter.cpu_ns.find(m + "/" + f + "/kfloc");
-      const auto b = reporter.cpu_ns.find(m + "/" + f + "/bare");
+      const auto b = reporter.cpu_ns.find(m + "/" + (f == "UKF" ? "UKF" : "EKF") + "/bare");
       if (a == reporter.cpu_ns.end() || b == reporter.cpu_ns.end()) continue;
-      std::printf("| %s | %s | %.0f | %.0f | %.2f |\n", m.c_str(), f, a->second, b->second,
+      std::printf("| %s | %s | %.0f | %.0f | %.2f |\n", m.c_str(), f.c_str(), a->second, b->second,
                   a->second / b->second);
     }
   }
