@@ -26,6 +26,8 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+# The generated message types and our package, for this process and its forked children.
+sys.path[:0] = [str(ROOT / "build" / "lcmtypes"), str(ROOT / "scripts")]
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 PING = "BENCH_RAW_PING"
 
@@ -33,7 +35,8 @@ PING = "BENCH_RAW_PING"
 def publisher(events, speed, ping_every, out_path, ready):
     import lcm
     lc = lcm.LCM(URL)
-    ready.wait()
+    if not ready.wait(timeout=30):
+        raise SystemExit("the subscriber did not start within 30 s")
     sent, pings = {}, []
     t0_log = events[0][0]
     t0 = time.monotonic_ns() + 200_000_000
@@ -105,6 +108,8 @@ def run_one(algorithm, speed, events, tmp):
     sub.join()
     estimator.send_signal(signal.SIGINT)
     estimator.wait(timeout=10)
+    if pub.exitcode or sub.exitcode:
+        raise RuntimeError(f"publisher exit {pub.exitcode}, subscriber exit {sub.exitcode}")
     sent = json.loads(pub_out.read_text())["sent"]
     got = json.loads(sub_out.read_text())
     lat = [(t - sent[key]) / 1000 for key, t in got["pairs"] if key in sent]
@@ -136,7 +141,6 @@ def main(argv=None):
     parser.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if not args.inside:  # run again inside a private network namespace
-        sys.path.insert(0, str(ROOT / "scripts"))
         from kfloc_py.launch import netns
         return subprocess.call(netns.wrap([sys.executable, __file__, "--inside"] +
                                           (argv if argv is not None else sys.argv[1:])))
