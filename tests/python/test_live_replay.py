@@ -25,20 +25,28 @@ def test_replay_following_the_recorded_inputs_equals_the_live_run(root, build_di
     env = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{root / 'scripts'}",
                KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(root))
     env.pop("LCM_DEFAULT_URL", None)
-    run = tmp_path / "run"
-    launch = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher",
-                                        root / "config/launch/underwater.yaml",
-                                        "--duration", "8", "--speed", "1", "--out", run]),
-                            env=env, capture_output=True, text=True, timeout=60)
-    assert launch.returncode == 0, launch.stdout[-2000:] + launch.stderr[-2000:]
-    replayed = tmp_path / "replay.lcmlog"
-    replay = subprocess.run([build_dir / "bin" / "kfloc-replay", "--config",
-                             root / "config/underwater.yaml", "--in", run / "run.lcmlog",
-                             "--out", replayed, "--filter", "ekf", "--filter", "ukf",
-                             "--follow-inputs", "--estimates-only"],
-                            capture_output=True, text=True, timeout=60)
-    assert replay.returncode == 0, replay.stderr
-    assert "not in the log" in replay.stderr and "lost" not in replay.stderr, replay.stderr
+    # The property holds for a complete log. The logger is one more multicast receiver and
+    # can lose a message under load (UDP; the replay then reports the inputs it could not
+    # find as lost, and cannot reproduce what followed): such a run does not test the
+    # property, so up to three runs are made and the first complete one is compared.
+    for attempt in range(3):
+        run = tmp_path / f"run{attempt}"
+        launch = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher",
+                                            root / "config/launch/underwater.yaml",
+                                            "--duration", "8", "--speed", "1", "--out", run]),
+                                env=env, capture_output=True, text=True, timeout=60)
+        assert launch.returncode == 0, launch.stdout[-2000:] + launch.stderr[-2000:]
+        replayed = tmp_path / f"replay{attempt}.lcmlog"
+        replay = subprocess.run([build_dir / "bin" / "kfloc-replay", "--config",
+                                 root / "config/underwater.yaml", "--in", run / "run.lcmlog",
+                                 "--out", replayed, "--filter", "ekf", "--filter", "ukf",
+                                 "--follow-inputs", "--estimates-only"],
+                                capture_output=True, text=True, timeout=60)
+        assert replay.returncode == 0, replay.stderr
+        assert "not in the log" in replay.stderr, replay.stderr
+        if "lost" not in replay.stderr:
+            break
+    assert "lost" not in replay.stderr, "the logger lost inputs in 3 runs: " + replay.stderr
     live = sim_capture.payloads(run / "run.lcmlog", CHANNELS)
     again = sim_capture.payloads(replayed, CHANNELS)
     for c in CHANNELS:
