@@ -13,8 +13,9 @@
 //   predict, non-additive noise:  x <- f(x,u,0,dt);    P <- F P F' + G Qw G'
 //   innovate:  zhat = h(x);  nu = residual(z, zhat);  S = H P H' + R;  nis = nu' S^-1 nu
 //   correct:   K = P H' S^-1 (S^-1 from its Cholesky factor);  x <- normalize(x + K nu)
-//              Joseph (default):  P <- (I - K H) P (I - K H)' + K R K'   (stays PSD under
-//                                 rounding and is first-order insensitive to errors in K)
+//              Joseph (default):  P <- (I - K H) P (I - K H)' + K R K'   (positive
+//                                 semidefinite for any gain K: an error in K cannot make P
+//                                 indefinite, and enters P only to second order)
 //              Standard:          P <- (I - K H) P                         (cheaper)
 //              both in O(N^2 M): with C = P H', (I - K H) P = P - K C'.
 // P is symmetrised after every step and checked for positive definiteness; a step that would
