@@ -10,6 +10,8 @@
 
 #include <array>
 
+#include "sensor_errors.hpp"
+
 #include "kfloc/filter/filter.hpp"
 #include "kfloc/models/underwater.hpp"
 
@@ -20,16 +22,10 @@ using filter::Covariance;
 using filter::State;
 using filter::Vector;
 
-models::SensorErrors sensor_errors() {
-  models::SensorErrors e;
-  for (auto& term : e.terms) term = {0.02, 0.5};
-  return e;
-}
-
 template <int N>
 struct Scenario {
   models::UnderwaterProcessT<N> process{Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(), true,
-                                        sensor_errors()};
+                                        bench::sensor_errors()};
   std::array<models::RangeToBeaconT<N>, 4> beacons{
       models::RangeToBeaconT<N>({0, 0, 0}), models::RangeToBeaconT<N>({200, 0, 0}),
       models::RangeToBeaconT<N>({0, 200, 0}), models::RangeToBeaconT<N>({200, 200, 0})};

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "bare_reference.hpp"
+#include "sensor_errors.hpp"
 #include "kfloc/filter/filter.hpp"
 #include "kfloc/models/indoor.hpp"
 #include "kfloc/models/underwater.hpp"
@@ -33,19 +34,13 @@ using filter::Vector;
 
 constexpr filter::UnscentedParams kUkfParams{0.5, 2.0, 0.0};
 
-models::SensorErrors deployed_sensor_errors() {
-  models::SensorErrors e;
-  for (auto& term : e.terms) term = {0.02, 0.5};
-  return e;
-}
-
 template <int N_>
 struct Underwater {
   static constexpr int N = N_;
   using Process = models::UnderwaterProcessT<N>;
   using Meas = models::RangeToBeaconT<N>;
   Process process{Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(), false,
-                  deployed_sensor_errors()};
+                  bench::sensor_errors()};
   std::array<Meas, 4> beacons{Meas({0, 0, 0}), Meas({200, 0, 0}), Meas({0, 200, 0}),
                               Meas({200, 200, 0})};
   filter::MeasurementNoise<1> noise =
@@ -86,15 +81,9 @@ struct Indoor {
   Vector<2> offset() const { return Vector<2>(0.02, 0.005); }
 };
 
+// A kfloc filter at the model's start: x0, P = 0.5 I.
 template <class Filter, class Model>
-Filter make_kfloc(const Model& m) {
-  Filter f = [] {
-    if constexpr (std::is_constructible_v<Filter, filter::UnscentedParams>) {
-      return Filter(kUkfParams);
-    } else {
-      return Filter();
-    }
-  }();
+Filter initialized(Filter f, const Model& m) {
   f.initialize(m.x0(), Covariance<Model::N>::Identity() * 0.5);
   return f;
 }
@@ -119,8 +108,7 @@ void bare_step(Bare& b, const Model& m, std::size_t k) {
 }
 
 template <class Filter, class Bare, class Model>
-double max_state_difference(const Model& m, Bare bare) {
-  Filter f = make_kfloc<Filter>(m);
+double max_state_difference(const Model& m, Filter f, Bare bare) {
   double worst = 0.0;
   for (std::size_t k = 0; k < 500; ++k) {
     kfloc_step(f, m, k);
@@ -130,51 +118,41 @@ double max_state_difference(const Model& m, Bare bare) {
   return worst;
 }
 
+// Times `step` (subject, step index) on a copy of `prototype`.
+template <class Subject, class Step>
+void register_timing(const std::string& name, const Subject& prototype, Step step) {
+  benchmark::RegisterBenchmark(name.c_str(), [prototype, step](benchmark::State& st) {
+    Subject s = prototype;
+    std::size_t k = 0;
+    for (auto _ : st) step(s, k++);
+  });
+}
+
 template <class Model>
 void register_model(const std::string& name) {
   using Process = typename Model::Process;
-  using Ekf = filter::Ekf<Process>;
-  using Ukf = filter::Ukf<Process>;
-  using BareE = bench::BareEkf<Process>;
   using BareU = bench::BareUkf<Process>;
   static const Model model;
-  BareE bare_ekf;
-  bare_ekf.x = model.x0();
-  bare_ekf.P = Covariance<Model::N>::Identity() * 0.5;
-  BareU bare_ukf{model.x0(), Covariance<Model::N>::Identity() * 0.5,
-                 filter::UnscentedTransform<Model::N>(kUkfParams),
-                 filter::UnscentedTransform<BareU::NA>(kUkfParams)};
+  const auto ekf = initialized(filter::Ekf<Process>(), model);
+  const auto ekf_standard =
+      initialized(filter::Ekf<Process>(filter::CovarianceUpdate::Standard), model);
+  const auto ukf = initialized(filter::Ukf<Process>(kUkfParams), model);
+  const bench::BareEkf<Process> bare_ekf{model.x0(), Covariance<Model::N>::Identity() * 0.5};
+  const BareU bare_ukf{model.x0(), Covariance<Model::N>::Identity() * 0.5,
+                       filter::UnscentedTransform<Model::N>(kUkfParams),
+                       filter::UnscentedTransform<BareU::NA>(kUkfParams)};
   std::printf("%-7s EKF vs bare: largest state difference after 500 steps %.1e\n", name.c_str(),
-              max_state_difference<Ekf>(model, bare_ekf));
+              max_state_difference(model, ekf, bare_ekf));
   std::printf("%-7s UKF vs bare: largest state difference after 500 steps %.1e\n", name.c_str(),
-              max_state_difference<Ukf>(model, bare_ukf));
+              max_state_difference(model, ukf, bare_ukf));
 
-  benchmark::RegisterBenchmark((name + "/EKF/kfloc").c_str(), [](benchmark::State& st) {
-    Ekf f = make_kfloc<Ekf>(model);
-    std::size_t k = 0;
-    for (auto _ : st) kfloc_step(f, model, k++);
-  });
-  benchmark::RegisterBenchmark((name + "/EKF-standard/kfloc").c_str(), [](benchmark::State& st) {
-    Ekf f(filter::CovarianceUpdate::Standard);
-    f.initialize(model.x0(), Covariance<Model::N>::Identity() * 0.5);
-    std::size_t k = 0;
-    for (auto _ : st) kfloc_step(f, model, k++);
-  });
-  benchmark::RegisterBenchmark((name + "/EKF/bare").c_str(), [bare_ekf](benchmark::State& st) {
-    BareE b = bare_ekf;
-    std::size_t k = 0;
-    for (auto _ : st) bare_step(b, model, k++);
-  });
-  benchmark::RegisterBenchmark((name + "/UKF/kfloc").c_str(), [](benchmark::State& st) {
-    Ukf f = make_kfloc<Ukf>(model);
-    std::size_t k = 0;
-    for (auto _ : st) kfloc_step(f, model, k++);
-  });
-  benchmark::RegisterBenchmark((name + "/UKF/bare").c_str(), [bare_ukf](benchmark::State& st) {
-    BareU b = bare_ukf;
-    std::size_t k = 0;
-    for (auto _ : st) bare_step(b, model, k++);
-  });
+  const auto kfloc = [](auto& f, std::size_t k) { kfloc_step(f, model, k); };
+  const auto bare = [](auto& b, std::size_t k) { bare_step(b, model, k); };
+  register_timing(name + "/EKF/kfloc", ekf, kfloc);
+  register_timing(name + "/EKF-standard/kfloc", ekf_standard, kfloc);
+  register_timing(name + "/EKF/bare", bare_ekf, bare);
+  register_timing(name + "/UKF/kfloc", ukf, kfloc);
+  register_timing(name + "/UKF/bare", bare_ukf, bare);
 }
 
 // Keeps each benchmark's CPU time (the median when repeated) for the ratio table.
