@@ -27,12 +27,7 @@ std::uint64_t be64(const std::uint8_t* p) {
 }  // namespace
 
 LogReader::LogReader(const std::string& path) : path_(path), buffer_(kBlock) {
-  file_ = std::fopen(path.c_str(), "rb");
-  if (file_ == nullptr) {
-    throw LogError(LogError::Kind::Io,
-                   path + ": cannot open for reading: " + std::strerror(errno));
-  }
-  std::setvbuf(file_, nullptr, _IONBF, 0);  // buffer_ is the only buffer
+  file_ = log_format::open_unbuffered(path, "rb");  // buffer_ is the only buffer
   event_.channel.reserve(log_format::kMaxChannelLength);
 }
 

@@ -24,12 +24,7 @@ std::uint8_t* put64(std::uint8_t* p, std::uint64_t v) {
 }  // namespace
 
 LogWriter::LogWriter(const std::string& path) : path_(path), buffer_(kBlock) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) {
-    throw LogError(LogError::Kind::Io,
-                   path + ": cannot open for writing: " + std::strerror(errno));
-  }
-  std::setvbuf(file_, nullptr, _IONBF, 0);  // buffer_ is the only buffer
+  file_ = log_format::open_unbuffered(path, "wb");  // buffer_ is the only buffer
 }
 
 LogWriter::~LogWriter() {

@@ -3,8 +3,11 @@
 // LogWriter: each event is a 28-byte big-endian header (sync word, event number, timestamp
 // in us, channel length, data length) followed by the channel name and the data.
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -32,5 +35,20 @@ class LogError : public std::runtime_error {
  private:
   Kind kind_;
 };
+
+namespace log_format {
+// Opens `path` with fopen `mode` ("rb" or "wb") without stdio's buffer: LogReader and LogWriter
+// keep one large buffer of their own. Throws LogError (Io) naming the path and the reason.
+inline std::FILE* open_unbuffered(const std::string& path, const char* mode) {
+  std::FILE* file = std::fopen(path.c_str(), mode);
+  if (file == nullptr) {
+    const char* what = mode[0] == 'r' ? "reading" : "writing";
+    throw LogError(LogError::Kind::Io,
+                   path + ": cannot open for " + what + ": " + std::strerror(errno));
+  }
+  std::setvbuf(file, nullptr, _IONBF, 0);
+  return file;
+}
+}  // namespace log_format
 
 }  // namespace kfloc
