@@ -317,6 +317,55 @@ TYPED_TEST(BothFilters, GatingRejectsOutliersAndKeepsGoodData) {
   EXPECT_LT((f.state() - truth).template head<2>().norm(), 1.0);
 }
 
+// The gate decides at its threshold, not near it: an innovation placed at 0.99 and at 1.01 of
+// the chi-square quantile (along an arbitrary direction of the measurement space) is fused and
+// rejected. A gate off by any factor outside (0.99, 1.01) fails one of the two.
+TYPED_TEST(BothFilters, GateDecidesAtItsThreshold) {
+  const LinearMeas meas;
+  const ChiSquareGate<3> gate(0.99);
+  const Covariance<3> S = meas.Hm * P0() * meas.Hm.transpose() + meas_cov();
+  const Vector<3> d = Vector<3>(0.3, -1.0, 0.6).normalized();
+  const double unit_nis = d.dot(S.inverse() * d);
+  for (const double fraction : {0.99, 1.01}) {
+    TypeParam f;
+    ASSERT_TRUE(f.initialize(x0(), P0()));
+    const Vector<3> z = meas.h(x0()) + d * std::sqrt(fraction * gate.threshold() / unit_nis);
+    const auto inn = f.innovate(meas, z, meas_cov(), gate);
+    ASSERT_TRUE(inn.valid());
+    EXPECT_NEAR(inn.test_ratio, fraction, 1e-9);
+    const bool inside = fraction < 1.0;
+    EXPECT_EQ(inn.passes_gate(), inside) << fraction;
+    EXPECT_EQ(gate.accepts(inn.nis), inside) << fraction;
+    EXPECT_EQ(f.update(meas, z, meas_cov(), gate),
+              inside ? UpdateStatus::Fused : UpdateStatus::RejectedGate) << fraction;
+  }
+}
+
+// Good data is rejected at the designed rate 1 - p, bounded on both sides: innovations drawn
+// from N(0, S) (state from N(x0, P0), noise from N(0, R)), n = 20000, p = 0.99, so the count
+// of rejections is binomial with mean 200 and sd sqrt(n p (1 - p)) = 14.1; the bounds are
+// 4.5 sd either side (a correct gate fails with probability < 1e-5). A gate loose by a factor
+// of 2 rejects about 10 (chi2_3 beyond 22.7), one tight by 2 about 1600.
+TYPED_TEST(BothFilters, GoodDataIsRejectedAtTheDesignedRate) {
+  TypeParam f;
+  ASSERT_TRUE(f.initialize(x0(), P0()));
+  const LinearMeas meas;
+  const ChiSquareGate<3> gate(0.99);
+  Gaussian g(2024);
+  constexpr int kDraws = 20000;
+  int rejected = 0;
+  for (int i = 0; i < kDraws; ++i) {
+    const State<4> truth = x0() + g.sample<4>(P0());
+    const Vector<3> z = meas.h(truth) + g.sample<3>(meas_cov());
+    const auto inn = f.innovate(meas, z, meas_cov(), gate);
+    ASSERT_TRUE(inn.valid());
+    rejected += !inn.passes_gate();
+  }
+  const double mean = kDraws * 0.01, sd = std::sqrt(kDraws * 0.01 * 0.99);
+  EXPECT_GE(rejected, mean - 4.5 * sd);
+  EXPECT_LE(rejected, mean + 4.5 * sd);
+}
+
 TEST(Gate, QuantileComputedAtConfiguration) {
   EXPECT_NEAR(ChiSquareGate<1>(0.95).threshold(), 3.841458820694124, 1e-9);
   EXPECT_NEAR(ChiSquareGate<3>(0.99).threshold(), 11.344866730144373, 1e-9);

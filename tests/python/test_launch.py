@@ -313,9 +313,14 @@ def test_gives_up_after_max_restarts_with_growing_back_off(env, tmp_path):
     assert crasher["exit_codes"] == [1, 1, 1, 1] and crasher["restarts"] == 3
     assert crasher["gave_up"] and data["failed"] == ["crasher"]
     log = (out / "launch.log").read_text()
-    # Exponential back-off: 0.1, 0.2, 0.4 s.
+    # Exponential back-off: 0.1, 0.2, 0.4 s, announced and kept: each restart starts no
+    # sooner than its delay after the exit (and not much later: the loop polls often).
     for n, delay in ((1, "0.1"), (2, "0.2"), (3, "0.4")):
         assert f"restart {n}/3 in {delay} s" in log
+    waited = [start - exit for exit, start in zip(crasher["exit_s"], crasher["start_s"][1:])]
+    assert len(waited) == 3, crasher
+    for w, delay in zip(waited, (0.1, 0.2, 0.4)):
+        assert delay <= w < delay + 1.0, waited
     assert "gave up after 3 restarts" in log
 
 

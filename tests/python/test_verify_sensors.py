@@ -117,3 +117,24 @@ def test_transport_loss_is_told_apart_from_designed_dropouts(good_log, tmp_path)
     assert failed == {("range3", "transport loss")}, failed
     check = next(c for c in doc["checks"] if (c["sensor"], c["parameter"]) == ("range3", "transport loss"))
     assert check["measured"] * check["n"] == pytest.approx(dropped)
+
+
+@pytest.mark.parametrize("preset", ["seed-table-3.6", "datasheet"])
+def test_every_underwater_driver_passes_on_real_generator_output(build_dir, root, tmp_path, preset):
+    # The checks above test the verifier; this one tests the generator: a kfloc-batch-generate
+    # log of the shipped scenario (the drivers' own code, seeded) passes every statistical
+    # check, and every designed sensor is in it with its noise, timing and outlier checks.
+    scenario = tmp_path / "underwater.yaml"
+    text = (root / "config" / "underwater.yaml").read_text()
+    assert "  preset: seed-table-3.6" in text
+    scenario.write_text(text.replace("  preset: seed-table-3.6", f"  preset: {preset}", 1))
+    os.symlink(root / "config" / "presets", tmp_path / "presets")
+    log = tmp_path / "batch.lcmlog"
+    subprocess.run([str(build_dir / "bin" / "kfloc-batch-generate"), "--config", str(scenario),
+                    "--duration", str(DURATION), "--seed", "3", "--out", str(log)],
+                   check=True, capture_output=True)
+    assert verify.main([str(log), "--json", str(tmp_path / "v.json")]) == 0
+    doc, failed = _failed(tmp_path / "v.json")
+    assert doc["passed"] and not failed and not doc["designed_but_absent"]
+    checked = {c["sensor"] for c in doc["checks"] if c["passed"] is True}
+    assert {"dvl", "ahrs", "depth", "range1", "range2", "range3", "range4"} <= checked, checked

@@ -54,6 +54,10 @@ class ManagedProcess:
         self.consecutive_failures = 0
         self.exit_codes = []         # every exit, in order (negative: killed by signal)
         self.pids = []
+        # Clock times of every start and exit: the summary gives them relative to the first
+        # start, so that the restart back-off can be checked from what really happened.
+        self.start_times = []
+        self.exit_times = []
         self.gave_up = False         # crashed with no restart left
         self.config_error = False    # exited CONFIG_ERROR_EXIT at start-up
         self.killed = False          # needed SIGKILL at stop
@@ -83,6 +87,7 @@ class ManagedProcess:
         os.set_blocking(self.popen.stdout.fileno(), False)
         self.state = STATE_RUNNING
         self.started_at = self.clock()
+        self.start_times.append(self.started_at)
         self.on_event(self.name, f"started (pid {self.popen.pid})")
 
     def fileno(self):
@@ -135,6 +140,7 @@ class ManagedProcess:
     def _exited(self, code, now=None):
         now = self.clock() if now is None else now
         self.exit_codes.append(code)
+        self.exit_times.append(now)
         ran_for = now - self.started_at if self.started_at is not None else 0.0
         self._log_marker(f"exit {describe_exit(code)}")
         if self.stop_requested:
@@ -248,6 +254,8 @@ class ManagedProcess:
             "restarts": self.restarts,
             "exit_codes": self.exit_codes,
             "pids": self.pids,
+            "start_s": self._relative(self.start_times),
+            "exit_s": self._relative(self.exit_times),
             "exit_code": self.exit_codes[-1] if self.exit_codes else None,
             "gave_up": self.gave_up,
             "config_error": self.config_error,
@@ -257,6 +265,10 @@ class ManagedProcess:
             "failed": self.failed,
             "log": os.path.basename(self.log_path),
         }
+
+    def _relative(self, times):
+        origin = self.start_times[0] if self.start_times else 0.0
+        return [round(t - origin, 4) for t in times]
 
     def close(self):
         self._close_pipe()
