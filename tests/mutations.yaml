@@ -9,6 +9,9 @@ suites:
   filter:
     build: [kfloc_filter_test, kfloc_filter_alloc_test, kfloc_filter_indoor_test]
     ctest: '^filter\.'
+  common:
+    build: [kfloc_common_test]
+    ctest: '^common\.'
   estimator:
     build: [kfloc_estimator_test, kfloc_estimator_indoor_test, kfloc_estimator_alloc_test]
     ctest: '^estimator\.'
@@ -162,6 +165,13 @@ mutants:
     replace: '  return !s.seen || now - s.last_heard > to_utime(10 * core_.sensors()[sensor].stale_timeout);'
     bug: a dead sensor is reported stale ten times too late
 
+  - id: paced-clock-ignores-speed
+    suite: common
+    file: common/src/clock.cpp
+    find: '      mono_start_ + static_cast<Utime>(static_cast<double>(sim_time - sim_start_) / speed_);'
+    replace: '      mono_start_ + static_cast<Utime>(static_cast<double>(sim_time - sim_start_));'
+    bug: --speed 10 runs the simulator at real time
+
   # --- drivers: each noise element, timing, latency ---------------------------------------
   - id: dvl-measures-world-velocity
     suite: sensors
@@ -277,3 +287,11 @@ mutants:
     find: '    dof = n if mean_known else n - 1'
     replace: '    dof = 1 if mean_known else 2'
     bug: the generator's sigma checks accept any sigma
+
+# The PyPI tool (cosmic-ray, scripts/mutate --python) on modules whose tests run in seconds:
+# every operator, comparison, constant and exception of the module is mutated in turn.
+python:
+  - module: scripts/kfloc_py/evaluation/consistency.py
+    pytest: [tests/python/test_evaluate_math.py, tests/python/test_montecarlo.py, -k, "not short_seeded and not set_switches"]
+  - module: scripts/kfloc_py/launch/file.py
+    pytest: [tests/python/test_launch.py, -k, "substitutions or errors or select or override or parse"]

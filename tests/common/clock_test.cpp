@@ -27,10 +27,16 @@ TEST(Clock, UnpacedClockDoesNotSleep) {
 }
 
 TEST(Clock, PacedClockAdvancesWithSpeed) {
-  // Not a timing test: only that the clock moves forward and sleep_until reaches its target.
+  // 2 s of simulated time at speed 100 is 20 ms of wall time. Not a speed test: the bounds
+  // only tell a clock that applies the speed factor from one that ignores it (2 s) or
+  // does not sleep at all (< 20 ms), with 50x slack for a loaded machine above.
   const PacedClock clock(0, 100.0);
-  clock.sleep_until(200000);  // 0.2 s simulated = 2 ms wall
-  EXPECT_GE(clock.now(), 200000);
+  const Utime before = monotonic_utime();
+  clock.sleep_until(2000000);
+  const Utime waited = monotonic_utime() - before;
+  EXPECT_GE(clock.now(), 2000000);
+  EXPECT_GE(waited, 19000);
+  EXPECT_LT(waited, 1000000);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ LAYERS = {
     "evaluation": {"common", "logs", "sensors"},
     "montecarlo": {"common", "logs", "sensors", "evaluation"},
     "launch": {"common"},
+    "mutation": set(),
 }
 
 

@@ -20,13 +20,21 @@ def ensure_installed():
                        check=True)
 
 
+# Operators left out: a bitwise or shift operator in place of arithmetic on floats raises a
+# TypeError that any test kills, so they only add run time.
+EXCLUDED_OPERATORS = [r"core/ReplaceBinaryOperator_\w+_(BitOr|BitAnd|BitXor|LShift|RShift)",
+                      r"core/ReplaceBinaryOperator_(BitOr|BitAnd|BitXor|LShift|RShift)_\w+"]
+
+
 def config_text(module: str, pytest_args, timeout: float) -> str:
     command = " ".join(shlex.quote(a) for a in
                        [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider",
                         *pytest_args])
     return (f"[cosmic-ray]\nmodule-path = {json.dumps(module)}\ntimeout = {timeout}\n"
             f"excluded-modules = []\ntest-command = {json.dumps(command)}\n\n"
-            f"[cosmic-ray.distributor]\nname = \"local\"\n")
+            f"[cosmic-ray.distributor]\nname = \"local\"\n\n"
+            f"[cosmic-ray.filters.operators-filter]\n"
+            f"exclude-operators = {json.dumps(EXCLUDED_OPERATORS)}\n")
 
 
 def outcomes(session: pathlib.Path, src: pathlib.Path, env: dict) -> dict:
@@ -40,6 +48,8 @@ def outcomes(session: pathlib.Path, src: pathlib.Path, env: dict) -> dict:
         if not result:
             continue
         outcome = result.get("test_outcome")
+        if result.get("worker_outcome") == "skipped":   # left out by the operator filter
+            continue
         if result.get("worker_outcome") != "normal":
             errors += 1
         elif outcome == "killed":
@@ -62,6 +72,9 @@ def run(targets, src: pathlib.Path, build: pathlib.Path, env: dict, timeout: flo
         session.unlink(missing_ok=True)
         cr = [sys.executable, "-m", "cosmic_ray.cli"]
         subprocess.run(cr + ["init", str(config), str(session)], cwd=src, env=env, check=True,
+                       capture_output=True)
+        subprocess.run([sys.executable, "-m", "cosmic_ray.tools.filters.operators_filter",
+                        str(session), str(config)], cwd=src, env=env, check=True,
                        capture_output=True)
         subprocess.run(cr + ["exec", str(config), str(session)], cwd=src, env=env, check=True,
                        capture_output=True)

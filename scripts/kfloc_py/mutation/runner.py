@@ -7,6 +7,7 @@ what the mutants touch.
   scripts/mutate                      every mutant of the list
   scripts/mutate --only gate-4x-loose the named mutants
   scripts/mutate --python             also the PyPI mutation tool on the listed modules
+  scripts/mutate --python-only        only that (use another --work while a run is going)
   scripts/mutate --list               the list, nothing run
 
 Exit 0 when every mutant without an `accepted` reason was caught, 1 when one escaped (the
@@ -23,8 +24,8 @@ import sys
 import sysconfig
 import time
 
-from kfloc_py.mutation import catalogue as cat
-from kfloc_py.mutation import python_tool
+from . import catalogue as cat
+from . import python_tool
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 
@@ -140,6 +141,18 @@ def print_row(r, m):
     print(f"{r['id']:<34} {r['result']:<11} {by}", flush=True)
 
 
+def run_python(catalogue, src, build, json_path) -> int:
+    """The PyPI tool alone. Its score is reported, not gating: a generated mutant set always
+    holds equivalent mutants (e.g. a changed default of an argument every caller passes)."""
+    if build_targets(build).returncode != 0:
+        return 2
+    results = python_tool.run(catalogue.python, src, build, test_env(src, build))
+    if json_path:
+        json_path.write_text(json.dumps({"schema": "kfloc.mutate/1", "python": results},
+                                        indent=1) + "\n")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="scripts/mutate", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -150,6 +163,8 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="+", metavar="ID", help="run these mutants only")
     ap.add_argument("--python", action="store_true",
                     help="also run the PyPI mutation tool (cosmic-ray) on the listed modules")
+    ap.add_argument("--python-only", action="store_true",
+                    help="run only the PyPI mutation tool, none of the listed mutants")
     ap.add_argument("--list", action="store_true", help="print the list and exit")
     ap.add_argument("--timeout", type=float, default=600, help="seconds per mutant's tests")
     ap.add_argument("--json", type=pathlib.Path, help="write the results here")
@@ -159,7 +174,8 @@ def main(argv=None) -> int:
     except (OSError, cat.CatalogueError, ValueError) as e:
         print(f"mutate: {e}", file=sys.stderr)
         return 2
-    mutants = catalogue.mutants
+    mutants = [] if args.python_only else catalogue.mutants
+    args.python = args.python or args.python_only
     if args.only:
         unknown = set(args.only) - {m.id for m in mutants}
         if unknown:
@@ -180,6 +196,8 @@ def main(argv=None) -> int:
     print(f"copying the tree to {src}", file=sys.stderr)
     sync_copy(ROOT, src)
     configure(src, build)
+    if not mutants:
+        return run_python(catalogue, src, build, args.json)
     print("building the unmutated copy", file=sys.stderr)
     built = build_targets(build)
     if built.returncode != 0:
@@ -214,8 +232,6 @@ def main(argv=None) -> int:
     summary = {"schema": "kfloc.mutate/1", "caught": caught, "total": total,
                "accepted": accepted, "escaped": escaped, "mutants": results}
     if args.python:
-        # Reported, not gating: a generated mutant set always holds equivalent mutants
-        # (e.g. a changed default of an argument every caller passes).
         summary["python"] = python_tool.run(catalogue.python, src, build, test_env(src, build))
     if args.json:
         args.json.write_text(json.dumps(summary, indent=1) + "\n")
