@@ -6,14 +6,22 @@
 #
 # Suites: what to build (ninja targets) and which tests run (ctest regex, pytest arguments).
 suites:
+  # The filter's three test binaries are separate suites: a mutated header is rebuilt into
+  # the binary whose tests must catch it only (the others keep their unmutated build).
   filter:
-    build: [kfloc_filter_test, kfloc_filter_alloc_test, kfloc_filter_indoor_test]
+    build: [kfloc_filter_test]
+    ctest: '^filter\.'
+  filter-allocation:
+    build: [kfloc_filter_alloc_test]
+    ctest: '^filter\.'
+  filter-indoor:
+    build: [kfloc_filter_indoor_test]
     ctest: '^filter\.'
   common:
     build: [kfloc_common_test]
     ctest: '^common\.'
   estimator:
-    build: [kfloc_estimator_test, kfloc_estimator_indoor_test, kfloc_estimator_alloc_test]
+    build: [kfloc_estimator_test]
     ctest: '^estimator\.'
   sensors:
     build: [kfloc_sensors_test, kfloc-driver, kfloc-simulator, kfloc-batch-generate, kfloc-replay]
@@ -43,7 +51,7 @@ mutants:
     replace: '  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dof), 1.0 - probability);'
     bug: a 0.999 gate gets the 0.001 quantile and rejects nearly every measurement
   - id: ekf-heap-temporary
-    suite: filter
+    suite: filter-allocation
     file: estimator/filter/include/kfloc/filter/ekf.hpp
     find: '    return this->commit(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;'
     replace: "    P = Eigen::MatrixXd(P);\n    return this->commit(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;"
@@ -115,7 +123,7 @@ mutants:
     replace: '    out.template head<3>() += x.template segment<3>(uw::kU) * dt;'
     bug: body velocity integrated as if it were world velocity
   - id: lrf-bearing-not-wrapped
-    suite: filter
+    suite: filter-indoor
     file: estimator/filter/include/kfloc/models/indoor_landmark.hpp
     find: 'filter::wrap_angle(std::atan2(dy, dx) - x[indoor::kTheta]));'
     replace: '(std::atan2(dy, dx) - x[indoor::kTheta]));'

@@ -47,7 +47,7 @@ def test_a_bad_config_exits_2_naming_file_line_and_key(build_dir, tmp_path, argv
 
 def test_bad_arguments_exit_2_help_and_version_exit_0(build_dir):
     for binary in ("kfloc-simulator", "kfloc-driver", "kfloc-estimator", "kfloc-replay",
-                   "kfloc-batch-generate"):
+                   "kfloc-batch-generate", "kfloc-bridge"):
         path = str(build_dir / "bin" / binary)
         assert subprocess.run([path, "--no-such-option"], capture_output=True).returncode == 2
         assert subprocess.run([path, "--help"], capture_output=True).returncode == 0

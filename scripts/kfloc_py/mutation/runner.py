@@ -59,8 +59,12 @@ def configure(src: pathlib.Path, build: pathlib.Path):
     if (build / "CMakeCache.txt").is_file():
         return
     lcm_dir = pathlib.Path(sysconfig.get_paths()["platlib"]) / "lib" / "lcm" / "cmake"
+    # -O1 without debug information: the mutants are rebuilt one after another, and this
+    # halves each rebuild; NDEBUG as in the normal build, so the same code is tested.
     subprocess.run(["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja",
-                    "-DCMAKE_BUILD_TYPE=RelWithDebInfo", "-DKFLOC_BUILD_BENCHMARKS=OFF",
+                    "-DCMAKE_BUILD_TYPE=RelWithDebInfo",
+                    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g0 -DNDEBUG",
+                    "-DKFLOC_BUILD_BENCHMARKS=OFF",
                     f"-Dlcm_DIR={lcm_dir}", f"-DPython_EXECUTABLE={sys.executable}"],
                    check=True, stdout=subprocess.DEVNULL)
 
