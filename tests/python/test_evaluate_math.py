@@ -94,6 +94,21 @@ def test_nees_marks_a_non_positive_definite_covariance_invalid():
     assert consistency.summary(v, 2)["invalid"] == 1
 
 
+def test_consistency_summary_of_known_values_and_of_nothing():
+    # Values 1, 2, 3 of a 2-dof statistic and two invalid epochs: every field by hand.
+    s = consistency.summary(np.array([1.0, np.nan, 2.0, 3.0, np.inf]), 2)
+    assert s["n"] == 3 and s["invalid"] == 2 and s["dof"] == 2.0
+    assert s["average"] == pytest.approx(2.0) and s["normalized"] == pytest.approx(1.0)
+    assert s["interval"] == pytest.approx(stats.chi2_average_interval(3, 2.0))
+    # chi2(2)'s 95 % interval is [0.0506, 7.38]: all three values are inside it.
+    assert s["fraction_inside"] == 1.0
+    assert consistency.summary(np.array([0.01, 9.0]), 2)["fraction_inside"] == 0.0
+    assert consistency.summary(np.array([np.nan, np.nan]), 1) == {"n": 0, "invalid": 2}
+    assert consistency.summary(np.array([]), 1) == {"n": 0, "invalid": 0}
+    empty = consistency.nees(np.zeros((0, 3)), np.zeros((0, 3, 3)))
+    assert empty.shape == (0,)
+
+
 def test_chi2_average_interval():
     lo, hi = stats.chi2_average_interval(100, 3)
     assert lo == pytest.approx(sps.chi2.ppf(0.025, 300) / 100)

@@ -147,8 +147,9 @@ def print_row(r, m):
 
 def run_python(catalogue, src, build, json_path) -> int:
     """The PyPI tool alone. Its score is reported, not gating: a generated mutant set always
-    holds equivalent mutants (e.g. a changed default of an argument every caller passes)."""
-    if build_targets(build).returncode != 0:
+    holds equivalent mutants (e.g. a changed default of an argument every caller passes).
+    The listed modules' tests need the generated Python types only, not the C++ build."""
+    if build_targets(build, ["kfloc_lcmtypes_python"]).returncode != 0:
         return 2
     results = python_tool.run(catalogue.python, src, build, test_env(src, build))
     if json_path:
