@@ -302,4 +302,4 @@ python:
   - module: scripts/kfloc_py/evaluation/consistency.py
     pytest: [tests/python/test_evaluate_math.py, tests/python/test_montecarlo.py, -k, "not short_seeded and not set_switches"]
   - module: scripts/kfloc_py/launch/file.py
-    pytest: [tests/python/test_launch.py, -k, "substitutions or errors or select or override or parse"]
+    pytest: [tests/python/test_launch.py, -k, "substitutions or errors or select or override or parse or defaults_of or resolve_from"]

@@ -479,6 +479,23 @@ def test_substitutions_and_defaults(tmp_path):
         (tmp_path / "config").resolve()
 
 
+def test_defaults_of_a_minimal_file_and_values_at_their_bounds(tmp_path):
+    spec = launch_file.load(write_launch(tmp_path, "processes:\n  - {name: a, command: [x]}\n"),
+                            VARIABLES)
+    assert (spec.defaults.speed, spec.defaults.duration, spec.defaults.grace_period) == (1.0, 0.0, 5.0)
+    (a,) = spec.processes
+    assert a.required and a.restart == "never" and a.max_restarts == 5 and a.restart_delay == 1.0
+    assert not a.ends_run and a.heartbeat_channel is None and a.heartbeat_timeout == 0.0
+    assert a.line == 2
+    at_bounds = launch_file.load(write_launch(tmp_path, """\
+        defaults: {duration: 0, grace_period: 0}
+        processes:
+          - {name: a, command: [x], max_restarts: 0, restart_delay: 0.001}
+        """), VARIABLES)
+    assert at_bounds.defaults.duration == 0.0 and at_bounds.defaults.grace_period == 0.0
+    assert at_bounds.processes[0].max_restarts == 0
+
+
 @pytest.mark.parametrize("body, expected", [
     ("processes:\n  - name: a\n    command: [x]\n    restrat: always\n",
      ":4: processes[0] (a).restrat: unknown key"),
@@ -501,6 +518,21 @@ def test_substitutions_and_defaults(tmp_path):
     ("process:\n  - {name: a}\n", ":1: process: unknown key"),
     ("processes:\n  - {name: lcm-logger, command: [x]}\n", "is used by the launcher itself"),
     ("processes:\n  - name: a\n    command: [x\n", "not valid YAML"),
+    ("processes:\n  - name: a\n    command: [x\n", "test.yaml:4: not valid YAML"),
+    ("processes:\n  - name: a\n    command: [x]\n    max_restarts: -1\n",
+     ":4: processes[0] (a).max_restarts: must be >= 0"),
+    ("processes:\n  - name: a\n    command: [x]\n    restart_delay: 0\n",
+     ":4: processes[0] (a).restart_delay: must be a finite number > 0, got 0"),
+    ("processes:\n  - name: a\n    command: [x]\n    heartbeat: {channel: S, timeout: 0}\n",
+     ":4: processes[0] (a).heartbeat.timeout: must be a finite number > 0, got 0"),
+    ("defaults: {duration: -0.5}\nprocesses: []\n",
+     ":1: defaults.duration: must be a finite number >= 0, got -0.5"),
+    ("defaults: {grace_period: -1}\nprocesses: []\n",
+     ":1: defaults.grace_period: must be a finite number >= 0, got -1"),
+    ("defaults: {duration: .inf}\nprocesses: []\n",
+     ":1: defaults.duration: must be a finite number >= 0, got inf"),
+    ("defaults: {speed: .nan}\nprocesses: []\n", ":1: defaults.speed: must be a finite number > 0"),
+    ("processes:\n  - {name: a, command: [x], host: ''}\n", "processes[0] (a).host"),
     ("environment: {A: 1, A: 2}\nprocesses: []\n", ":1: environment.A: duplicate key"),
 ])
 def test_launch_file_errors_name_file_line_and_key(tmp_path, body, expected):
@@ -636,3 +668,22 @@ def test_loss_is_counted_by_seq_on_the_channels_that_number_every_message():
     counter.count("SIM_TRUTH", 0, truth(1))
     assert counter.gaps.lost == {"SIM_TRUTH": 2 + 10_000 - 3 - 1}
     assert counter.counts["SIM_TRUTH"] == 12
+
+
+def test_executables_resolve_from_build_bin_first_and_only_when_runnable(tmp_path):
+    bin_dir, other = tmp_path / "bin", tmp_path / "path"
+    bin_dir.mkdir()
+    other.mkdir()
+    for d in (bin_dir, other):
+        (d / "tool").write_text("#!/bin/sh\n")
+        (d / "tool").chmod(0o755)
+    (bin_dir / "plain").write_text("not executable")
+    (bin_dir / "folder").mkdir()
+    (bin_dir / "folder").chmod(0o755)
+    resolve = launch_file.resolve_executable
+    assert resolve("tool", str(bin_dir), str(other)) == str(bin_dir / "tool")
+    assert resolve("plain", str(bin_dir), str(other)) is None       # not executable, not on PATH
+    assert resolve("folder", str(bin_dir), str(other)) is None      # a directory
+    assert resolve(str(other / "tool"), str(bin_dir), "") == str(other / "tool")
+    assert resolve(str(bin_dir / "plain"), str(bin_dir), "") is None
+    assert resolve(str(bin_dir / "folder"), str(bin_dir), "") is None

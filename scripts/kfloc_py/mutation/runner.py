@@ -77,8 +77,9 @@ def build_targets(build: pathlib.Path, targets=()) -> subprocess.CompletedProces
 
 
 def test_env(src: pathlib.Path, build: pathlib.Path) -> dict:
+    # KFLOC_VENV: the copy's scripts use this environment instead of setting up their own.
     env = dict(os.environ, KFLOC_ROOT=str(src), KFLOC_BUILD=str(build), KFLOC_NO_SKIP="1",
-               PYTHONPATH=f"{build / 'lcmtypes'}:{src / 'scripts'}")
+               KFLOC_VENV=sys.prefix, PYTHONPATH=f"{build / 'lcmtypes'}:{src / 'scripts'}")
     env["PATH"] = f"{build / 'bin'}:{env.get('PATH', '')}"
     env.pop("LCM_DEFAULT_URL", None)
     return env
