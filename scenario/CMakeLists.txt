@@ -10,6 +10,7 @@ add_library(kfloc_scenario
   src/geometry2d.cpp
   src/floor_plan.cpp
   src/route.cpp
+  src/kidnap.cpp
   src/diff_drive_robot.cpp
   src/sensor_params.cpp
   src/indoor_sensor_params.cpp

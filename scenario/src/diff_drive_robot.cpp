@@ -15,8 +15,12 @@ double slew(double value, double target, double max_change) {
 }
 }  // namespace
 
-DiffDriveRobot::DiffDriveRobot(RouteSpec route, RobotSpec robot, double step)
-    : route_(std::move(route)), robot_(robot), step_(step), step_us_(to_utime(step)) {
+DiffDriveRobot::DiffDriveRobot(RouteSpec route, RobotSpec robot, double step, KidnapSpec kidnap)
+    : route_(std::move(route)),
+      robot_(robot),
+      kidnap_(kidnap),
+      step_(step),
+      step_us_(to_utime(step)) {
   if (route_.expanded.empty()) throw std::invalid_argument("route has no waypoints");
   if (!(step > 0.0)) throw std::invalid_argument("simulator step must be > 0");
   state_.position = Vec3(route_.start.x(), route_.start.y(), 0.0);
@@ -87,6 +91,11 @@ void DiffDriveRobot::step() {
   state_.attitude.z() = wrap_angle(state_.attitude.z() + omega_ * step_);
   state_.utime += step_us_;
   ++state_.seq;
+  if (kidnap_.enabled && !kidnapped_ && state_.utime >= to_utime(kidnap_.time)) {
+    state_.position.head<2>() += kidnap_.offset;
+    state_.attitude.z() = wrap_angle(state_.attitude.z() + kidnap_.rotation);
+    kidnapped_ = true;
+  }
   update_waypoint();
   decide_rates();
 }

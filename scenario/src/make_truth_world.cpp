@@ -6,7 +6,7 @@
 namespace kfloc::scenario {
 
 std::unique_ptr<TruthWorld> make_truth_world(const Scenario& s) {
-  if (s.indoor()) return std::make_unique<DiffDriveRobot>(s.route, s.robot, s.truth_step);
+  if (s.indoor()) return std::make_unique<DiffDriveRobot>(s.route, s.robot, s.truth_step, s.kidnap);
   return std::make_unique<UnderwaterVehicle>(s.mission, s.truth_step);
 }
 

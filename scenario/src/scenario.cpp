@@ -70,6 +70,7 @@ void read_indoor_world(const Config& root, Scenario& s) {
   s.world = read_floor_plan(root.child("world"));
   s.route = read_route(root.child("route"));
   s.robot = read_robot(root.child("robot"));
+  if (const auto k = root.optional_child("kidnap")) s.kidnap = read_kidnap(*k);
   if (s.world.clearance(s.route.start) < s.robot.track) {
     root.child("route").child("start").fail("position", "is closer to a wall than the track");
   }
@@ -210,6 +211,7 @@ std::string resolved_yaml(const Scenario& s) {
     doc["world"] = floor_plan_to_yaml(s.world);
     doc["route"] = route_to_yaml(s.route);
     doc["robot"] = robot_to_yaml(s.robot);
+    if (s.kidnap.enabled) doc["kidnap"] = kidnap_to_yaml(s.kidnap);
   } else {
     doc["sound_speed"] = yaml_number(s.sound_speed);
     doc["mission"] = mission_to_yaml(s.mission);

@@ -192,3 +192,75 @@ TEST(IndoorScenario, RejectsALandmarkOnAWallAndAMissionBesideAWorld) {
   EXPECT_NO_THROW(parse_scenario(moved + "estimator_ekf_fixed: {model: indoor}\n",
                                           "test.yaml", "."));
 }
+
+// The kidnapped robot (kidnap.hpp): at the configured time the pose jumps by the offset and
+// rotation, the wheel speeds (what the odometry integrates) do not; before it and without it
+// the robot is the same robot.
+TEST(DiffDriveRobot, KidnappingTeleportsThePoseOnceAndKeepsTheWheelSpeeds) {
+  const Scenario s = indoor();
+  EXPECT_FALSE(s.kidnap.enabled);  // config/indoor.yaml: off unless asked for
+  KidnapSpec k;
+  k.enabled = true;
+  k.time = 10.0;
+  k.offset = Vec2(10.0, 0.0);
+  k.rotation = M_PI / 2;
+  DiffDriveRobot plain(s.route, s.robot, 0.01), kidnapped(s.route, s.robot, 0.01, k);
+  while (kidnapped.state().utime < to_utime(10.0) - to_utime(0.01)) {
+    plain.step();
+    kidnapped.step();
+    ASSERT_EQ(plain.state().position, kidnapped.state().position);
+    EXPECT_FALSE(kidnapped.kidnapped());
+  }
+  const TruthState before = kidnapped.state();
+  const double v = kidnapped.speed(), w = kidnapped.turn_rate();
+  kidnapped.step();
+  plain.step();
+  ASSERT_TRUE(kidnapped.kidnapped());
+  EXPECT_EQ(kidnapped.state().utime, to_utime(10.0));
+  // One step of motion plus the offset, the heading turned by 90 deg.
+  EXPECT_NEAR((kidnapped.state().position.head<2>() - plain.state().position.head<2>() -
+               k.offset).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(wrap_angle(kidnapped.state().attitude.z() - plain.state().attitude.z() - k.rotation),
+              0.0, 1e-12);
+  // The rates are decided after the jump (towards the same waypoint), but the speed can
+  // only change by the acceleration limit over one step: no jump in the wheel travel.
+  EXPECT_LE(std::fabs(kidnapped.speed() - v), s.robot.max_accel * 0.01 + 1e-12);
+  EXPECT_LE(std::fabs(kidnapped.turn_rate() - w), s.robot.max_turn_accel * 0.01 + 1e-12);
+  (void)before;
+  // Only once.
+  const auto p = kidnapped.state().position;
+  kidnapped.step();
+  EXPECT_LT((kidnapped.state().position - p).norm(), 0.02);
+}
+
+TEST(IndoorScenario, KidnapSectionIsReadCheckedAndWrittenBack) {
+  const std::string base =
+      "scenario: {name: t, seed: 1, duration: 10}\n"
+      "world:\n  size: [10, 10]\n  walls: [[[0, 0], [10, 0]]]\n"
+      "  landmarks: [{id: 1, position: [5.0, 2.0]}]\n"
+      "route: {start: {position: [2, 5]}, waypoints: [[8, 5]]}\nrobot: {}\n"
+      "sensors: {preset: none, odometry: {period: 0.02}, lrf: {period: 0.2}}\n";
+  const Scenario s = parse_scenario(
+      base + "kidnap: {enabled: true, time: 4.5, offset: [1.0, -2.0], rotation_deg: 90.0}\n",
+      "test.yaml", ".");
+  EXPECT_TRUE(s.kidnap.enabled);
+  EXPECT_EQ(s.kidnap.time, 4.5);
+  EXPECT_EQ(s.kidnap.offset, Vec2(1.0, -2.0));
+  EXPECT_NEAR(s.kidnap.rotation, M_PI / 2, 1e-15);
+  const Scenario again = parse_scenario(resolved_yaml(s), "again.yaml", ".");
+  EXPECT_TRUE(again.kidnap.enabled);
+  EXPECT_EQ(again.kidnap.offset, s.kidnap.offset);
+  EXPECT_NEAR(again.kidnap.rotation, s.kidnap.rotation, 1e-15);
+  const auto fails = [&](const std::string& kidnap, const std::string& key) {
+    try {
+      parse_scenario(base + kidnap, "test.yaml", ".");
+      ADD_FAILURE() << kidnap;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  fails("kidnap: {enabled: true, time: -1, offset: [1, 0], rotation_deg: 0}\n", "kidnap.time");
+  fails("kidnap: {enabled: true, time: 1, offset: [1], rotation_deg: 0}\n", "kidnap.offset");
+  fails("kidnap: {enabled: true, time: 1, offset: [1, 0]}\n", "kidnap.rotation_deg");
+  fails("kidnap: {enabled: true, time: 1, offset: [1, 0], rotation_deg: 0, at: 3}\n", "kidnap.at");
+}

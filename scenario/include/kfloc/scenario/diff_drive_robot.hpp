@@ -15,9 +15,13 @@
 //
 // truth_t of the indoor robot: position [x, y, 0], attitude [0, 0, theta],
 // velocity_world [v cos, v sin, 0], velocity_body [v, 0, 0], angular_rate [0, 0, omega].
+//
+// Kidnapping (kidnap.hpp): at the first step whose time reaches kidnap.time the pose jumps
+// by the offset and rotation; speed and turn rate are kept, so the wheels do not notice.
 
 #include <cstddef>
 
+#include "kfloc/scenario/kidnap.hpp"
 #include "kfloc/scenario/route.hpp"
 #include "kfloc/scenario/truth_world.hpp"
 
@@ -27,7 +31,8 @@ class DiffDriveRobot : public TruthWorld {
  public:
   static constexpr double kDefaultStep = 0.01;  // s
 
-  DiffDriveRobot(RouteSpec route, RobotSpec robot, double step = kDefaultStep);
+  DiffDriveRobot(RouteSpec route, RobotSpec robot, double step = kDefaultStep,
+                 KidnapSpec kidnap = {});
 
   const TruthState& state() const override { return state_; }
   void step() override;
@@ -39,6 +44,7 @@ class DiffDriveRobot : public TruthWorld {
   std::size_t waypoints_reached() const { return reached_; }
   bool stopped_at_waypoint() const { return dwell_until_ >= 0.0; }
   bool finished() const { return waypoint_ >= route_.expanded.size(); }
+  bool kidnapped() const { return kidnapped_; }
 
  private:
   void update_waypoint();
@@ -47,6 +53,8 @@ class DiffDriveRobot : public TruthWorld {
 
   RouteSpec route_;
   RobotSpec robot_;
+  KidnapSpec kidnap_;
+  bool kidnapped_ = false;
   double step_;
   Utime step_us_;
   TruthState state_;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "kfloc/scenario/floor_plan.hpp"
+#include "kfloc/scenario/kidnap.hpp"
 #include "kfloc/scenario/mission.hpp"
 #include "kfloc/scenario/route.hpp"
 #include "kfloc/scenario/sensor_params.hpp"
@@ -38,6 +39,7 @@ struct Scenario {
   FloorPlan world;            // indoor
   RouteSpec route;            // indoor
   RobotSpec robot;            // indoor
+  KidnapSpec kidnap;          // indoor: the kidnapped-robot teleport (off unless `kidnap:`)
   std::string preset;              // name of the preset the sensors came from ("none")
   bool outliers = true;            // false: every outlier probability set to 0
   bool correlated = true;          // false: every correlated sigma set to 0
