@@ -123,6 +123,15 @@ robot:
   heading_gain: 1.5        # omega command per rad of heading error, 1/s
   acceptance_radius: 0.4   # m: a waypoint counts as reached inside this distance
 
+# The kidnapped robot (issue 14; docs/sensors.md): at `time` (simulated s) the robot is picked
+# up and put down `offset` metres (world frame) away, turned by `rotation_deg`; the wheels do
+# not notice. scripts/indoor-experiments --kidnap T switches it on at T.
+kidnap:
+  enabled: false
+  time: 100.0
+  offset: [10.0, 0.0]
+  rotation_deg: 90.0
+
 sensors:
   preset: none             # the indoor sensors are configured here in full
   outliers: true           # false: no slip events, no false detections
@@ -186,6 +195,23 @@ estimator:
     position: [8.0, 20.0]
     heading: 0.0
     covariance: [0.1, 0.1, 0.02]
+  # Loss of track and relocalisation from the LRF scans (docs/models.md, "Loss of track and
+  # relocalisation"); `initial: unknown` instead of a prior localises globally.
+  relocalisation:
+    enabled: true
+    loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
+    confirm_scans: 3          # good scans after a relocalisation: tracking again
+    max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
+    min_inliers: 4            # observations the accepted pose must explain...
+    min_inlier_fraction: 0.5  # ...and this fraction of the scan's
+    margin: 1                 # inliers over every distinct other pose
+    min_baseline: 1.0         # m between the two observations of a hypothesis
+    pair_tolerance: 0.3       # m (+ inlier_slope x both ranges): pair separations agree
+    inlier_distance: 0.3      # m (+ inlier_slope x range): an observation is explained
+    inlier_slope: 0.05
+    distinct_distance: 1.0    # m and deg: poses further apart are different answers
+    distinct_angle_deg: 17.0
+    covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -222,6 +248,23 @@ estimator_ekf_fixed:
     position: [8.0, 20.0]
     heading: 0.0
     covariance: [0.1, 0.1, 0.02]
+  # Loss of track and relocalisation from the LRF scans (docs/models.md, "Loss of track and
+  # relocalisation"); `initial: unknown` instead of a prior localises globally.
+  relocalisation:
+    enabled: true
+    loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
+    confirm_scans: 3          # good scans after a relocalisation: tracking again
+    max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
+    min_inliers: 4            # observations the accepted pose must explain...
+    min_inlier_fraction: 0.5  # ...and this fraction of the scan's
+    margin: 1                 # inliers over every distinct other pose
+    min_baseline: 1.0         # m between the two observations of a hypothesis
+    pair_tolerance: 0.3       # m (+ inlier_slope x both ranges): pair separations agree
+    inlier_distance: 0.3      # m (+ inlier_slope x range): an observation is explained
+    inlier_slope: 0.05
+    distinct_distance: 1.0    # m and deg: poses further apart are different answers
+    distinct_angle_deg: 17.0
+    covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -258,6 +301,23 @@ estimator_ekf_fixed_rms:
     position: [8.0, 20.0]
     heading: 0.0
     covariance: [0.1, 0.1, 0.02]
+  # Loss of track and relocalisation from the LRF scans (docs/models.md, "Loss of track and
+  # relocalisation"); `initial: unknown` instead of a prior localises globally.
+  relocalisation:
+    enabled: true
+    loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
+    confirm_scans: 3          # good scans after a relocalisation: tracking again
+    max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
+    min_inliers: 4            # observations the accepted pose must explain...
+    min_inlier_fraction: 0.5  # ...and this fraction of the scan's
+    margin: 1                 # inliers over every distinct other pose
+    min_baseline: 1.0         # m between the two observations of a hypothesis
+    pair_tolerance: 0.3       # m (+ inlier_slope x both ranges): pair separations agree
+    inlier_distance: 0.3      # m (+ inlier_slope x range): an observation is explained
+    inlier_slope: 0.05
+    distinct_distance: 1.0    # m and deg: poses further apart are different answers
+    distinct_angle_deg: 17.0
+    covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -295,6 +355,23 @@ estimator_ekf_adaptive:
     position: [8.0, 20.0]
     heading: 0.0
     covariance: [0.1, 0.1, 0.02]
+  # Loss of track and relocalisation from the LRF scans (docs/models.md, "Loss of track and
+  # relocalisation"); `initial: unknown` instead of a prior localises globally.
+  relocalisation:
+    enabled: true
+    loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
+    confirm_scans: 3          # good scans after a relocalisation: tracking again
+    max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
+    min_inliers: 4            # observations the accepted pose must explain...
+    min_inlier_fraction: 0.5  # ...and this fraction of the scan's
+    margin: 1                 # inliers over every distinct other pose
+    min_baseline: 1.0         # m between the two observations of a hypothesis
+    pair_tolerance: 0.3       # m (+ inlier_slope x both ranges): pair separations agree
+    inlier_distance: 0.3      # m (+ inlier_slope x range): an observation is explained
+    inlier_slope: 0.05
+    distinct_distance: 1.0    # m and deg: poses further apart are different answers
+    distinct_angle_deg: 17.0
+    covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -331,6 +408,23 @@ estimator_ukf_adaptive:
     position: [8.0, 20.0]
     heading: 0.0
     covariance: [0.1, 0.1, 0.02]
+  # Loss of track and relocalisation from the LRF scans (docs/models.md, "Loss of track and
+  # relocalisation"); `initial: unknown` instead of a prior localises globally.
+  relocalisation:
+    enabled: true
+    loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
+    confirm_scans: 3          # good scans after a relocalisation: tracking again
+    max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
+    min_inliers: 4            # observations the accepted pose must explain...
+    min_inlier_fraction: 0.5  # ...and this fraction of the scan's
+    margin: 1                 # inliers over every distinct other pose
+    min_baseline: 1.0         # m between the two observations of a hypothesis
+    pair_tolerance: 0.3       # m (+ inlier_slope x both ranges): pair separations agree
+    inlier_distance: 0.3      # m (+ inlier_slope x range): an observation is explained
+    inlier_slope: 0.05
+    distinct_distance: 1.0    # m and deg: poses further apart are different answers
+    distinct_angle_deg: 17.0
+    covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -367,6 +461,23 @@ estimator_ekf_adaptive_diagonal:
     position: [8.0, 20.0]
     heading: 0.0
     covariance: [0.1, 0.1, 0.02]
+  # Loss of track and relocalisation from the LRF scans (docs/models.md, "Loss of track and
+  # relocalisation"); `initial: unknown` instead of a prior localises globally.
+  relocalisation:
+    enabled: true
+    loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
+    confirm_scans: 3          # good scans after a relocalisation: tracking again
+    max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
+    min_inliers: 4            # observations the accepted pose must explain...
+    min_inlier_fraction: 0.5  # ...and this fraction of the scan's
+    margin: 1                 # inliers over every distinct other pose
+    min_baseline: 1.0         # m between the two observations of a hypothesis
+    pair_tolerance: 0.3       # m (+ inlier_slope x both ranges): pair separations agree
+    inlier_distance: 0.3      # m (+ inlier_slope x range): an observation is explained
+    inlier_slope: 0.05
+    distinct_distance: 1.0    # m and deg: poses further apart are different answers
+    distinct_angle_deg: 17.0
+    covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:

@@ -19,11 +19,29 @@
 //         max_speed: 1.0          #   after odometry_timeout: at rest, but maybe moving at up
 //         max_turn_rate: 0.8      #   to these, m/s and rad/s (default 0)
 //     initial: {position: [x, y], heading: th, covariance: [sx, sy, sth]}   # sds or 3x3
+//     initial: unknown            # or no prior: global localisation (needs relocalisation)
+//     relocalisation:             # loss detection and relocalisation (docs/models.md);
+//       enabled: true             #   optional section, every key required when present
+//       loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}
+//       confirm_scans: 3          # good scans after a relocalisation: tracking again
+//       max_hypotheses: 2000      # scored per scan (bounds the cost)
+//       min_inliers: 4            # observations the accepted pose explains, at least
+//       min_inlier_fraction: 0.5  #   and this fraction of the scan
+//       margin: 1                 # inliers over any distinct other pose
+//       min_baseline: 1.0         # m between the two observations of a hypothesis
+//       pair_tolerance: 0.3       # m (+ inlier_slope x the two ranges): pair separations agree
+//       inlier_distance: 0.3      # m (+ inlier_slope x range): an observation is explained
+//       inlier_slope: 0.05
+//       distinct_distance: 1.0    # m, and
+//       distinct_angle_deg: 17.0  #   deg: poses further apart are different answers
+//       covariance_inflation: 4.0 # P = inflation x Gauss-Newton covariance of the pose
 //     ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
 //     sensors:
 //       odometry: {channel: SENSOR_ODOMETRY, type: odometry}
 //       lrf: {channel: SENSOR_LRF, type: landmark, noise: {covariance: ..., form: ..., slope: ...}}
+#include <cmath>
 #include <memory>
+#include <string>
 #include <set>
 
 #include "kfloc/estimator/indoor_fuser.hpp"
@@ -72,6 +90,42 @@ Process read_process(const Config& process, double& odometry_timeout) {
   return Process(track, noise);
 }
 
+int get_int_in(const Config& c, const std::string& key, int lo, int hi) {
+  const int v = c.get<int>(key);
+  if (v < lo || v > hi) {
+    c.fail(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+double get_fraction(const Config& c, const std::string& key) {
+  const double v = c.get<double>(key);
+  if (!(v > 0.0 && v <= 1.0)) c.fail(key, "must be in (0, 1]");
+  return v;
+}
+
+void read_relocalisation(const Config& r, IndoorParams& params) {
+  params.relocalisation = r.get<bool>("enabled");
+  const Config loss = r.child("loss");
+  params.loss.min_observations = get_int_in(loss, "min_observations", 1, 1000);
+  params.loss.min_fused_fraction = get_fraction(loss, "min_fused_fraction");
+  params.loss.scans = get_int_in(loss, "scans", 1, 1000);
+  params.confirm_scans = get_int_in(r, "confirm_scans", 1, 1000);
+  models::RelocaliserParams& p = params.relocaliser;
+  p.max_hypotheses = get_int_in(r, "max_hypotheses", 1, 1000000);
+  p.min_inliers = get_int_in(r, "min_inliers", 2, models::LandmarkRelocaliser::kMaxObservations);
+  p.min_inlier_fraction = get_fraction(r, "min_inlier_fraction");
+  p.margin = get_int_in(r, "margin", 0, models::LandmarkRelocaliser::kMaxObservations);
+  p.min_baseline = r.get_nonnegative("min_baseline");
+  p.pair_tolerance = r.get_positive("pair_tolerance");
+  p.inlier_distance = r.get_positive("inlier_distance");
+  p.inlier_slope = r.get_nonnegative("inlier_slope");
+  p.distinct_distance = r.get_positive("distinct_distance");
+  p.distinct_angle = r.get_positive("distinct_angle_deg") * M_PI / 180.0;
+  p.covariance_inflation = r.get_positive("covariance_inflation");
+  if (p.covariance_inflation < 1.0) r.fail("covariance_inflation", "must be >= 1");
+}
+
 void read_initial(const Config& initial, IndoorParams& params) {
   const Eigen::VectorXd p = initial.get_vector("position", 2);
   params.initial_state = filter::State<3>(p[0], p[1], initial.get<double>("heading"));
@@ -93,7 +147,17 @@ std::unique_ptr<EstimatorCore> make_indoor_estimator(const Config& scenario,
   params.association = section.get_choice("association", {"id", "nearest"}, "id") == "nearest"
                            ? AssociationMode::Nearest
                            : AssociationMode::Id;
-  read_initial(section.child("initial"), params);
+  if (const auto r = section.optional_child("relocalisation")) read_relocalisation(*r, params);
+  const YAML::Node initial = section.node()["initial"];
+  if (initial && initial.IsScalar()) {
+    section.get_choice("initial", {"unknown"});
+    if (!params.relocalisation) {
+      section.fail("initial", "unknown (global localisation) needs relocalisation.enabled: true");
+    }
+    params.global_start = true;
+  } else {
+    read_initial(section.child("initial"), params);
+  }
 
   std::vector<SensorSpec> specs;
   bool have_odometry = false, have_lrf = false;

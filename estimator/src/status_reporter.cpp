@@ -60,7 +60,9 @@ bool StatusReporter::converged() const {
 
 bool StatusReporter::changed() const {
   if (core_.initialized() != reported_initialized_ || converged() != reported_converged_ ||
-      core_.resets() != reported_resets_ || core_.clock_jumps() != reported_jumps_) {
+      core_.resets() != reported_resets_ || core_.clock_jumps() != reported_jumps_ ||
+      core_.track_state() != reported_track_ ||
+      core_.relocalisations() != reported_relocalisations_) {
     return true;
   }
   const Utime now = core_.newest();
@@ -94,6 +96,8 @@ void StatusReporter::reported() {
   reported_converged_ = converged();
   reported_resets_ = core_.resets();
   reported_jumps_ = core_.clock_jumps();
+  reported_track_ = core_.track_state();
+  reported_relocalisations_ = core_.relocalisations();
 }
 
 estimator_status_t StatusReporter::idle_status(std::int64_t seq, double silent_s) const {
@@ -155,7 +159,18 @@ estimator_status_t StatusReporter::status(std::int64_t seq) const {
     if (a.stale) stale_names += (stale_names.empty() ? "" : ", ") + spec.name;
     msg.sensors.push_back(a);
   }
-  if (!core_.initialized()) {
+  const TrackState track = core_.track_state();
+  if (track == TrackState::Lost) {
+    msg.health = estimator_status_t::HEALTH_LOST;
+    msg.message = core_.initialized()
+                      ? fmt::format("lost: relocalising from the scans ({} relocalisations so far)",
+                                    core_.relocalisations())
+                      : std::string("lost: no initial pose, localising from the scans");
+  } else if (track == TrackState::Relocalising) {
+    msg.health = estimator_status_t::HEALTH_RELOCALISING;
+    msg.message = fmt::format("relocalised (relocalisation {}): confirming with the next scans",
+                              core_.relocalisations());
+  } else if (!core_.initialized()) {
     msg.health = estimator_status_t::HEALTH_INITIALIZING;
     msg.message = "waiting for data to initialise";
   } else if (!converged()) {

@@ -5,7 +5,7 @@ kfloc_add_test(estimator kfloc_estimator_test
           input_replay_test.cpp
   LIBS kfloc_estimator)
 kfloc_add_test(estimator kfloc_estimator_indoor_test
-  SOURCES indoor_fuser_test.cpp
+  SOURCES indoor_fuser_test.cpp indoor_relocalisation_test.cpp
   LIBS kfloc_estimator)
 # Its own binary: it replaces operator new and malloc to count allocations.
 kfloc_add_test(estimator kfloc_estimator_alloc_test

@@ -24,6 +24,10 @@ struct IndoorOptions {
   double outage_from = -1.0;        // s: no odometry message in [outage_from, outage_to)
   double outage_to = -1.0;
   bool noise = true;                // false: noise-free odometry and LRF
+  // Kidnapping: at kidnap_at s the pose jumps by (dx, dy, dtheta); the odometry does not
+  // see it (the wheel travel is that of the motion before and after).
+  double kidnap_at = -1.0;
+  double kidnap_dx = 0.0, kidnap_dy = 0.0, kidnap_dtheta = 0.0;
 };
 
 struct IndoorPose {
@@ -106,6 +110,11 @@ inline IndoorDataset make_indoor_dataset(double duration_s, unsigned seed,
     p.x += chord * std::cos(p.theta + a / 2);
     p.y += chord * std::sin(p.theta + a / 2);
     p.theta = std::remainder(p.theta + a, 2.0 * pi);
+    if (opt.kidnap_at >= 0.0 && t == to_utime(opt.kidnap_at)) {
+      p.x += opt.kidnap_dx;
+      p.y += opt.kidnap_dy;
+      p.theta = std::remainder(p.theta + opt.kidnap_dtheta, 2.0 * pi);
+    }
     d.truth.push_back(p);
     dl += ds - 0.5 * track * dth;
     dr += ds + 0.5 * track * dth;

@@ -8,7 +8,8 @@ kfloc_add_test(filter kfloc_filter_alloc_test
   SOURCES no_allocation_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS kfloc_filter)
 target_include_directories(kfloc_filter_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-# Indoor models: motion and LRF Jacobians, motion covariance, association.
+# Indoor models: motion and LRF Jacobians, motion covariance, association, loss detection
+# and relocalisation.
 kfloc_add_test(filter kfloc_filter_indoor_test
-  SOURCES indoor_models_test.cpp
+  SOURCES indoor_models_test.cpp relocalisation_test.cpp
   LIBS kfloc_filter)

@@ -15,7 +15,15 @@ the mean over runs of the thesis' statistics (E, sigma, Max, RMSE of the positio
 both sides of a comparison, so the seed-to-seed variation cancels) with their 95 %
 t-intervals, and the relative RMSE improvement; consistency: full-state NEES (x, y, theta;
 3 dof) and planar position NEES (2 dof), pooled over runs, with the chi-square acceptance
-interval for the effective number of independent epochs (kfloc_py.montecarlo.run_statistics)."""
+interval for the effective number of independent epochs (kfloc_py.montecarlo.run_statistics).
+
+Loss of track and relocalisation (issue 14): `--kidnap T` switches on the scenario's kidnapping
+(the robot teleported at simulated time T by `kidnap.offset` and `kidnap.rotation_deg`), and
+every run reports per estimator `recovery_s`: the time from T until the position error stays
+under 0.05 m to the end of the run (null if it never does). `--global-start` gives every
+estimator `initial: unknown` (global localisation) and reports `convergence_s`, the same from
+t = 0. Every run also counts, from STATUS_<name>, the estimator's `losses` (entries into
+HEALTH_LOST after tracking) and `relocalisations` (entries into HEALTH_RELOCALISING)."""
 from __future__ import annotations
 
 import argparse
@@ -34,6 +42,7 @@ import yaml
 from ..common.formatting import format_interval, format_mean_ci, markdown_table
 from ..common.jsonio import finite_or_null
 from ..evaluation import consistency, evaluate
+from ..logs import reader
 from ..sensors import kinds
 from . import executors, run_statistics as mcs
 from .binaries import kfloc_binary, run_checked
@@ -75,8 +84,49 @@ THESIS = {
 
 STATS = (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("RMSE", "rmse"))
 
+RECOVERY_THRESHOLD_M = 0.05  # issue 14: "the error is back under 0.05 m"
+HEALTH_LOST, HEALTH_RELOCALISING = 4, 5  # estimator_status_t
 
-def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep: bool) -> dict:
+
+def recovery_time(t, err_norm, t0: float, threshold: float = RECOVERY_THRESHOLD_M):
+    """Seconds from t0 until the error stays below `threshold` to the end of the series (the
+    first epoch after the last one at or above it); None when the last epoch is still above
+    (never recovered) or there is no epoch after t0."""
+    t, e = np.asarray(t, dtype=float), np.asarray(err_norm, dtype=float)
+    after = t >= t0
+    if not after.any():
+        return None
+    tt, ee = t[after], e[after]
+    bad = np.flatnonzero(~(ee < threshold))  # NaN counts as not recovered
+    if len(bad) == 0:
+        return float(tt[0] - t0)
+    if bad[-1] == len(tt) - 1:
+        return None
+    return float(tt[bad[-1] + 1] - t0)
+
+
+def track_events(status_channel) -> dict:
+    """Entries into HEALTH_LOST (from another health) and into HEALTH_RELOCALISING, counted over
+    the STATUS_<name> messages (a status goes out at every change of the track state)."""
+    out = {"losses": 0, "relocalisations": 0, "lost_at_start": False}
+    if status_channel is None:
+        return out
+    previous = None
+    for m in status_channel.messages:
+        h = m.health
+        if h == HEALTH_LOST and previous != HEALTH_LOST:
+            if previous is None:
+                out["lost_at_start"] = True
+            else:
+                out["losses"] += 1
+        if h == HEALTH_RELOCALISING and previous != HEALTH_RELOCALISING:
+            out["relocalisations"] += 1
+        previous = h
+    return out
+
+
+def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep: bool,
+            kidnap=None, global_start: bool = False) -> dict:
     """Generate, replay (all INSTANCES side by side) and evaluate one seed."""
     w = pathlib.Path(workdir)
     raw, est = w / f"run_{seed:05d}_sensors.lcm", w / f"run_{seed:05d}.lcm"
@@ -96,6 +146,7 @@ def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep:
     if not keep:
         raw.unlink()
     doc, series, _ = evaluate.evaluate_log(str(est), evaluate.Options(skip=skip, crlb=False))
+    log = reader.read_log(str(est))
     if not keep:
         est.unlink()
     out = {}
@@ -109,6 +160,12 @@ def run_one(seed: int, scenario: str, workdir: str, duration, skip: float, keep:
         e["nis"] = {k: {"average": v.get("average"), "n": v.get("n"), "n_eff": v.get("n_eff"),
                         "dof": v.get("dof")} for k, v in (r.get("nis") or {}).items()}
         e["gating"] = r.get("gating")
+        t, err = s.est.t[s.idx], np.linalg.norm(s.err[:, :2], axis=1)
+        if kidnap is not None:
+            e["recovery_s"] = recovery_time(t, err, kidnap)
+        if global_start:
+            e["convergence_s"] = recovery_time(t, err, 0.0)
+        e.update(track_events(log.channel("STATUS_" + s.name)))
         out[s.name.lower()] = e  # channels are EST_<NAME IN CAPITALS>
     return {"seed": seed, "estimators": out,
             "wall": {"generate": t1 - t0, "replay": t2 - t1, "evaluate": time.monotonic() - t2}}
@@ -148,6 +205,45 @@ def summarize(runs: list) -> dict:
                       "candidate_better_in_runs": int((c < b).sum()), "runs": len(runs),
                       "significant": bool(ci[0] is not None and (ci[0] > 0 or ci[1] < 0))})
     return {"estimators": est, "comparisons": comps}
+
+
+def track_summary(runs: list, kidnap, global_start: bool) -> dict:
+    """Per estimator over the runs: recovery (or convergence) times, runs recovered within 5 s,
+    losses and relocalisations (false ones when nothing was kidnapped)."""
+    out = {}
+    for n in INSTANCES:
+        rs = [r["estimators"][n] for r in runs if n in r["estimators"]]
+        if not rs:
+            continue
+        e = {"runs": len(rs), "losses": int(sum(x["losses"] for x in rs)),
+             "relocalisations": int(sum(x["relocalisations"] for x in rs)),
+             "runs_with_relocalisation": int(sum(1 for x in rs if x["relocalisations"] > 0))}
+        for key in ("recovery_s", "convergence_s"):
+            if (key == "recovery_s" and kidnap is None) or (key == "convergence_s" and not global_start):
+                continue
+            v = [x.get(key) for x in rs]
+            ok = [x for x in v if x is not None]
+            e[key] = {"within_5s": int(sum(1 for x in ok if x <= 5.0)), "never": int(sum(1 for x in v if x is None)),
+                      "max": max(ok) if ok else None, "median": float(np.median(ok)) if ok else None,
+                      "values": v}
+        out[n] = e
+    return out
+
+
+def print_track(track: dict, out=sys.stdout):
+    rows = [["estimator", "runs", "losses", "relocalisations", "recovery <= 5 s", "recovery max (s)",
+             "convergence <= 5 s", "convergence max (s)"]]
+    for n, e in track.items():
+        r, c = e.get("recovery_s"), e.get("convergence_s")
+        fmt = lambda x: "-" if x is None else f"{x:.2f}"
+        rows.append([n, str(e["runs"]), str(e["losses"]), str(e["relocalisations"]),
+                     "-" if r is None else f"{r['within_5s']} of {e['runs']} (never: {r['never']})",
+                     "-" if r is None else fmt(r["max"]),
+                     "-" if c is None else f"{c['within_5s']} of {e['runs']} (never: {c['never']})",
+                     "-" if c is None else fmt(c["max"])])
+    print("\nLoss of track and relocalisation (recovery: error under "
+          f"{RECOVERY_THRESHOLD_M} m from then to the end of the run):", file=out)
+    print(markdown_table(rows), file=out)
 
 
 def print_summary(doc: dict, out=sys.stdout):
@@ -231,6 +327,12 @@ def main(argv=None) -> int:
     p.add_argument("--skip", type=float, default=0.0, metavar="S", help="leave out each estimator's first S seconds")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario key in a temporary copy (repeatable), e.g. sensors.lrf.known_ids=false")
+    p.add_argument("--kidnap", type=float, metavar="T",
+                   help="kidnap the robot at simulated time T (the scenario's kidnap offset and rotation); "
+                        "per run and estimator recovery_s in the JSON")
+    p.add_argument("--global-start", action="store_true",
+                   help="no initial pose (initial: unknown) for every estimator: global localisation; "
+                        "per run and estimator convergence_s in the JSON")
     p.add_argument("--json", metavar="FILE", help="write every number as JSON")
     p.add_argument("--keep", action="store_true", help="keep the temporary directory with the logs")
     p.add_argument("--fixed-sigma", action="store_true",
@@ -246,9 +348,16 @@ def main(argv=None) -> int:
     if not args.scenario.is_file():
         print(f"indoor-experiments: {args.scenario}: no such file", file=sys.stderr)
         return 2
+    if args.kidnap is not None and not args.kidnap >= 0.0:
+        p.error("--kidnap T needs T >= 0")
+    sets = list(args.sets)
+    if args.kidnap is not None:
+        sets += ["kidnap.enabled=true", f"kidnap.time={args.kidnap!r}"]
+    if args.global_start:
+        sets += [f"{section}.initial=unknown" for _, section in INSTANCES.values()]
     workdir = pathlib.Path(tempfile.mkdtemp(prefix="kfloc-indoor-"))
     try:
-        derived = derived_scenario(args.scenario, args.sets, workdir)
+        derived = derived_scenario(args.scenario, sets, workdir)
         if args.fixed_sigma:
             print(f"{fixed_sigma(derived, args.seed0, workdir):.4f}")
             return 0
@@ -258,7 +367,8 @@ def main(argv=None) -> int:
         bar = Progress(len(seeds))
         with executors.seed_pool("kfloc_py.montecarlo.indoor_experiments:run_one", derived, workdir,
                                  args.jobs, args.cluster) as pool:
-            futs = {pool.submit(s, args.duration, args.skip, args.keep): s for s in seeds}
+            futs = {pool.submit(s, args.duration, args.skip, args.keep, args.kidnap, args.global_start): s
+                    for s in seeds}
             for f in concurrent.futures.as_completed(futs):
                 try:
                     runs.append(f.result())
@@ -267,7 +377,8 @@ def main(argv=None) -> int:
                     failed.append({"seed": futs[f], "error": str(e)})
                     bar.step(f"seed {futs[f]} FAILED")
         runs.sort(key=lambda r: r["seed"])
-        doc = {"schema": SCHEMA, "scenario": str(args.scenario), "overrides": args.sets, "seeds": seeds,
+        doc = {"schema": SCHEMA, "scenario": str(args.scenario), "overrides": sets, "seeds": seeds,
+               "kidnap_s": args.kidnap, "global_start": args.global_start,
                "runs_ok": len(runs), "duration_s": args.duration, "skip_s": args.skip,
                "wall_time_s": time.monotonic() - t0, "cluster": args.cluster, "failed": failed, "instances": INSTANCES,
                "thesis": THESIS}
@@ -275,9 +386,13 @@ def main(argv=None) -> int:
             print(f"indoor-experiments: {f['error']}", file=sys.stderr)
         if runs:
             doc["summary"] = summarize(runs)
-            doc["per_run"] = [{"seed": r["seed"], "estimators": {n: {k: e[k] for k in ("mean", "std", "max", "rmse")}
+            keys = ("mean", "std", "max", "rmse", "recovery_s", "convergence_s", "losses", "relocalisations",
+                    "lost_at_start")
+            doc["per_run"] = [{"seed": r["seed"], "estimators": {n: {k: e[k] for k in keys if k in e}
                                                               for n, e in r["estimators"].items()}} for r in runs]
+            doc["summary"]["track"] = track_summary(runs, args.kidnap, args.global_start)
             print_summary(doc)
+            print_track(doc["summary"]["track"])
         if args.json:
             with open(args.json, "w") as f:
                 json.dump(finite_or_null(doc), f, indent=1, allow_nan=False)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,20 @@ class EngineCore final : public EstimatorCore {
   std::int64_t refused() const override { return engine_.refused(); }
   std::int64_t clock_jumps() const override { return engine_.clock_jumps(); }
   std::int64_t resets() const override { return engine_.fuser().resets(); }
+  TrackState track_state() const override {
+    if constexpr (kRelocalises) {
+      return engine_.fuser().track_state();
+    } else {
+      return TrackState::Tracking;
+    }
+  }
+  std::int64_t relocalisations() const override {
+    if constexpr (kRelocalises) {
+      return engine_.fuser().relocalisations();
+    } else {
+      return 0;
+    }
+  }
   const std::vector<std::string>& state_names() const override { return names_; }
   const std::vector<SensorSpec>& sensors() const override { return sensors_; }
   const std::string& model() const override { return model_; }
@@ -47,6 +62,13 @@ class EngineCore final : public EstimatorCore {
   const FusionEngine<Fuser>& engine() const { return engine_; }
 
  private:
+  template <class F, class = void>
+  struct Relocalises : std::false_type {};
+  template <class F>
+  struct Relocalises<F, std::void_t<decltype(std::declval<const F&>().track_state())>>
+      : std::true_type {};
+  static constexpr bool kRelocalises = Relocalises<Fuser>::value;
+
   // Hands each record to the sink, with the posterior (at the newest fused time) when the
   // measurement was fused.
   struct Forward {

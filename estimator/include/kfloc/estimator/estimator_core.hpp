@@ -10,6 +10,7 @@
 #include "kfloc/common/config.hpp"
 #include "kfloc/estimator/fusion_records.hpp"
 #include "kfloc/estimator/sensor_spec.hpp"
+#include "kfloc/estimator/track_state.hpp"
 
 namespace kfloc::estimator {
 
@@ -44,6 +45,9 @@ class EstimatorCore {
   // Confirmed jumps of the data clock, each of which restarted the engine.
   virtual std::int64_t clock_jumps() const = 0;
   virtual std::int64_t resets() const = 0;
+  // Loss of track and relocalisation (track_state.hpp): models without it always track.
+  virtual TrackState track_state() const { return TrackState::Tracking; }
+  virtual std::int64_t relocalisations() const { return 0; }
   virtual const std::vector<std::string>& state_names() const = 0;
   virtual const std::vector<SensorSpec>& sensors() const = 0;
   virtual const std::string& model() const = 0;

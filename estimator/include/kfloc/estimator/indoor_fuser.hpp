@@ -30,9 +30,23 @@
 // is reported as RejectedGate with that candidate's innovation (a gated false detection).
 //
 // Initialisation: the configured prior (x0, P0) at the time of the first measurement (for
-// odometry, the start of its interval).
+// odometry, the start of its interval); with `initial: unknown` (global_start) no prior: the
+// filter starts from the first scan the relocaliser accepts.
+//
+// Relocalisation (issue 14, `relocalisation` section; docs/models.md): the observations of
+// each LRF scan (one utime) are collected; when the next measurement after the scan arrives
+// the scan is finished: its candidates and fused count go to the loss detector
+// (filter/loss_detector.hpp). Once it says LOST, every finished scan is handed to the
+// relocaliser (models/landmark_relocaliser.hpp) until it accepts a pose; the filter is then
+// re-initialised at that pose and covariance at the scan's time (its observations are not
+// fused again: they made the pose) and the track is RELOCALISING until `confirm_scans` good
+// scans follow (TRACKING) or the detector fires again (LOST). While nothing fires, the
+// tracking path is the one without relocalisation, bit for bit: the scan bookkeeping only
+// counts. The scan buffer is fixed-size (part of the snapshot); the relocaliser's tables are
+// allocated at construction.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -40,10 +54,13 @@
 
 #include "kfloc/estimator/fuse_innovation.hpp"
 #include "kfloc/estimator/fusion_records.hpp"
+#include "kfloc/estimator/track_state.hpp"
 #include "kfloc/filter/gating.hpp"
+#include "kfloc/filter/loss_detector.hpp"
 #include "kfloc/filter/innovation.hpp"
 #include "kfloc/filter/measurement_noise.hpp"
 #include "kfloc/models/indoor.hpp"
+#include "kfloc/models/landmark_relocaliser.hpp"
 
 namespace kfloc::estimator {
 
@@ -59,6 +76,12 @@ struct IndoorParams {
   filter::State<3> initial_state = filter::State<3>::Zero();
   filter::Covariance<3> initial_covariance = filter::Covariance<3>::Identity();
   double odometry_timeout = 0.5;  // s
+  // Relocalisation (off unless configured).
+  bool relocalisation = false;
+  bool global_start = false;       // no prior: start from the first relocalisation
+  filter::LossDetectorParams loss;
+  models::RelocaliserParams relocaliser;
+  int confirm_scans = 3;           // good scans after a relocalisation: tracking again
 };
 
 template <class Filter>
@@ -71,7 +94,14 @@ class IndoorFuser {
       : prototype_(prototype),
         filter_(prototype),
         params_(std::move(params)),
-        gate_(params_.gate_probability) {}
+        gate_(params_.gate_probability),
+        loss_(params_.loss) {
+    if (params_.relocalisation) {
+      relocaliser_ = models::LandmarkRelocaliser(params_.landmarks, params_.lrf_noise,
+                                                 params_.relocaliser);
+    }
+    if (params_.global_start) track_ = TrackState::Lost;
+  }
 
   static const char* frame() { return "floor"; }
   static std::vector<std::string> state_names() { return {"x", "y", "theta"}; }
@@ -85,12 +115,27 @@ class IndoorFuser {
   // candidate outside the gate), and nearest-neighbour choices with several candidates inside.
   std::int64_t unassociated() const { return unassociated_; }
   std::int64_t ambiguous() const { return ambiguous_; }
+  // Relocalisation: the track's state, accepted relocalisations, detected losses.
+  TrackState track_state() const { return track_; }
+  std::int64_t relocalisations() const { return relocalisations_; }
+  std::int64_t losses() const { return losses_; }
 
   // The latest odometry rate: extrapolation beyond the last interval uses it.
   struct Rate {
     models::OdometryIncrement per_second;  // ds/dt, dth/dt
     Utime end = 0;
     bool known = false;
+  };
+
+  // The observations of the LRF scan being received (one utime), for the loss detector and
+  // the relocaliser.
+  struct Scan {
+    bool open = false;
+    Utime utime = 0;
+    int candidates = 0;  // observations that could update the filter (Fused or RejectedGate)
+    int fused = 0;
+    int count = 0;       // kept in `observations` (at most kMaxObservations)
+    std::array<models::ScanObservation, models::LandmarkRelocaliser::kMaxObservations> observations{};
   };
 
   // Everything apply() changes, for the engine's rewinds: fixed size, copied without
@@ -101,6 +146,11 @@ class IndoorFuser {
     Utime time = 0;
     Rate rate;
     std::int64_t resets = 0, unassociated = 0, ambiguous = 0;
+    Scan scan;
+    filter::LossDetector loss;
+    TrackState track = TrackState::Tracking;
+    int good_run = 0;
+    std::int64_t relocalisations = 0, losses = 0;
   };
   void save(Snapshot& s) const {
     s.filter = filter_;
@@ -110,6 +160,12 @@ class IndoorFuser {
     s.resets = resets_;
     s.unassociated = unassociated_;
     s.ambiguous = ambiguous_;
+    s.scan = scan_;
+    s.loss = loss_;
+    s.track = track_;
+    s.good_run = good_run_;
+    s.relocalisations = relocalisations_;
+    s.losses = losses_;
   }
   void restore(const Snapshot& s) {
     filter_ = s.filter;
@@ -119,6 +175,12 @@ class IndoorFuser {
     resets_ = s.resets;
     unassociated_ = s.unassociated;
     ambiguous_ = s.ambiguous;
+    scan_ = s.scan;
+    loss_ = s.loss;
+    track_ = s.track;
+    good_run_ = s.good_run;
+    relocalisations_ = s.relocalisations;
+    losses_ = s.losses;
   }
 
   void apply(const Measurement& m, UpdateRecord& out) {
@@ -126,12 +188,26 @@ class IndoorFuser {
     out.kind = m.kind;
     out.id = m.id;
     out.utime = m.utime;
+    if (params_.relocalisation && scan_.open &&
+        (m.kind != SensorKind::Landmark || m.utime != scan_.utime)) {
+      finish_scan();
+    }
     switch (m.kind) {
       case SensorKind::Odometry:
+        if (waiting_for_pose()) {
+          take_rate(m, out);
+          return;
+        }
         apply_odometry(m, out);
         return;
       case SensorKind::Landmark:
+        if (waiting_for_pose()) {
+          collect(m, out);
+          out.result = FuseResult::Initialising;
+          return;
+        }
         apply_landmark(m, out);
+        if (params_.relocalisation) collect(m, out);
         return;
       default:
         out.result = FuseResult::RejectedInvalid;
@@ -163,9 +239,77 @@ class IndoorFuser {
     initialized_ = false;
     filter_ = prototype_;
     rate_.known = false;
+    scan_.open = false;
+    loss_.reset();
+    good_run_ = 0;
+    track_ = params_.global_start ? TrackState::Lost : TrackState::Tracking;
   }
 
  private:
+  // Global localisation before the first accepted pose: no prior to start from.
+  bool waiting_for_pose() const { return params_.global_start && !initialized_; }
+
+  // Before the first pose the odometry only tells the rate (for the extrapolation from the
+  // relocalised scan to the next odometry).
+  void take_rate(const Measurement& m, UpdateRecord& out) {
+    const double dt = m.aux;
+    if (!(dt > 0.0)) {
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    const models::OdometryIncrement u = params_.process.from_wheels(m.z[OdometryZ::delta_left],
+                                                                 m.z[OdometryZ::delta_right]);
+    rate_.per_second = {u.ds / dt, u.dth / dt};
+    rate_.end = m.utime;
+    rate_.known = true;
+    out.result = FuseResult::Initialising;
+  }
+
+  // One observation of the current scan (opened by its first observation).
+  void collect(const Measurement& m, const UpdateRecord& out) {
+    if (!scan_.open) {
+      scan_.open = true;
+      scan_.utime = m.utime;
+      scan_.candidates = scan_.fused = scan_.count = 0;
+    }
+    if (out.result == FuseResult::Fused || out.result == FuseResult::RejectedGate) {
+      ++scan_.candidates;
+      if (out.result == FuseResult::Fused) ++scan_.fused;
+    }
+    if (scan_.count < static_cast<int>(scan_.observations.size()) && m.finite()) {
+      scan_.observations[static_cast<std::size_t>(scan_.count++)] = {
+          m.z[LandmarkZ::range], m.z[LandmarkZ::bearing], m.id};
+    }
+  }
+
+  // The scan is complete: judge it, and relocalise from it while lost.
+  void finish_scan() {
+    scan_.open = false;
+    if (!waiting_for_pose()) {
+      const auto verdict = loss_.scan(scan_.candidates, scan_.fused);
+      if (track_ == TrackState::Relocalising && verdict == filter::LossDetector::Verdict::Good &&
+          ++good_run_ >= params_.confirm_scans) {
+        track_ = TrackState::Tracking;
+      }
+      if (track_ != TrackState::Lost && loss_.lost()) {
+        track_ = TrackState::Lost;
+        ++losses_;
+      }
+    }
+    if (track_ != TrackState::Lost) return;
+    const models::Relocalisation r =
+        relocaliser_.relocalise(scan_.observations.data(), scan_.count);
+    if (!r.found) return;
+    if (!filter_.initialize(r.x, r.P)) return;
+    initialized_ = true;
+    time_ = std::max(time_, scan_.utime);  // the pose is the scan's: nothing before it matters
+    if (!rate_.known) rate_.end = time_;   // no odometry yet: what follows is extrapolated
+    loss_.reset();
+    good_run_ = 0;
+    track_ = TrackState::Relocalising;
+    ++relocalisations_;
+  }
+
   void apply_odometry(const Measurement& m, UpdateRecord& out) {
     const double dt = m.aux;
     if (!(dt > 0.0)) {
@@ -292,6 +436,13 @@ class IndoorFuser {
   std::int64_t resets_ = 0;
   std::int64_t unassociated_ = 0;
   std::int64_t ambiguous_ = 0;
+  models::LandmarkRelocaliser relocaliser_;  // configuration and scratch: not in snapshots
+  Scan scan_;
+  filter::LossDetector loss_;
+  TrackState track_ = TrackState::Tracking;
+  int good_run_ = 0;
+  std::int64_t relocalisations_ = 0;
+  std::int64_t losses_ = 0;
 };
 
 }  // namespace kfloc::estimator

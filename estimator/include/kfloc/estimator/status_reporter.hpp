@@ -1,6 +1,7 @@
 #pragma once
 // STATUS_<name>: the estimator's health (INITIALIZING until the position has converged,
-// DEGRADED while a sensor is stale, OK), each sensor's counts and last innovation, and when
+// DEGRADED while a sensor is stale, OK; LOST and RELOCALISING from a model that relocalises,
+// track_state.hpp), each sensor's counts and last innovation, and when
 // a status is due: at its own ticks of the data clock, and at once when something changed
 // (a sensor turned stale or recovered, the filter (re)initialised or converged, the data
 // clock jumped).
@@ -68,6 +69,8 @@ class StatusReporter {
   double position_sigma_ = 0.0;  // of the last fused estimate, m (0: none since (re)init)
   bool reported_initialized_ = false, reported_converged_ = false;
   std::int64_t reported_resets_ = 0, reported_jumps_ = 0;
+  TrackState reported_track_ = TrackState::Tracking;
+  std::int64_t reported_relocalisations_ = 0;
   double latency_sum_ = 0.0, latency_max_ = 0.0;
   std::int64_t latency_count_ = 0;
 };
