@@ -201,6 +201,8 @@ estimator:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
+    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -254,6 +256,8 @@ estimator_ekf_fixed:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
+    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -307,6 +311,8 @@ estimator_ekf_fixed_rms:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
+    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -361,6 +367,8 @@ estimator_ekf_adaptive:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
+    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -414,6 +422,8 @@ estimator_ukf_adaptive:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
+    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -467,6 +477,8 @@ estimator_ekf_adaptive_diagonal:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
+    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's

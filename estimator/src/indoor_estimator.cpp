@@ -24,6 +24,8 @@
 //       enabled: true             #   optional section, every key required when present
 //       loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}
 //       confirm_scans: 3          # good scans after a relocalisation: tracking again
+//       keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's
+//       keep_angle_deg: 3.0       #   keeps the track (the loss was a false alarm)
 //       max_hypotheses: 2000      # scored per scan (bounds the cost)
 //       min_inliers: 4            # observations the accepted pose explains, at least
 //       min_inlier_fraction: 0.5  #   and this fraction of the scan
@@ -111,6 +113,8 @@ void read_relocalisation(const Config& r, IndoorParams& params) {
   params.loss.min_fused_fraction = get_fraction(loss, "min_fused_fraction");
   params.loss.scans = get_int_in(loss, "scans", 1, 1000);
   params.confirm_scans = get_int_in(r, "confirm_scans", 1, 1000);
+  params.keep_distance = r.get_nonnegative("keep_distance");
+  params.keep_angle = r.get_nonnegative("keep_angle_deg") * M_PI / 180.0;
   models::RelocaliserParams& p = params.relocaliser;
   p.max_hypotheses = get_int_in(r, "max_hypotheses", 1, 1000000);
   p.min_inliers = get_int_in(r, "min_inliers", 2, models::LandmarkRelocaliser::kMaxObservations);

@@ -22,6 +22,8 @@ constexpr const char* kRelocalisation = R"(
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}
     confirm_scans: 3
+    keep_distance: 0.2
+    keep_angle_deg: 3.0
     max_hypotheses: 2000
     min_inliers: 4
     min_inlier_fraction: 0.5
@@ -129,6 +131,26 @@ TEST_P(IndoorRelocalisation, ANormalRunNeverRelocalises) {
   EXPECT_EQ(core->relocalisations(), 0);
   EXPECT_FALSE(rec.states_seen[static_cast<int>(TrackState::Lost)]);
   EXPECT_LT(rec.worst_after(10.0), 0.06);
+}
+
+// An over-confident filter (fixed R at the short-range sigma, 0.02 m, against 0.02 + 0.01 d
+// up to 0.17 m) rejects many good observations, and the loss rule fires on it; the
+// relocalised pose then agrees with the filter's (its track is right), so it is kept: no
+// re-initialisation. (In config/indoor.yaml's ekf_fixed this happened ~90 times per 420 s
+// run before the agreement test.)
+TEST(IndoorRelocalisationConfig, AnOverconfidentFilterIsNotRelocalisedWhileOnTrack) {
+  testing::IndoorOptions opt;
+  opt.false_rate = 0.3;
+  const auto data = testing::make_indoor_dataset(120.0, 46, opt);
+  std::string s = scenario("id");
+  const std::string adaptive = "form: linear,\n              slope: [0.01, 0.0]}";
+  ASSERT_NE(s.find(adaptive), std::string::npos);
+  s.replace(s.find(adaptive), adaptive.size(), "form: fixed}");
+  auto core = make_estimator(Config::parse(s, "reloc-test"), "ekf");
+  Recorder rec(data, *core);
+  for (const auto& m : data.measurements) core->push(m, rec);
+  EXPECT_EQ(core->relocalisations(), 0);
+  EXPECT_LT(rec.worst_after(10.0), 0.2);
 }
 
 // No initial pose: LOST (uninitialised) until the first accepted scan, converged within 5 s.

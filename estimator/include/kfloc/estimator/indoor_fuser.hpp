@@ -43,7 +43,9 @@
 // scans follow (TRACKING) or the detector fires again (LOST). While nothing fires, the
 // tracking path is the one without relocalisation, bit for bit: the scan bookkeeping only
 // counts. The scan buffer is fixed-size (part of the snapshot); the relocaliser's tables are
-// allocated at construction.
+// allocated at construction. A relocalised pose that agrees with the filter's (chi-square on
+// their difference) does not re-initialise: the loss was a false alarm (an over-confident
+// filter whose gate rejects good observations), and the track is kept.
 
 #include <algorithm>
 #include <array>
@@ -82,6 +84,8 @@ struct IndoorParams {
   filter::LossDetectorParams loss;
   models::RelocaliserParams relocaliser;
   int confirm_scans = 3;           // good scans after a relocalisation: tracking again
+  double keep_distance = 0.2;      // m: a relocalised pose this close to the filter's...
+  double keep_angle = 0.05;        // rad: ...and this: the track is kept (a false alarm)
 };
 
 template <class Filter>
@@ -119,6 +123,8 @@ class IndoorFuser {
   TrackState track_state() const { return track_; }
   std::int64_t relocalisations() const { return relocalisations_; }
   std::int64_t losses() const { return losses_; }
+  // Losses the relocaliser did not confirm: the scan's pose was the filter's.
+  std::int64_t false_alarms() const { return false_alarms_; }
 
   // The latest odometry rate: extrapolation beyond the last interval uses it.
   struct Rate {
@@ -150,7 +156,7 @@ class IndoorFuser {
     filter::LossDetector loss;
     TrackState track = TrackState::Tracking;
     int good_run = 0;
-    std::int64_t relocalisations = 0, losses = 0;
+    std::int64_t relocalisations = 0, losses = 0, false_alarms = 0;
   };
   void save(Snapshot& s) const {
     s.filter = filter_;
@@ -166,6 +172,7 @@ class IndoorFuser {
     s.good_run = good_run_;
     s.relocalisations = relocalisations_;
     s.losses = losses_;
+    s.false_alarms = false_alarms_;
   }
   void restore(const Snapshot& s) {
     filter_ = s.filter;
@@ -181,6 +188,7 @@ class IndoorFuser {
     good_run_ = s.good_run;
     relocalisations_ = s.relocalisations;
     losses_ = s.losses;
+    false_alarms_ = s.false_alarms;
   }
 
   void apply(const Measurement& m, UpdateRecord& out) {
@@ -282,6 +290,25 @@ class IndoorFuser {
     }
   }
 
+  // The relocalised pose and the filter's are the same pose: they are within keep_distance and
+  // keep_angle of each other, or their difference d passes the chi-square test of two
+  // independent estimates, d' (P_filter + P_reloc)^-1 d <= 16.27 (3 dof, 0.999). Then the
+  // detector fired on a filter whose innovations are inconsistent (an over-confident P, e.g. a
+  // fixed R far below the sensor's real noise; its relocalised P is over-confident too, as it
+  // uses the same R) but whose pose is right: it keeps its track.
+  bool agrees_with_track(const models::Relocalisation& r) const {
+    constexpr double kAgreeGate = 16.27;
+    filter::Vector<3> d = filter_.state() - r.x;
+    d[2] = filter::wrap_angle(d[2]);
+    if (d.head<2>().norm() <= params_.keep_distance && std::fabs(d[2]) <= params_.keep_angle) {
+      return true;
+    }
+    const filter::Covariance<3> S = filter_.covariance() + r.P;
+    const Eigen::LDLT<filter::Covariance<3>> ldlt(S);
+    if (ldlt.info() != Eigen::Success) return false;
+    return d.dot(ldlt.solve(d)) <= kAgreeGate;
+  }
+
   // The scan is complete: judge it, and relocalise from it while lost.
   void finish_scan() {
     scan_.open = false;
@@ -300,6 +327,12 @@ class IndoorFuser {
     const models::Relocalisation r =
         relocaliser_.relocalise(scan_.observations.data(), scan_.count);
     if (!r.found) return;
+    if (initialized_ && agrees_with_track(r)) {  // the scan confirms the track: a false alarm
+      loss_.reset();
+      track_ = TrackState::Tracking;
+      ++false_alarms_;
+      return;
+    }
     if (!filter_.initialize(r.x, r.P)) return;
     initialized_ = true;
     time_ = std::max(time_, scan_.utime);  // the pose is the scan's: nothing before it matters
@@ -443,6 +476,7 @@ class IndoorFuser {
   int good_run_ = 0;
   std::int64_t relocalisations_ = 0;
   std::int64_t losses_ = 0;
+  std::int64_t false_alarms_ = 0;
 };
 
 }  // namespace kfloc::estimator

@@ -14,11 +14,12 @@ struct ScenarioOptions {
   std::string config;
   std::optional<long long> seed;
   std::optional<double> duration;
+  std::optional<double> kidnap;  // s: kidnapping on at this time (indoor)
 };
 
-// Adds --config (required), --seed and, when `with_duration`, --duration.
+// Adds --config (required), --seed and, when `with_duration`, --duration and --kidnap.
 void add_scenario_options(CLI::App& app, ScenarioOptions& options, bool with_duration);
-// Loads the scenario and applies --seed / --duration.
+// Loads the scenario and applies --seed / --duration / --kidnap.
 Scenario load_with_options(const ScenarioOptions& options);
 
 }  // namespace kfloc::scenario
