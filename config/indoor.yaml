@@ -201,8 +201,8 @@ estimator:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
-    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
-    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
+    keep_distance: 0.5        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 5.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -214,6 +214,8 @@ estimator:
     distinct_distance: 1.0    # m and deg: poses further apart are different answers
     distinct_angle_deg: 17.0
     covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
+    min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2): a floor for filters whose
+    min_heading_sigma_deg: 1.0 #  R is over-confident (their fit is too)
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -256,8 +258,8 @@ estimator_ekf_fixed:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
-    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
-    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
+    keep_distance: 0.5        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 5.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -269,6 +271,8 @@ estimator_ekf_fixed:
     distinct_distance: 1.0    # m and deg: poses further apart are different answers
     distinct_angle_deg: 17.0
     covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
+    min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2): a floor for filters whose
+    min_heading_sigma_deg: 1.0 #  R is over-confident (their fit is too)
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -311,8 +315,8 @@ estimator_ekf_fixed_rms:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
-    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
-    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
+    keep_distance: 0.5        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 5.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -324,6 +328,8 @@ estimator_ekf_fixed_rms:
     distinct_distance: 1.0    # m and deg: poses further apart are different answers
     distinct_angle_deg: 17.0
     covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
+    min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2): a floor for filters whose
+    min_heading_sigma_deg: 1.0 #  R is over-confident (their fit is too)
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -367,8 +373,8 @@ estimator_ekf_adaptive:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
-    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
-    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
+    keep_distance: 0.5        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 5.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -380,6 +386,8 @@ estimator_ekf_adaptive:
     distinct_distance: 1.0    # m and deg: poses further apart are different answers
     distinct_angle_deg: 17.0
     covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
+    min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2): a floor for filters whose
+    min_heading_sigma_deg: 1.0 #  R is over-confident (their fit is too)
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -422,8 +430,8 @@ estimator_ukf_adaptive:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
-    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
-    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
+    keep_distance: 0.5        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 5.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -435,6 +443,8 @@ estimator_ukf_adaptive:
     distinct_distance: 1.0    # m and deg: poses further apart are different answers
     distinct_angle_deg: 17.0
     covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
+    min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2): a floor for filters whose
+    min_heading_sigma_deg: 1.0 #  R is over-confident (their fit is too)
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:
@@ -477,8 +487,8 @@ estimator_ekf_adaptive_diagonal:
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}   # 5 bad scans in a row: lost
     confirm_scans: 3          # good scans after a relocalisation: tracking again
-    keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's keeps
-    keep_angle_deg: 3.0       #   the track (the loss was a false alarm; also a chi-square test)
+    keep_distance: 0.5        # m and deg: a relocalised pose this close to the filter's keeps
+    keep_angle_deg: 5.0       #   the track (the loss was a false alarm; also a chi-square test)
     max_hypotheses: 2000      # pose hypotheses scored per scan (bounds the cost)
     min_inliers: 4            # observations the accepted pose must explain...
     min_inlier_fraction: 0.5  # ...and this fraction of the scan's
@@ -490,6 +500,8 @@ estimator_ekf_adaptive_diagonal:
     distinct_distance: 1.0    # m and deg: poses further apart are different answers
     distinct_angle_deg: 17.0
     covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
+    min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2): a floor for filters whose
+    min_heading_sigma_deg: 1.0 #  R is over-confident (their fit is too)
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:

@@ -24,8 +24,8 @@
 //       enabled: true             #   optional section, every key required when present
 //       loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}
 //       confirm_scans: 3          # good scans after a relocalisation: tracking again
-//       keep_distance: 0.2        # m and deg: a relocalised pose this close to the filter's
-//       keep_angle_deg: 3.0       #   keeps the track (the loss was a false alarm)
+//       keep_distance: 0.5        # m and deg: a relocalised pose this close to the filter's
+//       keep_angle_deg: 5.0       #   keeps the track (the loss was a false alarm)
 //       max_hypotheses: 2000      # scored per scan (bounds the cost)
 //       min_inliers: 4            # observations the accepted pose explains, at least
 //       min_inlier_fraction: 0.5  #   and this fraction of the scan
@@ -37,6 +37,8 @@
 //       distinct_distance: 1.0    # m, and
 //       distinct_angle_deg: 17.0  #   deg: poses further apart are different answers
 //       covariance_inflation: 4.0 # P = inflation x Gauss-Newton covariance of the pose
+//       min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2)
+//       min_heading_sigma_deg: 1.0
 //     ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
 //     sensors:
 //       odometry: {channel: SENSOR_ODOMETRY, type: odometry}
@@ -128,6 +130,8 @@ void read_relocalisation(const Config& r, IndoorParams& params) {
   p.distinct_angle = r.get_positive("distinct_angle_deg") * M_PI / 180.0;
   p.covariance_inflation = r.get_positive("covariance_inflation");
   if (p.covariance_inflation < 1.0) r.fail("covariance_inflation", "must be >= 1");
+  p.min_position_sigma = r.get_nonnegative("min_position_sigma");
+  p.min_heading_sigma = r.get_nonnegative("min_heading_sigma_deg") * M_PI / 180.0;
 }
 
 void read_initial(const Config& initial, IndoorParams& params) {

@@ -22,8 +22,8 @@ constexpr const char* kRelocalisation = R"(
     enabled: true
     loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}
     confirm_scans: 3
-    keep_distance: 0.2
-    keep_angle_deg: 3.0
+    keep_distance: 0.5
+    keep_angle_deg: 5.0
     max_hypotheses: 2000
     min_inliers: 4
     min_inlier_fraction: 0.5
@@ -35,6 +35,8 @@ constexpr const char* kRelocalisation = R"(
     distinct_distance: 1.0
     distinct_angle_deg: 17.0
     covariance_inflation: 4.0
+    min_position_sigma: 0.05
+    min_heading_sigma_deg: 1.0
 )";
 
 // The synthetic scenario with the relocalisation section (and optionally no initial pose).

@@ -84,8 +84,8 @@ struct IndoorParams {
   filter::LossDetectorParams loss;
   models::RelocaliserParams relocaliser;
   int confirm_scans = 3;           // good scans after a relocalisation: tracking again
-  double keep_distance = 0.2;      // m: a relocalised pose this close to the filter's...
-  double keep_angle = 0.05;        // rad: ...and this: the track is kept (a false alarm)
+  double keep_distance = 0.5;      // m: a relocalised pose this close to the filter's...
+  double keep_angle = 0.0873;      // rad: ...and this: the track is kept (a false alarm)
 };
 
 template <class Filter>

@@ -31,7 +31,8 @@
 // `margin` more than every distinct other hypothesis (an ambiguous scan is not used: the next
 // scan, from a moved robot, is tried instead). Its covariance is the Gauss-Newton
 // information's inverse times covariance_inflation (the quality of the fit: few or far
-// landmarks give a wide P), so the filter re-initialised with it accepts the next scans.
+// landmarks give a wide P) plus a floor diag(min_position_sigma^2, .., min_heading_sigma^2),
+// so the filter re-initialised with it accepts the next scans.
 //
 // Cost per scan, bounded whatever the scan holds: at most kMaxObservations observations are
 // used, at most max_hypotheses hypotheses are scored, each against every observation and
@@ -75,6 +76,10 @@ struct RelocaliserParams {
   double distinct_distance = 1.0;    // m: hypotheses further apart are different answers
   double distinct_angle = 0.3;       // rad
   double covariance_inflation = 4.0; // P = inflation x (Gauss-Newton information)^-1
+  double min_position_sigma = 0.05;  // m, and
+  double min_heading_sigma = 0.0175; // rad: added in quadrature (P += diag(s^2)), so that a
+                                     // filter with an over-confident R is not re-initialised
+                                     // over-confident
 };
 
 struct Relocalisation {
@@ -390,6 +395,9 @@ class LandmarkRelocaliser {
         return;
       }
       filter::Covariance<3> P = P_fit * params_.covariance_inflation;
+      P.diagonal() += filter::Vector<3>(params_.min_position_sigma * params_.min_position_sigma,
+                                        params_.min_position_sigma * params_.min_position_sigma,
+                                        params_.min_heading_sigma * params_.min_heading_sigma);
       P = 0.5 * (P + P.transpose()).eval();
       if (!P.allFinite() || Eigen::LLT<filter::Covariance<3>>(P).info() != Eigen::Success) {
         cand.refined = false;
