@@ -273,6 +273,10 @@ estimator_ekf_fixed:
     covariance_inflation: 4.0 # P = 4 x the Gauss-Newton covariance of the fitted pose
     min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2): a floor for filters whose
     min_heading_sigma_deg: 1.0 #  R is over-confident (their fit is too)
+    # This filter's R (0.02 m at every range) is its experiment, not the LRF: the relocaliser
+    # scores and fits with the LRF's design (as the adaptive sections), so that it does not
+    # accept a wrong pose because the far landmarks fail a gate 15x too tight
+    noise: {covariance: [[0.0004, 5.23599e-05], [5.23599e-05, 7.61544e-05]], form: linear, slope: [0.01, 0.0]}
   ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   sensors:

@@ -39,6 +39,8 @@
 //       covariance_inflation: 4.0 # P = inflation x Gauss-Newton covariance of the pose
 //       min_position_sigma: 0.05  #   + diag(0.05^2, 0.05^2, (1 deg)^2)
 //       min_heading_sigma_deg: 1.0
+//       noise: {covariance: ..., form: ..., slope: ...}   # optional: the LRF noise the
+//                                 #   relocaliser scores and fits with (default: the filter's)
 //     ukf: {alpha: 1.0, beta: 2.0, kappa: 0.0}
 //     sensors:
 //       odometry: {channel: SENSOR_ODOMETRY, type: odometry}
@@ -132,6 +134,7 @@ void read_relocalisation(const Config& r, IndoorParams& params) {
   if (p.covariance_inflation < 1.0) r.fail("covariance_inflation", "must be >= 1");
   p.min_position_sigma = r.get_nonnegative("min_position_sigma");
   p.min_heading_sigma = r.get_nonnegative("min_heading_sigma_deg") * M_PI / 180.0;
+  if (r.has("noise")) params.relocaliser_noise = read_noise<2>(r.child("noise"));
 }
 
 void read_initial(const Config& initial, IndoorParams& params) {

@@ -50,6 +50,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -83,6 +84,8 @@ struct IndoorParams {
   bool global_start = false;       // no prior: start from the first relocalisation
   filter::LossDetectorParams loss;
   models::RelocaliserParams relocaliser;
+  // The LRF noise the relocaliser scores and fits with; none: the filter's (lrf_noise).
+  std::optional<filter::MeasurementNoise<2>> relocaliser_noise;
   int confirm_scans = 3;           // good scans after a relocalisation: tracking again
   double keep_distance = 0.5;      // m: a relocalised pose this close to the filter's...
   double keep_angle = 0.0873;      // rad: ...and this: the track is kept (a false alarm)
@@ -101,8 +104,10 @@ class IndoorFuser {
         gate_(params_.gate_probability),
         loss_(params_.loss) {
     if (params_.relocalisation) {
-      relocaliser_ = models::LandmarkRelocaliser(params_.landmarks, params_.lrf_noise,
-                                                 params_.relocaliser);
+      relocaliser_ = models::LandmarkRelocaliser(
+          params_.landmarks,
+          params_.relocaliser_noise ? *params_.relocaliser_noise : params_.lrf_noise,
+          params_.relocaliser);
     }
     if (params_.global_start) track_ = TrackState::Lost;
   }
@@ -324,8 +329,9 @@ class IndoorFuser {
       }
     }
     if (track_ != TrackState::Lost) return;
-    const models::Relocalisation r =
-        relocaliser_.relocalise(scan_.observations.data(), scan_.count);
+    const filter::State<3> current = filter_.state();
+    const models::Relocalisation r = relocaliser_.relocalise(
+        scan_.observations.data(), scan_.count, initialized_ ? &current : nullptr);
     if (!r.found) return;
     if (initialized_ && agrees_with_track(r)) {  // the scan confirms the track: a false alarm
       loss_.reset();

@@ -35,7 +35,7 @@
 // so the filter re-initialised with it accepts the next scans.
 //
 // Cost per scan, bounded whatever the scan holds: at most kMaxObservations observations are
-// used, at most max_hypotheses hypotheses are scored, each against every observation and
+// used, at most max_hypotheses hypotheses (and the current pose) are scored, each against every observation and
 // landmark: O(max_hypotheses kMaxObservations landmarks). Memory: the pair table and scratch
 // are allocated at construction; relocalise() allocates nothing.
 
@@ -127,7 +127,11 @@ class LandmarkRelocaliser {
   std::size_t landmark_count() const { return landmarks_.size(); }
 
   // The pose explaining the scan best, if it is good and unambiguous enough (see above).
-  Relocalisation relocalise(const ScanObservation* observations, int count) {
+  // `current`, when given (the filter's pose while it still has one), competes as one more
+  // hypothesis: another pose is accepted only if it explains `margin` more observations than
+  // the current one, so an ambiguous scan cannot move a filter that is on track.
+  Relocalisation relocalise(const ScanObservation* observations, int count,
+                            const filter::State<3>* current = nullptr) {
     Relocalisation out;
     if (landmarks_.size() < 2 || observations == nullptr) return out;
     // The usable observations: finite, positive range; at most kMaxObservations.
@@ -199,6 +203,13 @@ class LandmarkRelocaliser {
           ++scored;
         }
       }
+    }
+    if (current != nullptr && current->allFinite()) {
+      Candidate cand;
+      cand.x = *current;
+      score(cand);
+      insert(cand);
+      ++scored;
     }
     out.hypotheses = scored;
     if (top_count_ == 0) return out;
