@@ -9,7 +9,7 @@ kfloc_add_test(estimator kfloc_estimator_indoor_test
   LIBS kfloc_estimator)
 # Its own binary: it replaces operator new and malloc to count allocations.
 kfloc_add_test(estimator kfloc_estimator_alloc_test
-  SOURCES engine_allocation_test.cpp log_replay_allocation_test.cpp
+  SOURCES engine_allocation_test.cpp log_replay_allocation_test.cpp relocalisation_allocation_test.cpp
           ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS kfloc_estimator)
 target_include_directories(kfloc_estimator_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

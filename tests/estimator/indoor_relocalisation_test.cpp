@@ -17,38 +17,8 @@
 namespace kfloc::estimator {
 namespace {
 
-constexpr const char* kRelocalisation = R"(
-  relocalisation:
-    enabled: true
-    loss: {min_observations: 3, min_fused_fraction: 0.5, scans: 5}
-    confirm_scans: 3
-    keep_distance: 0.5
-    keep_angle_deg: 5.0
-    max_hypotheses: 2000
-    min_inliers: 4
-    min_inlier_fraction: 0.5
-    margin: 1
-    min_baseline: 1.0
-    pair_tolerance: 0.3
-    inlier_distance: 0.3
-    inlier_slope: 0.05
-    distinct_distance: 1.0
-    distinct_angle_deg: 17.0
-    covariance_inflation: 4.0
-    min_position_sigma: 0.05
-    min_heading_sigma_deg: 1.0
-)";
-
-// The synthetic scenario with the relocalisation section (and optionally no initial pose).
 std::string scenario(const std::string& association, bool global_start = false) {
-  std::string s = testing::indoor_scenario(association);
-  const std::string ukf = "  ukf: {alpha";
-  s.insert(s.find(ukf), std::string(kRelocalisation).substr(1));
-  if (global_start) {
-    const auto at = s.find("  initial: {");
-    s.replace(at, s.find('\n', at) - at, "  initial: unknown");
-  }
-  return s;
+  return testing::indoor_scenario_with_relocalisation(association, global_start);
 }
 
 // Position error of every fused posterior, and the track states seen.
