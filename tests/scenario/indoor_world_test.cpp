@@ -211,7 +211,6 @@ TEST(DiffDriveRobot, KidnappingTeleportsThePoseOnceAndKeepsTheWheelSpeeds) {
     ASSERT_EQ(plain.state().position, kidnapped.state().position);
     EXPECT_FALSE(kidnapped.kidnapped());
   }
-  const TruthState before = kidnapped.state();
   const double v = kidnapped.speed(), w = kidnapped.turn_rate();
   kidnapped.step();
   plain.step();
@@ -226,7 +225,6 @@ TEST(DiffDriveRobot, KidnappingTeleportsThePoseOnceAndKeepsTheWheelSpeeds) {
   // only change by the acceleration limit over one step: no jump in the wheel travel.
   EXPECT_LE(std::fabs(kidnapped.speed() - v), s.robot.max_accel * 0.01 + 1e-12);
   EXPECT_LE(std::fabs(kidnapped.turn_rate() - w), s.robot.max_turn_accel * 0.01 + 1e-12);
-  (void)before;
   // Only once.
   const auto p = kidnapped.state().position;
   kidnapped.step();
