@@ -29,7 +29,8 @@ class Recorder final : public RecordSink {
     states_seen[static_cast<int>(core_.track_state())] = true;
     if (post == nullptr) return;
     const auto truth = testing::indoor_truth_at(data_, post->utime);
-    errors.push_back({to_seconds(post->utime), std::hypot(post->x[0] - truth.x, post->x[1] - truth.y)});
+    errors.push_back(
+        {to_seconds(post->utime), std::hypot(post->x[0] - truth.x, post->x[1] - truth.y)});
   }
   // Worst error over the posteriors at or after t (s); -1 when there are none.
   double worst_after(double t) const {
@@ -192,7 +193,9 @@ TEST(IndoorRelocalisationConfig, StatusReportsLostRelocalisingAndOk) {
   struct Sink final : RecordSink {
     StatusReporter& status;
     explicit Sink(StatusReporter& s) : status(s) {}
-    void on_record(const UpdateRecord& r, const Estimate* post) override { status.processed(r, post); }
+    void on_record(const UpdateRecord& r, const Estimate* post) override {
+      status.processed(r, post);
+    }
   } sink(status);
   std::vector<int> healths;
   for (const auto& m : data.measurements) {
@@ -238,7 +241,8 @@ TEST(IndoorRelocalisationConfig, RejectsBadConfiguration) {
   expect_error(bad(s, "min_fused_fraction: 0.5", "min_fused_fraction: 1.5"), "min_fused_fraction");
   expect_error(bad(s, "    max_hypotheses: 2000\n", ""), "max_hypotheses");        // missing
   expect_error(bad(s, "margin: 1", "margin: 1\n    magic: 2"), "magic");            // unknown
-  expect_error(bad(s, "covariance_inflation: 4.0", "covariance_inflation: 0.5"), "covariance_inflation");
+  expect_error(bad(s, "covariance_inflation: 4.0", "covariance_inflation: 0.5"),
+               "covariance_inflation");
   expect_error(bad(s, "min_inliers: 4", "min_inliers: 1"), "min_inliers");
   // No initial pose needs relocalisation.
   std::string g = testing::indoor_scenario("id");

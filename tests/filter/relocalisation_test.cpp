@@ -137,12 +137,13 @@ Tally trial_run(bool known_ids, int visible, int false_count, int trials, unsign
 }
 
 // 200 random poses per case (seeded); those that see fewer than min_inliers = 4 landmarks
-// (within 15 m and the field of view: about 1 in 5 here) are left out. With ids every scan of
-// >= 4 landmarks gives its pose: all must be found and right. Without ids a scan can be ambiguous in this floor (the
-// corridor's reflectors repeat at similar spacings): it may be declined (then the next scan
-// is tried), but an accepted pose must be right. Declines: measured 12 of the 170 poses that see
-// 4 or more landmarks (seed 8); the test allows 25 %, so that only a change that makes the
-// search much weaker fails (with ~170 trials a 25 % bound is ~9 binomial sigmas above 7 %).
+// (within 15 m and the field of view: about 15 % of them here) are left out. With ids every scan of
+// >= 4 landmarks gives its pose: all must be found and right. Without ids a scan can be
+// ambiguous in this floor (the corridor's reflectors repeat at similar spacings): it may be
+// declined (then the next scan is tried), but an accepted pose must be right. Declines:
+// measured 12 of the 170 poses that see 4 or more landmarks (seed 8); the test allows 25 %, so
+// that only a change that makes the search much weaker fails (with ~170 trials a 25 % bound is
+// ~9 binomial sigmas above the measured 7 %).
 TEST(LandmarkRelocaliser, KnownIdsFindEveryPose) {
   const Tally t = trial_run(true, 6, 1, 200, 7);
   EXPECT_GT(t.trials, 120);

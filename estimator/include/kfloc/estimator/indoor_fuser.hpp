@@ -146,7 +146,8 @@ class IndoorFuser {
     int candidates = 0;  // observations that could update the filter (Fused or RejectedGate)
     int fused = 0;
     int count = 0;       // kept in `observations` (at most kMaxObservations)
-    std::array<models::ScanObservation, models::LandmarkRelocaliser::kMaxObservations> observations{};
+    std::array<models::ScanObservation, models::LandmarkRelocaliser::kMaxObservations>
+        observations{};
   };
 
   // Everything apply() changes, for the engine's rewinds: fixed size, copied without

@@ -35,9 +35,9 @@
 // so the filter re-initialised with it accepts the next scans.
 //
 // Cost per scan, bounded whatever the scan holds: at most kMaxObservations observations are
-// used, at most max_hypotheses hypotheses (and the current pose) are scored, each against every observation and
-// landmark: O(max_hypotheses kMaxObservations landmarks). Memory: the pair table and scratch
-// are allocated at construction; relocalise() allocates nothing.
+// used, at most max_hypotheses hypotheses (and the current pose) are scored, each against
+// every observation and landmark: O(max_hypotheses kMaxObservations landmarks). Memory: the
+// pair table and scratch are allocated at construction; relocalise() allocates nothing.
 
 #include <algorithm>
 #include <array>
@@ -278,8 +278,8 @@ class LandmarkRelocaliser {
         filter::wrap_angle(std::atan2(dl.y(), dl.x()) - std::atan2(dp.y(), dp.x()));
     const double c = std::cos(theta), s = std::sin(theta);
     const Eigen::Vector2d mid_p = 0.5 * (i.p + j.p);
-    const Eigen::Vector2d t =
-        0.5 * (La + Lb) - Eigen::Vector2d(c * mid_p.x() - s * mid_p.y(), s * mid_p.x() + c * mid_p.y());
+    const Eigen::Vector2d rotated(c * mid_p.x() - s * mid_p.y(), s * mid_p.x() + c * mid_p.y());
+    const Eigen::Vector2d t = 0.5 * (La + Lb) - rotated;
     if ((t.array() < lo_.array()).any() || (t.array() > hi_.array()).any()) return;
     Candidate cand;
     cand.x = filter::State<3>(t.x(), t.y(), theta);
@@ -301,11 +301,11 @@ class LandmarkRelocaliser {
       top_[static_cast<std::size_t>(top_count_++)] = cand;
       return;
     }
-    int worst = 0;
-    for (int k = 1; k < top_count_; ++k) {
-      if (better(top_[static_cast<std::size_t>(worst)], top_[static_cast<std::size_t>(k)])) worst = k;
+    std::size_t worst = 0;
+    for (std::size_t k = 1; k < static_cast<std::size_t>(top_count_); ++k) {
+      if (better(top_[worst], top_[k])) worst = k;
     }
-    if (better(cand, top_[static_cast<std::size_t>(worst)])) top_[static_cast<std::size_t>(worst)] = cand;
+    if (better(cand, top_[worst])) top_[worst] = cand;
   }
 
   // Inliers of the pose cand.x: each observation put into the world, matched to its landmark
