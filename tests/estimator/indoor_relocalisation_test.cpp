@@ -126,6 +126,58 @@ TEST(IndoorRelocalisationConfig, AnOverconfidentFilterIsNotRelocalisedWhileOnTra
   EXPECT_LT(rec.worst_after(10.0), 0.2);
 }
 
+// Bad observations while lost (non-finite, negative, absurd ranges, ids the map does not have,
+// scans of hundreds of clutter points) neither crash the search nor poison it: the robot is
+// still found, within the same 5 s.
+TEST(IndoorRelocalisationConfig, BadObservationsWhileLostDoNotPoisonTheSearch) {
+  testing::IndoorOptions opt;
+  opt.known_ids = false;
+  opt.false_rate = 0.3;
+  opt.kidnap_at = 20.0;
+  opt.kidnap_dx = -5.0;
+  opt.kidnap_dy = 3.0;
+  opt.kidnap_dtheta = 0.5 * filter::kPi;
+  auto data = testing::make_indoor_dataset(40.0, 48, opt);
+  std::vector<Measurement> input;
+  for (const auto& m : data.measurements) {
+    input.push_back(m);
+    if (m.kind != SensorKind::Landmark || m.part != 0) continue;
+    const double bad[][2] = {{std::nan(""), 0.1}, {INFINITY, 0.0}, {-3.0, 0.2}, {1e300, 1.0},
+                             {5.0, 1e300}, {0.0, 0.0}};
+    int part = 100;
+    for (const auto& z : bad) {
+      Measurement b = m;
+      b.part = part++;
+      b.z[0] = z[0];
+      b.z[1] = z[1];
+      input.push_back(b);
+    }
+    Measurement unknown = m;
+    unknown.part = part++;
+    unknown.id = 999;
+    input.push_back(unknown);
+    if (to_seconds(m.utime) > 20.0 && to_seconds(m.utime) < 21.0) {
+      for (int k = 0; k < 300; ++k) {  // a burst of clutter: more than the scan buffer holds
+        Measurement c = m;
+        c.part = part++;
+        c.z[0] = 0.5 + 0.04 * k;
+        c.z[1] = -2.0 + 0.013 * k;
+        input.push_back(c);
+      }
+    }
+  }
+  auto core = make_estimator(Config::parse(scenario("nearest"), "reloc-test"), "ekf");
+  Recorder rec(data, *core);
+  for (const auto& m : input) core->push(m, rec);
+  EXPECT_GE(core->relocalisations(), 1);
+  EXPECT_EQ(core->track_state(), TrackState::Tracking);
+  EXPECT_LT(rec.worst_after(25.0), 0.05);
+  Estimate e;
+  ASSERT_TRUE(core->estimate_at(core->fused_until(), e));
+  EXPECT_TRUE(e.x.allFinite());
+  EXPECT_TRUE(e.P.allFinite());
+}
+
 // No initial pose: LOST (uninitialised) until the first accepted scan, converged within 5 s.
 TEST_P(IndoorRelocalisation, GlobalLocalisationWithoutAnInitialPose) {
   testing::IndoorOptions opt;

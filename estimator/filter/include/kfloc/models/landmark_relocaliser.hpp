@@ -120,6 +120,7 @@ class LandmarkRelocaliser {
       }
       lo_.array() -= 2.0;
       hi_.array() += 2.0;
+      max_range_ = (hi_ - lo_).norm();
     }
   }
 
@@ -134,22 +135,29 @@ class LandmarkRelocaliser {
                             const filter::State<3>* current = nullptr) {
     Relocalisation out;
     if (landmarks_.size() < 2 || observations == nullptr) return out;
-    // The usable observations: finite, positive range; at most kMaxObservations.
+    // The usable observations, at most kMaxObservations: a positive range no longer than the
+    // map (no landmark is farther from any pose inside it), a bearing in [-2 pi, 2 pi], and an
+    // id the map has or none. The others cannot be a landmark of this map and do not count
+    // in min_inlier_fraction either (junk must not outvote the landmarks).
     n_ = 0;
     for (int k = 0; k < count && n_ < kMaxObservations; ++k) {
       const ScanObservation& o = observations[k];
-      if (!(std::isfinite(o.range) && std::isfinite(o.bearing) && o.range > 0.0)) continue;
+      if (!(std::isfinite(o.range) && std::isfinite(o.bearing) && o.range > 0.0 &&
+            o.range <= max_range_ && std::fabs(o.bearing) <= 2.0 * filter::kPi)) {
+        continue;
+      }
+      int landmark = -1;
+      if (o.id >= 0) {
+        for (std::size_t j = 0; j < landmarks_.size(); ++j) {
+          if (landmarks_[j].id() == o.id) landmark = static_cast<int>(j);
+        }
+        if (landmark < 0) continue;  // an id the map does not have
+      }
       Obs& s = obs_[static_cast<std::size_t>(n_++)];
       s.z = o;
       s.p = Eigen::Vector2d(o.range * std::cos(o.bearing), o.range * std::sin(o.bearing));
       s.tolerance = params_.inlier_distance + params_.inlier_slope * o.range;
-      s.landmark = -1;
-      if (o.id >= 0) {
-        s.landmark = -2;  // an id the map does not have: explains nothing
-        for (std::size_t j = 0; j < landmarks_.size(); ++j) {
-          if (landmarks_[j].id() == o.id) s.landmark = static_cast<int>(j);
-        }
-      }
+      s.landmark = landmark;
     }
     out.usable = n_;
     if (n_ < 2) return out;
@@ -160,7 +168,6 @@ class LandmarkRelocaliser {
       for (int j = i + 1; j < n_; ++j) {
         const Obs& a = obs_[static_cast<std::size_t>(i)];
         const Obs& b = obs_[static_cast<std::size_t>(j)];
-        if (a.landmark == -2 || b.landmark == -2) continue;
         const double baseline = (b.p - a.p).norm();
         if (baseline < params_.min_baseline) continue;
         obs_pairs_[static_cast<std::size_t>(np++)] = {
@@ -245,7 +252,7 @@ class LandmarkRelocaliser {
     ScanObservation z;
     Eigen::Vector2d p = Eigen::Vector2d::Zero();
     double tolerance = 0.0;
-    int landmark = -1;  // index into landmarks_ (-1 unknown id, -2 an id the map lacks)
+    int landmark = -1;  // index into landmarks_ (-1: unknown id)
   };
   struct ObsPair {
     double quality;
@@ -324,7 +331,6 @@ class LandmarkRelocaliser {
         const Obs& o = obs_[static_cast<std::size_t>(k)];
         if ((pass == 0) != (o.landmark >= 0)) continue;
         cand.match[static_cast<std::size_t>(k)] = -1;
-        if (o.landmark == -2) continue;
         const Eigen::Vector2d w(cand.x[0] + c * o.p.x() - s * o.p.y(),
                                 cand.x[1] + s * o.p.x() + c * o.p.y());
         int m = -1;
@@ -426,6 +432,7 @@ class LandmarkRelocaliser {
   std::vector<LandmarkPair> pairs_;   // every landmark pair, by separation
   std::vector<char> taken_;           // scratch of score(), one flag per landmark
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();
+  double max_range_ = 0.0;  // the bounding box's diagonal: no landmark is farther
   // Scratch of relocalise(), fixed size.
   int n_ = 0;
   std::array<Obs, kMaxObservations> obs_{};
