@@ -5,11 +5,11 @@ kfloc_add_test(estimator kfloc_estimator_test
           input_replay_test.cpp
   LIBS kfloc_estimator)
 kfloc_add_test(estimator kfloc_estimator_indoor_test
-  SOURCES indoor_fuser_test.cpp
+  SOURCES indoor_fuser_test.cpp indoor_relocalisation_test.cpp
   LIBS kfloc_estimator)
 # Its own binary: it replaces operator new and malloc to count allocations.
 kfloc_add_test(estimator kfloc_estimator_alloc_test
-  SOURCES engine_allocation_test.cpp log_replay_allocation_test.cpp
+  SOURCES engine_allocation_test.cpp log_replay_allocation_test.cpp relocalisation_allocation_test.cpp
           ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
   LIBS kfloc_estimator)
 target_include_directories(kfloc_estimator_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
