@@ -123,7 +123,7 @@ robot:
   heading_gain: 1.5        # omega command per rad of heading error, 1/s
   acceptance_radius: 0.4   # m: a waypoint counts as reached inside this distance
 
-# The kidnapped robot (issue 14; docs/sensors.md): at `time` (simulated s) the robot is picked
+# The kidnapped robot (docs/sensors.md): at `time` (simulated s) the robot is picked
 # up and put down `offset` metres (world frame) away, turned by `rotation_deg`; the wheels do
 # not notice. scripts/indoor-experiments --kidnap T switches it on at T.
 kidnap:

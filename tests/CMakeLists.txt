@@ -10,8 +10,10 @@ function(kfloc_add_test area name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main kfloc_warnings)
   target_compile_definitions(${name} PRIVATE KFLOC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  # The label is the binary's name: `ctest -L kfloc_filter_test` runs one binary's tests
+  # (scripts/mutate runs only the binaries it rebuilt).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${area}."
-    PROPERTIES ENVIRONMENT "KFLOC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "KFLOC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${name})
 endfunction()
 
 file(GLOB KFLOC_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)

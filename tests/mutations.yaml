@@ -5,6 +5,9 @@
 # outside what tests can observe) carries `accepted: <the reason>`.
 #
 # Suites: what to build (ninja targets) and which tests run (ctest regex, pytest arguments).
+# Only the suite's targets are rebuilt for a mutant, so a suite lists every binary its tests
+# run: one it does not list may still hold an earlier mutant (its ctest tests are left out by
+# label; a binary that pytest starts must be listed).
 suites:
   # The filter's three test binaries are separate suites: a mutated header is rebuilt into
   # the binary whose tests must catch it only (the others keep their unmutated build).
@@ -31,12 +34,131 @@ suites:
     build: [kfloc-batch-generate, kfloc-replay]
     pytest: [tests/python/test_accuracy.py, tests/python/test_golden_replay.py]
   launch:
+    build: [kfloc-estimator, kfloc-simulator]
     pytest: [tests/python/test_launch.py]
   evaluation:
+    build: [kfloc-batch-generate, kfloc-replay]
     pytest: [tests/python/test_evaluate_math.py, tests/python/test_montecarlo.py,
              tests/python/test_evaluate_logs.py, tests/python/test_verify_sensors.py]
 
 mutants:
+  # Cheapest suites first (a run stopped early has covered the most).
+  # --- launcher policies ---------------------------------------------------------------------
+  - id: back-off-ignored
+    suite: launch
+    file: scripts/kfloc_py/launch/process.py
+    find: '            self.start_due = now + delay'
+    replace: '            self.start_due = now'
+    bug: a crashing process is restarted at once, in a tight loop
+  - id: max-restarts-off-by-one
+    suite: launch
+    file: scripts/kfloc_py/launch/process.py
+    find: '        if wants_restart and self.restarts < self.max_restarts:'
+    replace: '        if wants_restart and self.restarts <= self.max_restarts:'
+    bug: one restart more than configured
+  - id: config-error-restarted
+    suite: launch
+    file: scripts/kfloc_py/launch/process.py
+    find: '        if code == CONFIG_ERROR_EXIT and ran_for < STARTUP_WINDOW:'
+    replace: '        if False:'
+    bug: a process with a configuration error is restarted with growing delays (31.7 s lost)
+  - id: heartbeat-never-hangs
+    suite: launch
+    file: scripts/kfloc_py/launch/process.py
+    find: '        return now - since > self.heartbeat_timeout'
+    replace: '        return False'
+    bug: a hung process is never killed and restarted
+
+  # --- evaluation statistics ---------------------------------------------------------------
+  - id: rmse-is-the-mean
+    suite: evaluation
+    file: scripts/kfloc_py/common/stats.py
+    find: '        "rmse": float(np.sqrt(np.mean(norm ** 2))),'
+    replace: '        "rmse": float(np.mean(norm)),'
+    bug: the RMSE column shows the mean error
+  - id: chi2-interval-one-tail
+    suite: evaluation
+    file: scripts/kfloc_py/common/stats.py
+    find: '    return [float(sps.chi2.ppf(alpha / 2, total) / n), float(sps.chi2.ppf(1 - alpha / 2, total) / n)]'
+    replace: '    return [float(sps.chi2.ppf(alpha, total) / n), float(sps.chi2.ppf(1 - alpha, total) / n)]'
+    bug: the consistency intervals are 90 % intervals labelled 95 %
+  - id: effective-sample-size-ignores-correlation
+    suite: evaluation
+    file: scripts/kfloc_py/common/stats.py
+    find: '    return float(n / (1.0 + 2.0 * s))'
+    replace: '    return float(n)'
+    bug: the NEES interval of one run is far too narrow (its epochs are correlated)
+  - id: sigma-interval-wrong-dof
+    suite: evaluation
+    file: scripts/kfloc_py/common/stats.py
+    find: '    dof = n if mean_known else n - 1'
+    replace: '    dof = 1 if mean_known else 2'
+    bug: the generator's sigma checks accept any sigma
+
+  # --- drivers: each noise element, timing, latency ---------------------------------------
+  - id: dvl-measures-world-velocity
+    suite: sensors
+    file: sensors/src/sensor_models.cpp
+    find: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_body; }'
+    replace: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_world; }'
+    bug: the simulated DVL reports world-frame velocity, which no real DVL does
+  - id: exact-sample-periods
+    suite: sensors
+    file: sensors/src/sample_clock.cpp
+    find: '  jitter_sum_ += jitter_sigma_ * standard_normal(rng_);'
+    replace: '  (void)standard_normal(rng_);'
+    bug: every sensor samples at exact periods (no sampling-time jitter)
+  - id: time-of-flight-x1.5
+    suite: sensors
+    file: sensors/src/sensor_sampler.cpp
+    find: '      if (params_.time_of_flight) m.latency += m.clean[0] / sound_speed_;'
+    replace: '      if (params_.time_of_flight) m.latency += 1.5 * m.clean[0] / sound_speed_;'
+    bug: acoustic ranges arrive later than sound takes to travel
+  - id: correlated-epochs-never-advance
+    suite: sensors
+    file: sensors/src/correlated_noise.cpp
+    find: '  while (t > static_cast<double>(epoch_ + 1) * t_gap_) {'
+    replace: '  while (t > static_cast<double>(epoch_ + 1) * t_gap_ * 1e9) {'
+    bug: the correlated noise term is one constant for the whole run (a bias, not t_gap epochs)
+  - id: outliers-never-drawn
+    suite: sensors
+    file: sensors/src/outliers.cpp
+    find: '  const bool outlier = uniform01(rng_) < params_.probability;'
+    replace: '  const bool outlier = uniform01(rng_) < 0.0 * params_.probability;'
+    bug: the designed outliers never happen
+  - id: gauss-markov-bias-frozen
+    suite: sensors
+    file: sensors/src/bias.cpp
+    find: '      state_[i] = phi * state_[i] + sigma_[i] * drive * standard_normal(rng_);'
+    replace: '      state_[i] = phi * state_[i] + 0.0 * sigma_[i] * drive * standard_normal(rng_);'
+    bug: the slow bias of depth and AHRS never moves
+  - id: relative-noise-dropped
+    suite: sensors
+    file: sensors/src/noise_channel.cpp
+    find: '  const double relative = params_.relative_sigma * clean.norm();'
+    replace: '  const double relative = 0.0 * params_.relative_sigma * clean.norm();'
+    bug: the distance- and speed-proportional noise of the datasheet preset is missing
+  - id: constant-latency-ignored
+    suite: sensors
+    file: sensors/src/sensor_sampler.cpp
+    find: '    m.latency = params_.latency;'
+    replace: '    m.latency = 0.0;'
+    bug: every sensor publishes at its sample instant (no latency)
+
+  # --- the pipeline as a whole -------------------------------------------------------------
+  - id: new-attitude-used-for-the-past
+    suite: pipeline
+    file: estimator/include/kfloc/estimator/underwater_fuser.hpp
+    find: "      if (initialized_) predict_to(m.utime);\n      input_.roll = m.z[AttitudeZ::roll];"
+    replace: "      input_.roll = m.z[AttitudeZ::roll];"
+    bug: the interval before an AHRS sample is predicted with the new attitude, not the held one
+  - id: dvl-world-velocity-pipeline
+    suite: pipeline
+    file: sensors/src/sensor_models.cpp
+    find: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_body; }'
+    replace: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_world; }'
+    bug: as dvl-measures-world-velocity, through batch generation and replay only
+
   # --- filter core: gating, the update, the guards --------------------------------------
   - id: gate-4x-loose
     suite: filter
@@ -179,122 +301,6 @@ mutants:
     find: '      mono_start_ + static_cast<Utime>(static_cast<double>(sim_time - sim_start_) / speed_);'
     replace: '      mono_start_ + static_cast<Utime>(static_cast<double>(sim_time - sim_start_));'
     bug: --speed 10 runs the simulator at real time
-
-  # --- drivers: each noise element, timing, latency ---------------------------------------
-  - id: dvl-measures-world-velocity
-    suite: sensors
-    file: sensors/src/sensor_models.cpp
-    find: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_body; }'
-    replace: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_world; }'
-    bug: the simulated DVL reports world-frame velocity, which no real DVL does
-  - id: exact-sample-periods
-    suite: sensors
-    file: sensors/src/sample_clock.cpp
-    find: '  jitter_sum_ += jitter_sigma_ * standard_normal(rng_);'
-    replace: '  (void)standard_normal(rng_);'
-    bug: every sensor samples at exact periods (no sampling-time jitter)
-  - id: time-of-flight-x1.5
-    suite: sensors
-    file: sensors/src/sensor_sampler.cpp
-    find: '      if (params_.time_of_flight) m.latency += m.clean[0] / sound_speed_;'
-    replace: '      if (params_.time_of_flight) m.latency += 1.5 * m.clean[0] / sound_speed_;'
-    bug: acoustic ranges arrive later than sound takes to travel
-  - id: correlated-epochs-never-advance
-    suite: sensors
-    file: sensors/src/correlated_noise.cpp
-    find: '  while (t > static_cast<double>(epoch_ + 1) * t_gap_) {'
-    replace: '  while (t > static_cast<double>(epoch_ + 1) * t_gap_ * 1e9) {'
-    bug: the correlated noise term is one constant for the whole run (a bias, not t_gap epochs)
-  - id: outliers-never-drawn
-    suite: sensors
-    file: sensors/src/outliers.cpp
-    find: '  const bool outlier = uniform01(rng_) < params_.probability;'
-    replace: '  const bool outlier = uniform01(rng_) < 0.0 * params_.probability;'
-    bug: the designed outliers never happen
-  - id: gauss-markov-bias-frozen
-    suite: sensors
-    file: sensors/src/bias.cpp
-    find: '      state_[i] = phi * state_[i] + sigma_[i] * drive * standard_normal(rng_);'
-    replace: '      state_[i] = phi * state_[i] + 0.0 * sigma_[i] * drive * standard_normal(rng_);'
-    bug: the slow bias of depth and AHRS never moves
-  - id: relative-noise-dropped
-    suite: sensors
-    file: sensors/src/noise_channel.cpp
-    find: '  const double relative = params_.relative_sigma * clean.norm();'
-    replace: '  const double relative = 0.0 * params_.relative_sigma * clean.norm();'
-    bug: the distance- and speed-proportional noise of the datasheet preset is missing
-  - id: constant-latency-ignored
-    suite: sensors
-    file: sensors/src/sensor_sampler.cpp
-    find: '    m.latency = params_.latency;'
-    replace: '    m.latency = 0.0;'
-    bug: every sensor publishes at its sample instant (no latency)
-
-  # --- the pipeline as a whole -------------------------------------------------------------
-  - id: new-attitude-used-for-the-past
-    suite: pipeline
-    file: estimator/include/kfloc/estimator/underwater_fuser.hpp
-    find: "      if (initialized_) predict_to(m.utime);\n      input_.roll = m.z[AttitudeZ::roll];"
-    replace: "      input_.roll = m.z[AttitudeZ::roll];"
-    bug: the interval before an AHRS sample is predicted with the new attitude, not the held one
-  - id: dvl-world-velocity-pipeline
-    suite: pipeline
-    file: sensors/src/sensor_models.cpp
-    find: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_body; }'
-    replace: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_world; }'
-    bug: as dvl-measures-world-velocity, through batch generation and replay only
-
-  # --- launcher policies ---------------------------------------------------------------------
-  - id: back-off-ignored
-    suite: launch
-    file: scripts/kfloc_py/launch/process.py
-    find: '            self.start_due = now + delay'
-    replace: '            self.start_due = now'
-    bug: a crashing process is restarted at once, in a tight loop
-  - id: max-restarts-off-by-one
-    suite: launch
-    file: scripts/kfloc_py/launch/process.py
-    find: '        if wants_restart and self.restarts < self.max_restarts:'
-    replace: '        if wants_restart and self.restarts <= self.max_restarts:'
-    bug: one restart more than configured
-  - id: config-error-restarted
-    suite: launch
-    file: scripts/kfloc_py/launch/process.py
-    find: '        if code == CONFIG_ERROR_EXIT and ran_for < STARTUP_WINDOW:'
-    replace: '        if False:'
-    bug: a process with a configuration error is restarted with growing delays (31.7 s lost)
-  - id: heartbeat-never-hangs
-    suite: launch
-    file: scripts/kfloc_py/launch/process.py
-    find: '        return now - since > self.heartbeat_timeout'
-    replace: '        return False'
-    bug: a hung process is never killed and restarted
-
-  # --- evaluation statistics ---------------------------------------------------------------
-  - id: rmse-is-the-mean
-    suite: evaluation
-    file: scripts/kfloc_py/common/stats.py
-    find: '        "rmse": float(np.sqrt(np.mean(norm ** 2))),'
-    replace: '        "rmse": float(np.mean(norm)),'
-    bug: the RMSE column shows the mean error
-  - id: chi2-interval-one-tail
-    suite: evaluation
-    file: scripts/kfloc_py/common/stats.py
-    find: '    return [float(sps.chi2.ppf(alpha / 2, total) / n), float(sps.chi2.ppf(1 - alpha / 2, total) / n)]'
-    replace: '    return [float(sps.chi2.ppf(alpha, total) / n), float(sps.chi2.ppf(1 - alpha, total) / n)]'
-    bug: the consistency intervals are 90 % intervals labelled 95 %
-  - id: effective-sample-size-ignores-correlation
-    suite: evaluation
-    file: scripts/kfloc_py/common/stats.py
-    find: '    return float(n / (1.0 + 2.0 * s))'
-    replace: '    return float(n)'
-    bug: the NEES interval of one run is far too narrow (its epochs are correlated)
-  - id: sigma-interval-wrong-dof
-    suite: evaluation
-    file: scripts/kfloc_py/common/stats.py
-    find: '    dof = n if mean_known else n - 1'
-    replace: '    dof = 1 if mean_known else 2'
-    bug: the generator's sigma checks accept any sigma
 
 # The PyPI tool (cosmic-ray, scripts/mutate --python) on modules whose tests run in seconds:
 # every operator, comparison, constant and exception of the module is mutated in turn.

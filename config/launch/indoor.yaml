@@ -7,7 +7,7 @@
 #   ekf_diag      EKF, adaptive, diagonal-only covariances    (estimator_ekf_adaptive_diagonal)
 # The launcher adds the logger.
 #   scripts/launch config/launch/indoor.yaml --speed 10 --duration 50
-# The kidnapped robot (issue 14: teleported at t = 100 s, the estimators relocalise):
+# The kidnapped robot (teleported at t = 100 s, the estimators relocalise):
 #   scripts/launch config/launch/indoor.yaml --speed 5 --duration 32 --args "simulator=--kidnap 100"
 # host: a multi-host run starts the same file on each machine with --host (docs/launch.md);
 # without --host everything runs here.

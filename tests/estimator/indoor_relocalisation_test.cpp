@@ -1,4 +1,4 @@
-// Loss of track and relocalisation in the indoor estimator (issue 14), end to end through the
+// Loss of track and relocalisation in the indoor estimator, end to end through the
 // engine on seeded synthetic data (indoor_synthetic.hpp): a kidnapped robot is found again
 // with known and unknown ids, a normal run never relocalises, a run without an initial pose
 // localises itself (global localisation), the status says LOST / RELOCALISING, and the

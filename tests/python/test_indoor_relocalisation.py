@@ -1,4 +1,4 @@
-"""scripts/indoor-experiments --kidnap / --global-start (issue 14): the recovery time and the
+"""scripts/indoor-experiments --kidnap / --global-start: the recovery time and the
 STATUS event counting on numbers with known answers, and one short kidnapped run of the real
 pipeline (generate, replay, evaluate) whose JSON gives recovery_s per estimator."""
 import json

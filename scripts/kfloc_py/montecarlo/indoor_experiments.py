@@ -17,7 +17,7 @@ t-intervals, and the relative RMSE improvement; consistency: full-state NEES (x,
 3 dof) and planar position NEES (2 dof), pooled over runs, with the chi-square acceptance
 interval for the effective number of independent epochs (kfloc_py.montecarlo.run_statistics).
 
-Loss of track and relocalisation (issue 14): `--kidnap T` switches on the scenario's kidnapping
+Loss of track and relocalisation: `--kidnap T` switches on the scenario's kidnapping
 (the robot teleported at simulated time T by `kidnap.offset` and `kidnap.rotation_deg`), and
 every run reports per estimator `recovery_s`: the time from T until the position error stays
 under 0.05 m to the end of the run (null if it never does). `--global-start` gives every
@@ -84,7 +84,7 @@ THESIS = {
 
 STATS = (("E(error)", "mean"), ("sigma(error)", "std"), ("Max", "max"), ("RMSE", "rmse"))
 
-RECOVERY_THRESHOLD_M = 0.05  # issue 14: "the error is back under 0.05 m"
+RECOVERY_THRESHOLD_M = 0.05  # m: recovered once the error stays below this
 HEALTH_LOST, HEALTH_RELOCALISING = 4, 5  # estimator_status_t
 
 

@@ -99,7 +99,10 @@ def run_suite(suite: cat.Suite, src, build, timeout) -> tuple:
     env = test_env(src, build)
     commands = []
     if suite.ctest:
-        commands.append(["ctest", "--test-dir", str(build), "-R", suite.ctest,
+        # Only the tests of the binaries this suite rebuilt (ctest labels are binary names):
+        # another binary may still hold an earlier mutant.
+        binaries = "^(" + "|".join(re.escape(t) for t in suite.build) + ")$"
+        commands.append(["ctest", "--test-dir", str(build), "-R", suite.ctest, "-L", binaries,
                          "--output-on-failure", "-j", str(os.cpu_count() or 2),
                          "--no-tests=error"])
     if suite.pytest:

@@ -33,7 +33,7 @@
 // odometry, the start of its interval); with `initial: unknown` (global_start) no prior: the
 // filter starts from the first scan the relocaliser accepts.
 //
-// Relocalisation (issue 14, `relocalisation` section; docs/models.md): the observations of
+// Relocalisation (`relocalisation` section; docs/models.md): the observations of
 // each LRF scan (one utime) are collected; when the next measurement after the scan arrives
 // the scan is finished: its candidates and fused count go to the loss detector
 // (filter/loss_detector.hpp). Once it says LOST, every finished scan is handed to the

@@ -1,5 +1,5 @@
 #pragma once
-// Whether an estimator holds its track (issue 14; docs/models.md, "Loss of track and
+// Whether an estimator holds its track (docs/models.md, "Loss of track and
 // relocalisation"): TRACKING while its updates are accepted, LOST once the loss detector has
 // fired (or at start-up without an initial pose) until a relocalisation is accepted,
 // RELOCALISING from the re-initialisation at a relocalised pose until enough scans agree

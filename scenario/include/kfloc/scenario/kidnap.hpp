@@ -1,5 +1,5 @@
 #pragma once
-// The kidnapped robot (issue 14): at simulated time `time` the indoor truth robot is picked
+// The kidnapped robot: at simulated time `time` the indoor truth robot is picked
 // up and put down elsewhere, its position moved by `offset` (world frame, m) and its heading
 // turned by `rotation` (rad). The wheels do not see it (the odometry integrates the wheel
 // speeds, which the teleport does not change), so only the LRF tells the estimator. After

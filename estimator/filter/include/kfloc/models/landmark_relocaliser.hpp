@@ -1,6 +1,6 @@
 #pragma once
-// Relocalisation of the indoor robot from one LRF scan against the landmark map (issue 14;
-// docs/models.md, "Loss of track and relocalisation"). Used when the track is lost and at
+// Relocalisation of the indoor robot from one LRF scan against the landmark map
+// (docs/models.md, "Loss of track and relocalisation"). Used when the track is lost and at
 // start-up without an initial pose (global localisation).
 //
 // Hypotheses from PAIRS of observations. An observation k (range r_k, bearing b_k) is the
