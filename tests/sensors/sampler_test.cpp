@@ -83,6 +83,24 @@ TEST(SensorSampler, MeasurementsAtJitteredInstantsWithTimeOfFlightLatency) {
   }
 }
 
+TEST(SensorSampler, ConstantLatencyDelaysEveryPublication) {
+  // The datasheet DVL's 20 ms: each sample is published that long after its instant (the
+  // measurement keeps its own time), so the estimator sees it late by exactly the latency.
+  Scenario s = underwater_scenario();
+  for (auto& p : s.sensors) {
+    if (p.name == "dvl") p.latency = 0.02;
+  }
+  SensorSampler dvl(s, "dvl");
+  std::vector<Measurement> all;
+  for (const auto& t : truth_run(s, 501)) dvl.push_truth(t, all);  // 5 s
+  const std::vector<Measurement> out = measured_only(all);
+  ASSERT_GT(out.size(), 20u);
+  for (const auto& m : out) {
+    EXPECT_DOUBLE_EQ(m.latency, 0.02);
+    EXPECT_EQ(m.publish_utime, m.utime + 20000);
+  }
+}
+
 TEST(SensorSampler, AProcessJoiningLateProducesTheSameSamples) {
   // Instant i of a sensor is the same whenever its process started: the streams
   // advance once per instant, truth or not.
