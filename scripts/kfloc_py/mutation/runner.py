@@ -87,8 +87,9 @@ def test_env(src: pathlib.Path, build: pathlib.Path) -> dict:
 
 def failed_tests(output: str) -> list:
     """Names of the failing tests in ctest's and pytest's summaries."""
-    names = re.findall(r"^\s*\d+ - (\S+) \((?:Failed|Timeout|SEGFAULT|Subprocess aborted|"
-                       r"Exception|Child aborted)[^)]*\)", output, re.M)
+    # (a typed test's name may hold spaces: "...Ekf<kfloc::models::UnderwaterProcessT<6> >")
+    names = re.findall(r"^\s*\d+ - (.+?) \((?:Failed|Timeout|SEGFAULT|Subprocess aborted|"
+                       r"Exception|Child aborted)[^)]*\)$", output, re.M)
     names += re.findall(r"^(?:FAILED|ERROR) (\S+)", output, re.M)
     return names
 
