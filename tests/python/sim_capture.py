@@ -81,12 +81,28 @@ def listener_env(build_dir):
     return env
 
 
-def run_in_netns(test_file, build_dir, config):
-    """Runs `test_file` as the listener (its __main__) in a private network namespace."""
+def require_netns():
+    """Skips the test (a failure on CI, conftest.py) without a private network namespace."""
     from kfloc_py.launch import netns
     if not netns.available() or subprocess.run(netns.wrap(["true"]),
                                                capture_output=True).returncode != 0:
         pytest.skip("no private network namespace (unshare --net) on this machine")
+
+
+def launch_in_netns(build_dir, launch_file, out, *args, timeout=90):
+    """scripts/launch of `launch_file` in a private network namespace, its run folder `out`."""
+    from kfloc_py.launch import netns
+    require_netns()
+    env = dict(listener_env(build_dir), KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(ROOT))
+    return subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher",
+                                      launch_file, "--out", out, *args]),
+                          env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def run_in_netns(test_file, build_dir, config):
+    """Runs `test_file` as the listener (its __main__) in a private network namespace."""
+    from kfloc_py.launch import netns
+    require_netns()
     result = subprocess.run(netns.wrap([sys.executable, test_file, str(build_dir / "bin"), config]),
                             env=listener_env(build_dir), capture_output=True, text=True,
                             timeout=60)

@@ -6,35 +6,22 @@ publishes the same EST_<NAME> and INNOV_<NAME> bytes as the live run, message fo
 (In the logger's order it need not: two receivers of multicast traffic from several senders
 can hear them interleaved differently, docs/engine.md.)
 """
-import os
 import subprocess
-import sys
-
-import pytest
 
 import sim_capture
-from kfloc_py.launch import netns
 
 CHANNELS = ["EST_EKF", "INNOV_EKF", "EST_UKF", "INNOV_UKF"]
 
 
 def test_replay_following_the_recorded_inputs_equals_the_live_run(root, build_dir, tmp_path):
-    if not netns.available() or subprocess.run(netns.wrap(["true"]),
-                                               capture_output=True).returncode != 0:
-        pytest.skip("no private network namespace (unshare --net) on this machine")
-    env = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{root / 'scripts'}",
-               KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(root))
-    env.pop("LCM_DEFAULT_URL", None)
     # The property holds for a complete log. The logger is one more multicast receiver and
     # can lose a message under load (UDP; the replay then reports the inputs it could not
     # find as lost, and cannot reproduce what followed): such a run does not test the
     # property, so up to three runs are made and the first complete one is compared.
     for attempt in range(3):
         run = tmp_path / f"run{attempt}"
-        launch = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher",
-                                            root / "config/launch/underwater.yaml",
-                                            "--duration", "8", "--speed", "1", "--out", run]),
-                                env=env, capture_output=True, text=True, timeout=60)
+        launch = sim_capture.launch_in_netns(build_dir, root / "config/launch/underwater.yaml",
+                                             run, "--duration", "8", "--speed", "1", timeout=60)
         assert launch.returncode == 0, launch.stdout[-2000:] + launch.stderr[-2000:]
         replayed = tmp_path / f"replay{attempt}.lcmlog"
         replay = subprocess.run([build_dir / "bin" / "kfloc-replay", "--config",

@@ -4,15 +4,11 @@ SIGINT to everything at the end of the duration. Every process must run to the e
 restart, every sensor must be heard in the run's log, and every estimator must publish its
 estimates. (test_live_replay.py checks what the underwater estimators compute.)"""
 import json
-import os
-import subprocess
-import sys
 
 import pytest
 import yaml
 
 import sim_capture
-from kfloc_py.launch import netns
 
 LAUNCH_FILES = ["underwater.yaml", "underwater-sensors.yaml", "indoor.yaml",
                 "indoor-sensors.yaml"]
@@ -24,17 +20,9 @@ def test_the_list_is_every_shipped_file(root):
 
 @pytest.mark.parametrize("name", LAUNCH_FILES)
 def test_a_shipped_launch_file_runs_and_stops_cleanly(root, build_dir, tmp_path, name):
-    if not netns.available() or subprocess.run(netns.wrap(["true"]),
-                                               capture_output=True).returncode != 0:
-        pytest.skip("no private network namespace (unshare --net) on this machine")
-    env = dict(os.environ, PYTHONPATH=f"{build_dir / 'lcmtypes'}:{root / 'scripts'}",
-               KFLOC_BUILD=str(build_dir), KFLOC_ROOT=str(root))
-    env.pop("LCM_DEFAULT_URL", None)
     path = root / "config/launch" / name
     run = tmp_path / "run"
-    launch = subprocess.run(netns.wrap([sys.executable, "-m", "kfloc_py.launch.launcher", path,
-                                        "--duration", "6", "--speed", "4", "--out", run]),
-                            env=env, capture_output=True, text=True, timeout=90)
+    launch = sim_capture.launch_in_netns(build_dir, path, run, "--duration", "6", "--speed", "4")
     assert launch.returncode == 0, launch.stdout[-2000:] + launch.stderr[-2000:]
     summary = json.loads((run / "launch.json").read_text())
     assert summary["failed"] == [], summary["failed"]
