@@ -170,7 +170,8 @@ def main(argv=None) -> int:
     ap.add_argument("--list-file", type=pathlib.Path, default=ROOT / "tests" / "mutations.yaml")
     ap.add_argument("--work", type=pathlib.Path, default=ROOT / "build-mutate",
                     help="copy of the tree and its build (default build-mutate/)")
-    ap.add_argument("--only", nargs="+", metavar="ID", help="run these mutants only")
+    ap.add_argument("--only", nargs="+", metavar="ID",
+                    help="run these mutants only, in this order")
     ap.add_argument("--python", action="store_true",
                     help="also run the PyPI mutation tool (cosmic-ray) on the listed modules")
     ap.add_argument("--python-only", action="store_true",
@@ -191,7 +192,8 @@ def main(argv=None) -> int:
         if unknown:
             print(f"mutate: no mutant named {sorted(unknown)}", file=sys.stderr)
             return 2
-        mutants = [m for m in mutants if m.id in args.only]
+        by_id = {m.id: m for m in mutants}
+        mutants = [by_id[i] for i in dict.fromkeys(args.only)]   # in the order given
     if args.list:
         for m in mutants:
             print(f"{m.id:<34} {m.suite.name:<12} {m.file}")
