@@ -41,6 +41,15 @@ std::vector<OdometryIncrement> inputs() {
           {-0.3, 0.4}, {0.0, 0.6}, {1.5, 2.5}};
 }
 
+TEST(RangeBearing, PredictedBearingIsWrappedAcrossThePiCut) {
+  // Heading -3 rad, landmark at world angle 3 rad: the raw difference is 6 rad; the predicted
+  // bearing (published as INNOV's zhat) is its wrapped value 6 - 2 pi, never outside (-pi, pi].
+  const RangeBearing lm(0, Eigen::Vector2d(5.0 * std::cos(3.0), 5.0 * std::sin(3.0)));
+  const Vector<2> zhat = lm.h(State<3>(0.0, 0.0, -3.0));
+  EXPECT_NEAR(zhat[0], 5.0, 1e-12);
+  EXPECT_NEAR(zhat[1], 6.0 - 2.0 * kPi, 1e-12);
+}
+
 TEST(DiffDriveProcess, StraightLineAndTurnOnTheSpot) {
   const DiffDriveProcess p(0.5);
   const State<3> x(2.0, 3.0, kPi / 3);
