@@ -1,5 +1,7 @@
 #include "kfloc/estimator/status_reporter.hpp"
 
+#include "kfloc/common/clock.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -44,11 +46,13 @@ void StatusReporter::processing_latency(double seconds) {
 }
 
 // Judged by when the sensor was last heard from on the estimator's clock, not by its
-// measurement time, so that a sensor's latency does not count as silence. Both times are
-// valid (DataClock), so the difference cannot overflow.
+// measurement time, so that a sensor's latency does not count as silence. Both times come
+// from the DataClock; the difference saturates all the same, so that a caller that reports
+// a measurement before the engine took it (its clock still unset) cannot overflow it.
 bool StatusReporter::is_stale(std::size_t sensor, Utime now) const {
   const Freshness& s = sensors_[sensor];
-  return !s.seen || now - s.last_heard > to_utime(core_.sensors()[sensor].stale_timeout);
+  return !s.seen ||
+         saturating_sub(now, s.last_heard) > to_utime(core_.sensors()[sensor].stale_timeout);
 }
 
 // Initialised, and no fused estimate since (re)initialisation has left the position more

@@ -251,8 +251,8 @@ TEST(IndoorRelocalisationConfig, StatusReportsLostRelocalisingAndOk) {
   } sink(status);
   std::vector<int> healths;
   for (const auto& m : data.measurements) {
-    status.accepted(m);
     core->push(m, sink);
+    status.accepted(m);  // after the push, as EstimatorNode does: the clock has the time then
     if (status.due()) {
       healths.push_back(status.status(0).health);
       status.reported();
