@@ -249,7 +249,7 @@ mutants:
     file: estimator/filter/include/kfloc/models/indoor_landmark.hpp
     find: 'filter::wrap_angle(std::atan2(dy, dx) - x[indoor::kTheta]));'
     replace: '(std::atan2(dy, dx) - x[indoor::kTheta]));'
-    bug: a bearing across +-pi gives a 2 pi innovation and the landmark is rejected or fused wrongly
+    bug: the predicted bearing (INNOV's zhat) leaves (-pi, pi]; the filter itself is safe, its residual wraps
 
   # --- engine: ordering, late data, duplicates, time sanity, status --------------------
   - id: tie-break-by-arrival
