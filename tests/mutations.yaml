@@ -291,8 +291,8 @@ mutants:
   - id: stale-timeout-10x
     suite: estimator
     file: estimator/src/status_reporter.cpp
-    find: '  return !s.seen || now - s.last_heard > to_utime(core_.sensors()[sensor].stale_timeout);'
-    replace: '  return !s.seen || now - s.last_heard > to_utime(10 * core_.sensors()[sensor].stale_timeout);'
+    find: '         saturating_sub(now, s.last_heard) > to_utime(core_.sensors()[sensor].stale_timeout);'
+    replace: '         saturating_sub(now, s.last_heard) > to_utime(10 * core_.sensors()[sensor].stale_timeout);'
     bug: a dead sensor is reported stale ten times too late
 
   - id: paced-clock-ignores-speed
