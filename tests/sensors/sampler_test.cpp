@@ -8,6 +8,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "kfloc/depth_t.hpp"
 #include "kfloc/scenario/underwater_vehicle.hpp"
@@ -32,6 +34,14 @@ Scenario underwater_scenario(double duration = 20.0, long long seed = 1) {
   s.duration = duration;
   s.seed = static_cast<std::uint64_t>(seed);
   return s;
+}
+
+// The sensor `name` of `s`, to change one parameter (Scenario::sensor is read-only).
+SensorParams& params_of(Scenario& s, const std::string& name) {
+  for (auto& p : s.sensors) {
+    if (p.name == name) return p;
+  }
+  throw std::invalid_argument("no sensor " + name);
 }
 
 std::vector<TruthState> truth_run(const Scenario& s, int steps) {
@@ -87,9 +97,7 @@ TEST(SensorSampler, ConstantLatencyDelaysEveryPublication) {
   // The datasheet DVL's 20 ms: each sample is published that long after its instant (the
   // measurement keeps its own time), so the estimator sees it late by exactly the latency.
   Scenario s = underwater_scenario();
-  for (auto& p : s.sensors) {
-    if (p.name == "dvl") p.latency = 0.02;
-  }
+  params_of(s, "dvl").latency = 0.02;
   SensorSampler dvl(s, "dvl");
   std::vector<Measurement> all;
   for (const auto& t : truth_run(s, 501)) dvl.push_truth(t, all);  // 5 s
@@ -136,9 +144,7 @@ TEST(SensorSampler, AProcessJoiningLateProducesTheSameSamples) {
 
 TEST(SensorSampler, DropoutsShowAsSequenceGapsAndBadTruthIsCounted) {
   Scenario s = underwater_scenario();
-  for (auto& p : s.sensors) {
-    if (p.name == "depth") p.dropout_probability = 0.2;
-  }
+  params_of(s, "depth").dropout_probability = 0.2;
   SensorSampler depth(s, "depth");
   std::vector<Measurement> out;
   auto truth = truth_run(s, 1000);
