@@ -11,6 +11,11 @@ nobody else uses, interleaved with the sensor messages, so one raw LCM hop is me
 the same load. Both processes stamp with CLOCK_MONOTONIC (time.monotonic_ns), one clock.
 
     bench/estimator_latency.py [--speed 1 --speed 10] [--filter ekf --filter ukf] [--duration S]
+                               [--rt-priority N]
+
+--rt-priority N runs the estimator (its own --rt-priority N --mlock), the publisher and the
+subscriber under SCHED_FIFO priority N, as a vehicle computer would run the estimator; it
+needs CAP_SYS_NICE (root) and fails otherwise.
 
 Prints one table row per (filter, speed): p50 / p99 / max of both, and the p50 ratio.
 """
@@ -32,7 +37,15 @@ URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 PING = "BENCH_RAW_PING"
 
 
-def publisher(events, speed, ping_every, out_path, ready):
+def realtime(priority):
+    """SCHED_FIFO for this process: the publisher's and subscriber's own scheduling jitter
+    would otherwise dominate the p99 of a path the estimator runs at real-time priority."""
+    if priority:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+
+
+def publisher(events, speed, ping_every, out_path, ready, priority):
+    realtime(priority)
     import lcm
     lc = lcm.LCM(URL)
     if not ready.wait(timeout=30):
@@ -56,7 +69,8 @@ def publisher(events, speed, ping_every, out_path, ready):
     pathlib.Path(out_path).write_text(json.dumps({"sent": sent}))
 
 
-def subscriber(name, out_path, ready, stop):
+def subscriber(name, out_path, ready, stop, priority):
+    realtime(priority)
     import lcm
     from kfloc import estimate_t, innovation_t
     lc = lcm.LCM(URL)
@@ -90,17 +104,18 @@ def percentiles(values_us):
     return np.percentile(a, 50), np.percentile(a, 99), a.max()
 
 
-def run_one(algorithm, speed, events, tmp):
+def run_one(algorithm, speed, events, tmp, priority):
     ready, stop = mp.Event(), mp.Event()
     name = f"bench{algorithm}"
     estimator = subprocess.Popen([str(ROOT / "build" / "bin" / "kfloc-estimator"), "--config",
                                   str(ROOT / "config" / "underwater.yaml"), "--filter", algorithm,
-                                  "--name", name, "--log-level", "warn", "--lcm-url", URL])
+                                  "--name", name, "--log-level", "warn", "--lcm-url", URL] +
+                                 (["--rt-priority", str(priority), "--mlock"] if priority else []))
     time.sleep(0.5)
     sub_out, pub_out = tmp / f"sub-{name}-{speed}.json", tmp / f"pub-{name}-{speed}.json"
-    sub = mp.Process(target=subscriber, args=(name, sub_out, ready, stop))
+    sub = mp.Process(target=subscriber, args=(name, sub_out, ready, stop, priority))
     sub.start()
-    pub = mp.Process(target=publisher, args=(events, speed, 10, pub_out, ready))
+    pub = mp.Process(target=publisher, args=(events, speed, 10, pub_out, ready, priority))
     pub.start()
     pub.join()
     time.sleep(0.5)
@@ -138,6 +153,9 @@ def main(argv=None):
     parser.add_argument("--filter", action="append", choices=["ekf", "ukf"])
     parser.add_argument("--duration", type=float, default=30.0,
                         help="simulated seconds of sensor data per run (default 30)")
+    parser.add_argument("--rt-priority", type=int, default=0, metavar="N",
+                        help="SCHED_FIFO priority 1..99 for the estimator, publisher and "
+                             "subscriber (default 0: normal scheduling)")
     parser.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if not args.inside:  # run again inside a private network namespace
@@ -148,13 +166,14 @@ def main(argv=None):
     events = load_events(args.duration)
     tmp = pathlib.Path(tempfile.mkdtemp())
     print(f"{len(events)} sensor messages ({args.duration:g} simulated s) per run; "
-          f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}")
+          f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}; "
+          f"scheduling: {f'SCHED_FIFO {args.rt_priority}' if args.rt_priority else 'normal'}")
     print("| filter | speed | fused | sensor sent -> fused EST received p50 / p99 / max (us) "
           "| raw LCM hop p50 / p99 / max (us) | p50 ratio |")
     print("|---|---|---|---|---|---|")
     for algorithm in filters:
         for speed in speeds:
-            lat, raw = run_one(algorithm, speed, events, tmp)
+            lat, raw = run_one(algorithm, speed, events, tmp, args.rt_priority)
             a, b = percentiles(lat), percentiles(raw)
             print(f"| {algorithm} | {speed:g}x | {len(lat)} | {a[0]:.0f} / {a[1]:.0f} / {a[2]:.0f} "
                   f"| {b[0]:.0f} / {b[1]:.0f} / {b[2]:.0f} | {a[0] / b[0]:.2f} |", flush=True)
