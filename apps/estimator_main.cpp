@@ -9,6 +9,7 @@
 #include "kfloc/common/realtime.hpp"
 #include "kfloc/common/shutdown.hpp"
 #include "kfloc/estimator/estimator_node.hpp"
+#include "kfloc/estimator/section_choice.hpp"
 
 namespace {
 
@@ -29,14 +30,15 @@ int main(int argc, char** argv) {
   CLI::App app{"kfloc-estimator: real-time EKF/UKF fusion of the sensor channels"};
   kfloc::ProcessOptions common;
   kfloc::add_process_options(app, common);
-  std::string config_path, algorithm = "ekf", name, section = "estimator";
+  std::string config_path, algorithm = "ekf", name, requested_section;
   kfloc::RealtimeOptions rt;
   app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--filter", algorithm, "ekf or ukf")->check(CLI::IsMember({"ekf", "ukf"}));
   app.add_option("--name", name, "instance name: channels EST_<NAME>, ... (default: --filter)");
-  app.add_option("--section", section, "the scenario's estimator section to use")
-      ->capture_default_str();
+  app.add_option("--section", requested_section,
+                 "the scenario's estimator section to use (default: the one tuned for the "
+                 "scenario's sensor preset, else estimator)");
   app.add_option("--rt-priority", rt.priority, "SCHED_FIFO priority 1..99 (0: off)")
       ->check(CLI::Range(0, 99));
   app.add_option("--cpu", rt.cpus, "pin to these CPUs (repeatable)");
@@ -45,6 +47,9 @@ int main(int argc, char** argv) {
   return kfloc::run_process("kfloc-estimator", app, common, argc, argv, [&] {
     if (name.empty()) name = algorithm;
     const auto scenario = kfloc::Config::load(config_path);
+    const auto choice = kfloc::estimator::choose_estimator_section(scenario, requested_section);
+    if (!choice.warning.empty()) spdlog::warn("{}", choice.warning);
+    const std::string& section = choice.name;
     auto core = kfloc::estimator::make_estimator(scenario, algorithm, section);
     const auto options = kfloc::estimator::read_node_options(scenario.child(section), name);
     scenario.child(section).finish();

@@ -12,6 +12,7 @@
 #include "kfloc/common/shutdown.hpp"
 #include "kfloc/estimator/estimator_node.hpp"
 #include "kfloc/estimator/log_replay.hpp"
+#include "kfloc/estimator/section_choice.hpp"
 
 namespace {
 
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"ekf", "ukf"}));
   app.add_option("--name", names, "instance names, one per --filter (default: the filter)");
   app.add_option("--section", sections,
-                 "estimator sections of the scenario, one per --filter (default: estimator)");
+                 "estimator sections of the scenario, one per --filter (default: the section "
+                 "tuned for the scenario's sensor preset, else estimator)");
   app.add_flag("--estimates-only", estimates_only,
                "do not copy the input events (the output holds only EST_*, INNOV_*, STATUS_*)");
   app.add_flag("--no-innovations", no_innovations,
@@ -75,7 +77,10 @@ int main(int argc, char** argv) {
     kfloc::estimator::Nodes nodes;
     for (std::size_t i = 0; i < filters.size(); ++i) {
       const std::string name = names.empty() ? filters[i] : names[i];
-      const std::string section = sections.empty() ? "estimator" : sections[i];
+      const auto choice =
+          kfloc::estimator::choose_estimator_section(scenario, sections.empty() ? "" : sections[i]);
+      if (!choice.warning.empty()) spdlog::warn("{}: {}", name, choice.warning);
+      const std::string& section = choice.name;
       auto core = kfloc::estimator::make_estimator(scenario, filters[i], section);
       auto options = kfloc::estimator::read_node_options(scenario.child(section), name);
       // The input order is a live run's record; a replay's own would only shadow the live

@@ -49,6 +49,7 @@ sensors:
 # docs/results.md, "Tuning".
 estimator:
   model: underwater
+  tuned_for: seed-table-3.6  # the sensor preset its noise models match (--section: docs/results.md)
   lag: 0.3                 # s: late measurements inside this horizon are fused in order
   gate_probability: 0.999  # chi-square gate per update
   max_consecutive_range_rejections: 40   # then the filter re-initialises
@@ -100,3 +101,54 @@ estimator:
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}
     range4: {channel: SENSOR_RANGE4, type: range, beacon: 4, period: 0.1,
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+
+# The estimator matched to the datasheet preset (config/presets/datasheet.yaml): chosen
+# instead of `estimator` when sensors.preset is datasheet (`tuned_for`), e.g.
+# `scripts/montecarlo config/underwater.yaml --set sensors.preset=datasheet`. What differs
+# and why: docs/models.md, "The datasheet preset"; results: docs/results.md.
+estimator_datasheet:
+  model: underwater
+  tuned_for: datasheet
+  lag: 0.3
+  gate_probability: 0.999
+  max_consecutive_range_rejections: 40
+  process:
+    acceleration_noise: [0.005, 0.005, 0.005]   # tuned on seeds 1..8 (docs/results.md)
+    max_step: 0.05
+  ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
+  ekf: {covariance_update: joseph}
+  initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
+  output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
+  # The 14-state model: the 11 states of `estimator` plus the AHRS's attitude error.
+  sensor_errors:
+    # The DVL's constant bias (+-0.2 cm/s) and scale factor (+-0.3 %, at 1 m/s on the
+    # forward axis), a random constant to the filter: a Gauss-Markov error with a correlation
+    # time longer than a run.
+    dvl: {sigma: [0.0036, 0.002, 0.002], tau: 600.0}
+    depth: {sigma: 0.03, tau: 600.0}          # the quartz sensor's slow drift (0.01 % FS)
+    range: {sigma: 0.01, tau: 1.0}            # the common term: t_gap 2 s -> tau = t_gap / 2
+    # The AHRS's 1-degree attitude error (tau 60 s): the vehicle moves with the true
+    # attitude, so a heading error of 1 degree is a 1.7 cm/s drift at 1 m/s.
+    ahrs: {sigma: [0.0174533, 0.0174533, 0.0174533], tau: 60.0}
+  sensors:
+    ahrs: {channel: SENSOR_AHRS, type: attitude, period: 0.01}
+    dvl:
+      channel: SENSOR_DVL
+      type: velocity
+      period: 0.2
+      # sigma(V)^2 = 0.0085^2 + (0.0053 V)^2 per axis, V the speed (m/s)
+      noise: {covariance: [0.0085, 0.0085, 0.0085], form: quadratic, slope: [0.0053, 0.0053, 0.0053]}
+    depth:
+      channel: SENSOR_DEPTH
+      type: depth
+      period: 0.02
+      noise: {covariance: [0.010]}                 # m (the 5 mm t_gap term is left out)
+    # Ranges: sigma(d)^2 = 0.015^2 + (0.001 d)^2, d the slant range (m)
+    range1: {channel: SENSOR_RANGE1, type: range, beacon: 1, period: 0.1,
+             noise: {covariance: [0.015], form: quadratic, slope: [0.001]}}
+    range2: {channel: SENSOR_RANGE2, type: range, beacon: 2, period: 0.1,
+             noise: {covariance: [0.015], form: quadratic, slope: [0.001]}}
+    range3: {channel: SENSOR_RANGE3, type: range, beacon: 3, period: 0.1,
+             noise: {covariance: [0.015], form: quadratic, slope: [0.001]}}
+    range4: {channel: SENSOR_RANGE4, type: range, beacon: 4, period: 0.1,
+             noise: {covariance: [0.015], form: quadratic, slope: [0.001]}}

@@ -13,6 +13,7 @@ add_library(kfloc_estimator
   src/status_reporter.cpp
   src/estimator_node.cpp
   src/make_estimator.cpp
+  src/section_choice.cpp
   src/underwater_estimator.cpp
   src/indoor_estimator.cpp
   src/sensor_kind.cpp)

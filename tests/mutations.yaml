@@ -241,7 +241,7 @@ mutants:
   - id: position-ignores-attitude
     suite: filter
     file: estimator/filter/include/kfloc/models/underwater_process.hpp
-    find: '    out.template head<3>() += R * x.template segment<3>(uw::kU) * dt;'
+    find: '    out.template head<3>() += true_rotation(x, u) * x.template segment<3>(uw::kU) * dt;'
     replace: '    out.template head<3>() += x.template segment<3>(uw::kU) * dt;'
     bug: body velocity integrated as if it were world velocity
   - id: lrf-bearing-not-wrapped

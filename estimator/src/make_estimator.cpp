@@ -7,6 +7,7 @@ std::unique_ptr<EstimatorCore> make_estimator(const Config& scenario, const std:
                                               const std::string& section_name) {
   const Config section = scenario.child(section_name);
   const std::string model = section.get_choice("model", {"underwater", "indoor"});
+  section.get<std::string>("tuned_for", "");  // read by choose_estimator_section (a known key)
   if (model == "underwater") return make_underwater_estimator(scenario, section, algorithm);
   if (model == "indoor") return make_indoor_estimator(scenario, section, algorithm);
   section.fail("model", "has no estimator");

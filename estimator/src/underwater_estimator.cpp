@@ -43,17 +43,23 @@ std::vector<models::GaussMarkov> read_gauss_markov(const Config& errors, const s
   return out;
 }
 
-// `sensor_errors` (docs/models.md): the DVL, depth and common range errors as states.
-models::SensorErrors read_sensor_errors(const Config& errors) {
+// `sensor_errors` (docs/models.md): the DVL, depth and common range errors as states, and
+// with `ahrs` the AHRS's attitude error (roll, pitch, yaw) too.
+models::SensorErrors read_sensor_errors(const Config& errors, bool attitude) {
   models::SensorErrors e;
   const auto dvl = read_gauss_markov(errors, "dvl", 3);
   for (int axis = 0; axis < 3; ++axis) e.dvl(axis) = dvl[static_cast<std::size_t>(axis)];
   e.depth() = read_gauss_markov(errors, "depth", 1)[0];
   e.range() = read_gauss_markov(errors, "range", 1)[0];
+  if (attitude) {
+    const auto ahrs = read_gauss_markov(errors, "ahrs", 3);
+    for (int axis = 0; axis < 3; ++axis) e.attitude(axis) = ahrs[static_cast<std::size_t>(axis)];
+  }
   return e;
 }
 
-// N = 6 (vehicle) or 11 (vehicle and sensor errors): the rest of the section is the same.
+// N = 6 (vehicle), 11 (and sensor errors) or 14 (and attitude errors): the rest of the
+// section is the same.
 template <int N>
 std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Config& section,
                                                const std::string& algorithm) {
@@ -62,7 +68,9 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   const Config process = section.child("process");
   const Eigen::MatrixXd accel = process.get_covariance("acceleration_noise", 3);
   models::SensorErrors errors;
-  if constexpr (Process::kHasSensorErrors) errors = read_sensor_errors(section.child("sensor_errors"));
+  if constexpr (Process::kHasSensorErrors) {
+    errors = read_sensor_errors(section.child("sensor_errors"), Process::kHasAttitudeErrors);
+  }
   params.process = Process(accel, false, errors);
   params.max_predict_step = process.get_positive("max_step", params.max_predict_step);
   params.max_predict_gap = process.get_positive("max_gap", params.max_predict_gap);
@@ -79,6 +87,11 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   }
   params.max_consecutive_range_rejections =
       section.get<int>("max_consecutive_range_rejections", params.max_consecutive_range_rejections);
+  params.max_consecutive_dvl_rejections =
+      section.get<int>("max_consecutive_dvl_rejections", params.max_consecutive_dvl_rejections);
+  if (params.max_consecutive_dvl_rejections < 1) {
+    section.fail("max_consecutive_dvl_rejections", "must be >= 1");
+  }
 
   std::vector<SensorSpec> specs;
   const Config sensors = section.child("sensors");
@@ -126,6 +139,9 @@ std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
                                                          const Config& section,
                                                          const std::string& algorithm) {
   if (section.has("sensor_errors")) {
+    if (section.child("sensor_errors").has("ahrs")) {
+      return make_underwater<models::uw::kAttitudeErrorStateDim>(scenario, section, algorithm);
+    }
     return make_underwater<models::uw::kSensorErrorStateDim>(scenario, section, algorithm);
   }
   return make_underwater<models::uw::kStateDim>(scenario, section, algorithm);

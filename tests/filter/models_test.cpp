@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "kfloc/filter/measurement_noise.hpp"
 #include "kfloc/models/underwater.hpp"
 #include "support.hpp"
 
@@ -218,18 +219,89 @@ void expect_structured_propagation_equals_dense(Gaussian& g, const UnderwaterPro
     const Covariance<N> P = A * A.transpose() + Covariance<N>::Identity();
     const Attitude a = random_attitude(g);
     const double dt = k % 2 == 0 ? 0.01 : 0.2 * g.uniform();
-    const Jacobian<N, N> F = process.F(State<N>::Zero(), a, dt);
+    // F depends on the state at N = 14 (velocity and attitude errors): a random one.
+    State<N> x;
+    for (int i = 0; i < N; ++i) x[i] = (i >= uw::kSensorErrorStateDim ? 0.02 : 1.0) * g.normal();
+    const Jacobian<N, N> F = process.F(x, a, dt);
     Covariance<N> structured;
-    process.propagate_covariance(State<N>::Zero(), P, a, dt, structured);
+    process.propagate_covariance(x, P, a, dt, structured);
     const Covariance<N> dense = F * P * F.transpose();
     EXPECT_LT((structured - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << k;
-    if constexpr (N == uw::kSensorErrorStateDim) {
-      for (int i = 0; i < 5; ++i) {
+    if constexpr (N >= uw::kSensorErrorStateDim) {
+      for (int i = 0; i < uw::error_terms(N); ++i) {
         EXPECT_DOUBLE_EQ(F(uw::kBu + i, uw::kBu + i),
                          std::exp(-dt / process.sensor_errors().terms[static_cast<std::size_t>(i)].tau));
       }
     }
   }
+}
+
+SensorErrors test_attitude_errors() {
+  SensorErrors e = test_sensor_errors();
+  e.attitude(0) = {0.01, 30.0};
+  e.attitude(1) = {0.02, 60.0};
+  e.attitude(2) = {0.03, 90.0};
+  return e;
+}
+
+State<14> random_state_with_attitude_errors(Gaussian& g) {
+  State<14> x;
+  x.head<11>() = random_state_with_errors(g);
+  for (int i = 11; i < 14; ++i) x[i] = 0.02 * g.normal();
+  return x;
+}
+
+TEST(UnderwaterAttitudeErrors, JacobiansMatchNumericAndTheVehicleMovesWithTheTrueAttitude) {
+  Gaussian g(6);
+  const UnderwaterAttitudeErrorProcess process(Eigen::Matrix3d::Identity() * 0.01, false,
+                                               test_attitude_errors());
+  const UnderwaterSensorErrorProcess eleven(Eigen::Matrix3d::Identity() * 0.01, false,
+                                            test_sensor_errors());
+  const DvlT<14> dvl;
+  const DepthT<14> depth;
+  const RangeToBeaconT<14> range(Eigen::Vector3d(10.0, -20.0, 2.0));
+  for (int k = 0; k < 20; ++k) {
+    const State<14> x = random_state_with_attitude_errors(g);
+    const Attitude a = random_attitude(g);
+    const double dt = 0.2 * g.uniform();
+    const auto fn = [&](const Vector<14>& s) -> Vector<14> { return process.f(s, a, dt); };
+    expect_close(process.F(x, a, dt), numeric_jacobian<14, 14>(fn, x));
+    expect_close(dvl.H(x), numeric_jacobian<3, 14>([&](const Vector<14>& s) { return dvl.h(s); }, x));
+    expect_close(depth.H(x),
+                 numeric_jacobian<1, 14>([&](const Vector<14>& s) { return depth.h(s); }, x));
+    expect_close(range.H(x),
+                 numeric_jacobian<1, 14>([&](const Vector<14>& s) { return range.h(s); }, x));
+    // e = AHRS reading - true attitude: the position moves with R(reading - e) v, to first
+    // order in e (|e| ~ 0.02 rad here: the second-order remainder is below 1e-3 of the step).
+    const State<14> next = process.f(x, a, dt);
+    const Eigen::Vector3d v = x.segment<3>(uw::kU);
+    const Eigen::Vector3d exact_step =
+        body_to_world(a.roll - x[uw::kEr], a.pitch - x[uw::kEp], a.yaw - x[uw::kEy]) * v * dt;
+    EXPECT_LT((next.head<3>() - x.head<3>() - exact_step).norm(), 2e-3 * v.norm() * dt + 1e-15);
+    // Without attitude error it is the 11-state model; the errors decay with their own tau.
+    State<14> no_error = x;
+    no_error.tail<3>().setZero();
+    const State<11> x11 = x.head<11>();
+    EXPECT_TRUE(process.f(no_error, a, dt).head<11>().isApprox(eleven.f(x11, a, dt), 1e-14));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(next[uw::kEr + i], x[uw::kEr + i] *
+                  std::exp(-dt / test_attitude_errors().terms[static_cast<std::size_t>(5 + i)].tau), 1e-15);
+    }
+    // No sensor sees the attitude error directly.
+    EXPECT_TRUE(dvl.H(x).rightCols<3>().isZero());
+    EXPECT_TRUE(range.H(x).rightCols<3>().isZero());
+  }
+}
+
+// The DVL's distance for a speed-dependent noise is the body speed.
+TEST(UnderwaterMeasurements, DvlDistanceIsTheSpeed) {
+  State<11> x = State<11>::Zero();
+  x.segment<3>(uw::kU) << 1.0, -2.0, 2.0;
+  x.segment<3>(uw::kBu) << 5.0, 5.0, 5.0;  // the error state is not speed
+  EXPECT_DOUBLE_EQ(DvlT<11>().distance(x), 3.0);
+  const auto noise = filter::MeasurementNoise<3>::quadratic(Covariance<3>::Identity() * 0.0085 * 0.0085,
+                                                            Vector<3>::Constant(0.0053));
+  EXPECT_NEAR(noise.covariance_for(DvlT<11>(), x)(0, 0), 0.0085 * 0.0085 + 0.0159 * 0.0159, 1e-15);
 }
 
 TEST(UnderwaterProcess, StructuredCovariancePropagationEqualsDenseProduct) {
@@ -238,6 +310,8 @@ TEST(UnderwaterProcess, StructuredCovariancePropagationEqualsDenseProduct) {
   expect_structured_propagation_equals_dense<6>(g, UnderwaterProcess(Eigen::Matrix3d::Identity() * 0.01));
   expect_structured_propagation_equals_dense<11>(
       g, UnderwaterSensorErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_sensor_errors()));
+  expect_structured_propagation_equals_dense<14>(
+      g, UnderwaterAttitudeErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_attitude_errors()));
 }
 
 // A Gauss-Markov error started at its stationary variance keeps it over any sequence of
@@ -269,6 +343,8 @@ TEST(UnderwaterSensorErrors, GaussMarkovStaysStationaryAndDecorrelatesWithTau) {
   EXPECT_TRUE(errors.valid());
   SensorErrors none;
   EXPECT_FALSE(none.valid());  // zero sigma: a state without variance
+  EXPECT_FALSE(errors.valid(8));  // the attitude terms are unset
+  EXPECT_TRUE(test_attitude_errors().valid(8));
 }
 
 TEST(UnderwaterMeasurements, NonAdditiveTestModelJacobiansMatchNumeric) {

@@ -31,10 +31,13 @@ TEST(AllocationCounter, SeesAllocations) {
 
 template <class F>
 class NoAllocation : public ::testing::Test {};
-// The 6-state vehicle model and the 11-state model with sensor-error states.
+// The 6-state vehicle model, the 11-state model with sensor-error states and the 14-state
+// model with the attitude errors too.
 using Filters = ::testing::Types<Ekf<models::UnderwaterProcess>, Ukf<models::UnderwaterProcess>,
                                  Ekf<models::UnderwaterSensorErrorProcess>,
-                                 Ukf<models::UnderwaterSensorErrorProcess>>;
+                                 Ukf<models::UnderwaterSensorErrorProcess>,
+                                 Ekf<models::UnderwaterAttitudeErrorProcess>,
+                                 Ukf<models::UnderwaterAttitudeErrorProcess>>;
 TYPED_TEST_SUITE(NoAllocation, Filters);
 
 TYPED_TEST(NoAllocation, UnderwaterStepsDoNotAllocate) {

@@ -195,6 +195,54 @@ def test_crlb_depth_only_variance_and_process_noise_growth():
     assert P[1, 3, 3] == pytest.approx(q ** 2 * 10.0, rel=1e-9)
 
 
+def test_crlb_relative_sigma_adds_the_range_proportional_variance():
+    """A static vehicle 80 m from one beacon: the designed range variance is
+    sigma0^2 + (k r)^2 (the datasheet's 15 mm + 0.1 % of the slant range), so N ranges give
+    along the line of sight 1 / (1 / s0^2 + N / (sigma0^2 + (k r)^2))."""
+    t = np.arange(0, 10.001, 0.01)
+    p = np.array([80.0, 0.0, 0.0])
+    tr = _truth(t, np.tile(p, (len(t), 1)), np.zeros(len(t)))
+    s0, sigma0, k, N = 2.0, 0.015, 0.001, 50
+    meas = [crlb.Measurement(0.1 * (i + 1), "range", np.array([[sigma0 ** 2]]), np.zeros(3), k, "range1")
+            for i in range(N)]
+    P = crlb.bound(tr, meas, np.array([9.0]), accel_psd=0.0, P0=np.diag([s0 ** 2] * 3 + [1e-14] * 3), t0=0.0)
+    var = sigma0 ** 2 + (k * 80.0) ** 2
+    assert P[0, 0, 0] == pytest.approx(1.0 / (1.0 / s0 ** 2 + N / var), rel=1e-9)
+
+
+def test_crlb_depth_bias_state_limits_what_depth_samples_give():
+    """z = d + b + w with b a Gauss-Markov bias of correlation time far beyond the run (a
+    random constant of sd sb): N samples cannot average b away; the bound on d is the (d, d)
+    element of inv(diag(1/s0^2, 1/sb^2) + N/sd^2 [[1, 1], [1, 1]])."""
+    t = np.arange(0, 20.001, 0.01)
+    tr = _truth(t, np.zeros((len(t), 3)), np.zeros(len(t)))
+    sd, s0, sb, N = 0.01, 1.0, 0.03, 200
+    meas = [crlb.Measurement(0.02 * (i + 1), "depth", np.array([[sd ** 2]]), None, 0.0, "depth")
+            for i in range(N)]
+    bias = [crlb.BiasState(sb, 1e12, sensors=("depth",))]
+    P = crlb.bound(tr, meas, np.array([0.02 * N]), accel_psd=0.0, P0=np.diag([s0 ** 2] * 3 + [1e-14] * 3),
+                   t0=0.0, biases=bias)
+    J = np.diag([1 / s0 ** 2, 1 / sb ** 2]) + N / sd ** 2 * np.ones((2, 2))
+    assert P[0, 2, 2] == pytest.approx(np.linalg.inv(J)[0, 0], rel=1e-6)
+    assert P[0, 2, 2] > sb ** 2 * 0.99 * s0 ** 2 / (s0 ** 2 + sb ** 2)   # about sb^2: the bias stays
+
+
+def test_crlb_attitude_bias_moves_the_vehicle_sideways():
+    """Heading north at 1 m/s with a heading bias of sd se (a random constant) and nothing
+    measured: the vehicle's east position is off by e * v * T, so its variance grows by
+    (se v T)^2 (the bound's G = -dR/dyaw v couples the bias into the position)."""
+    t = np.arange(0, 10.001, 0.01)
+    pos = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
+    tr = _truth(t, pos, np.zeros(len(t)))
+    tr.velocity_body[:, 0] = 1.0
+    se, T = 0.0174533, 10.0
+    bias = [crlb.BiasState(se, 1e12, attitude_axis=2)]
+    P = crlb.bound(tr, [], np.array([0.0, T]), accel_psd=0.0, P0=np.zeros((6, 6)), t0=0.0, biases=bias)
+    assert P[0, 1, 1] == pytest.approx(0.0, abs=1e-18)
+    assert P[1, 1, 1] == pytest.approx((se * 1.0 * T) ** 2, rel=1e-6)
+    assert P[1, 0, 0] == pytest.approx(0.0, abs=1e-12)   # along the track: no effect
+
+
 def test_position_nees_of_a_planar_estimator_uses_the_xy_block():
     """The indoor estimator publishes z variance 0 (z = 0 is known): the NEES is then taken
     over x-y with 2 dof instead of being NaN; a 3-D covariance keeps 3 dof."""

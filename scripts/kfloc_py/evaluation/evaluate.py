@@ -111,6 +111,19 @@ def evaluate_estimator(log, ch, truth, opts) -> tuple[dict, EstimatorSeries]:
     return res, EstimatorSeries(name, est, idx, tr, err, nees_pos, nees_full, innov)
 
 
+def _bias_summary(biases: list) -> str:
+    """The bound's error states in one phrase, e.g. "error states: ahrs attitude x3 (bias),
+    depth (bias), range1+range2+range3+range4 (correlated)"."""
+    if not biases:
+        return "no error states"
+    names = {}
+    for b in biases:
+        who = "ahrs attitude" if b["attitude_axis"] is not None else "+".join(b["sensors"])
+        key = f"{who} ({b['source']})"
+        names[key] = names.get(key, 0) + 1
+    return "error states: " + ", ".join(k if n == 1 else f"{k} x{n}" for k, n in names.items())
+
+
 def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | None:
     designs = sensor_design.sensor_designs(scenario)
     meas_t = {}
@@ -124,19 +137,28 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     if opts.crlb_accel_sigma is not None:
         Sa, source = np.eye(3) * opts.crlb_accel_sigma ** 2, "command line"
     else:
-        Sa, source = sensor_design.estimator_process_noise(scenario), "estimator.process.acceleration_noise"
+        section = sensor_design.estimator_section(scenario)
+        Sa, source = sensor_design.estimator_process_noise(scenario), f"{section}.process.acceleration_noise"
     if Sa is None:
         Sa, source = np.eye(3) * 0.05 ** 2, "default (0.05 m/s^2/sqrt(Hz))"
     all_t = np.unique(np.concatenate([s.est.t[s.idx] for s in series]))
     all_t = all_t[truth.covers(all_t)]
-    t0 = max(truth.t[0], min(s.est.t[0] for s in series))
-    meas = [m for m in meas if truth.t[0] <= m[0] <= truth.t[-1] and m[0] >= t0]
+    # The bound starts with its prior at the start of the truth and takes every measurement
+    # from there, as the estimators can: they initialise from the first ones (0.2 s of ranges
+    # under water) before their first estimate. Starting it at that estimate instead left
+    # those measurements out and put the 1 m prior where the estimators already had a fix:
+    # the "bound" was then above their own error for the first seconds.
+    t0 = truth.t[0]
+    meas = [m for m in meas if truth.t[0] <= m[0] <= truth.t[-1]]
     P0 = np.diag([opts.crlb_p0_position ** 2] * 3 + [opts.crlb_p0_velocity ** 2] * 3)
-    P = crlb.bound(truth, meas, all_t, Sa, P0, t0=t0)
+    # The t_gap terms are states unless they were added to R as white noise instead.
+    biases = crlb.bias_states(designs, set(meas_t), correlated=not opts.crlb_include_correlated)
+    P = crlb.bound(truth, meas, all_t, Sa, P0, t0=t0, biases=biases)
     pos_var = np.trace(P[:, :3, :3], axis1=1, axis2=2)
     info = {"accel_psd": Sa.tolist(), "accel_psd_source": source,
             "p0_position": opts.crlb_p0_position, "p0_velocity": opts.crlb_p0_velocity,
             "include_correlated": opts.crlb_include_correlated,
+            "biases": [dataclasses.asdict(b) for b in biases],
             "sensors": sorted({n for n in meas_t if n in designs}),
             "rmse": float(np.sqrt(np.mean(pos_var)))}
     for s in series:
@@ -223,7 +245,8 @@ def print_doc(doc, out=sys.stdout):
         sa = np.sqrt(np.diag(c["accel_psd"]))
         print(f"\nPCRLB: sensors {', '.join(c['sensors'])}; acceleration sd {np.array2string(sa, precision=3)} "
               f"m/s^2/sqrt(Hz) from {c['accel_psd_source']}; prior sd {c['p0_position']:g} m / "
-              f"{c['p0_velocity']:g} m/s; bound position RMSE {c['rmse']:.4f} m", file=out)
+              f"{c['p0_velocity']:g} m/s at the truth's start; {_bias_summary(c['biases'])}; "
+              f"bound position RMSE {c['rmse']:.4f} m", file=out)
     print("\nANEES intervals: (N) assumes independent epochs, valid for averages over independent runs; "
           "(N_eff) accounts for the autocorrelation within this run.", file=out)
 

@@ -71,21 +71,24 @@ def _vector(value, n: int) -> np.ndarray:
     return np.full(n, float(a)) if a.ndim == 0 else a
 
 
-def _noise_covariance(spec: dict) -> np.ndarray | None:
+def _noise_covariance(spec: dict, dim: int | None = None) -> np.ndarray | None:
+    """`dim`: the sensor's number of channels, which a single sigma applies to each of (the
+    datasheet DVL's `sigma: 0.0085` is 0.0085 on u, v and w)."""
     noise = _get(spec, "noise", "gaussian", default={})
     if not isinstance(noise, dict):
-        return _matrix(noise)
+        return _matrix(noise, dim)
     cov = _get(noise, "covariance", "cov")
     if cov is not None:
-        return _matrix(cov)
-    return _matrix(_get(noise, "sigma", "sigmas", "std"))
+        return _matrix(cov, dim)
+    return _matrix(_get(noise, "sigma", "sigmas", "std"), dim)
 
 
 def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
     """One sensor section as the drivers write it into the resolved scenario
     (scenario/src/sensor_params.cpp `to_yaml`, docs/sensors.md)."""
     noise = _get(spec, "noise", default={}) or {}
-    cov = _noise_covariance(spec)
+    kind = kinds.find_kind(name)
+    cov = _noise_covariance(spec, kind.dimension if kind is not None else None)
     n = cov.shape[0] if cov is not None else len(_get(spec, "channels", default=[0]))
     corr = _get(spec, "correlated", default={}) or {}
     outl = _get(spec, "outliers", default={}) or {}
@@ -93,7 +96,7 @@ def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
     time_of_flight = bool(_get(spec, "time_of_flight", default=False))
     shared = None
     if _get(corr, "shared", default=False):
-        kind = kinds.find_kind(name)   # the drivers' default group: the kind (all ranges share one)
+        # the drivers' default group: the kind (all ranges share one)
         shared = str(_get(corr, "group", default=kind.name if kind else name))
     d = SensorDesign(
         name=name,
@@ -143,11 +146,31 @@ def sensor_designs(scenario: dict) -> dict:
     return out
 
 
+def sensor_preset(scenario: dict) -> str:
+    """The scenario's sensor preset (`sensors.preset`, or `sensors.resolved_from` in a
+    resolved scenario), "" when it names none."""
+    sensors = scenario.get("sensors") if isinstance(scenario.get("sensors"), dict) else {}
+    preset = str(sensors.get("preset") or "")
+    return str(sensors.get("resolved_from") or "") if preset == "none" else preset
+
+
+def estimator_section(scenario: dict) -> str:
+    """The estimator section that runs by default (as the C++ choose_estimator_section):
+    the one whose `tuned_for` names the sensor preset, else `estimator`."""
+    preset = sensor_preset(scenario)
+    for key, section in scenario.items():
+        if (preset and isinstance(section, dict) and "model" in section
+                and section.get("tuned_for") == preset):
+            return str(key)
+    return "estimator"
+
+
 def estimator_process_noise(scenario: dict):
     """The underwater estimator's white-acceleration spectral density Sa (3x3, body
-    axes, m^2/s^3) from `estimator.process.acceleration_noise` (a list of sigmas or a
-    matrix, like every covariance in the configuration), or None."""
-    est = scenario.get("estimator")
+    axes, m^2/s^3) from `process.acceleration_noise` of the estimator section that runs
+    (estimator_section; a list of sigmas or a matrix, like every covariance in the
+    configuration), or None."""
+    est = scenario.get(estimator_section(scenario))
     if not isinstance(est, dict):
         return None
     proc = est.get("process")

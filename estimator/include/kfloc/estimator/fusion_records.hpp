@@ -9,7 +9,7 @@
 
 namespace kfloc::estimator {
 
-constexpr int kMaxState = 11;
+constexpr int kMaxState = 14;
 
 enum class FuseResult : std::uint8_t {
   Fused,

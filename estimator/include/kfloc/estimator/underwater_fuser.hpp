@@ -51,6 +51,12 @@ struct UnderwaterParamsT {
   double init_velocity_sigma = 0.5; // m/s, when no DVL sample is at hand
   double init_position_sigma_floor = 0.2;  // m, added to the trilateration covariance
   int max_consecutive_range_rejections = 40;  // then the filter is reset
+  // A velocity that the DVL contradicts this many times in a row is wrong, not the DVL (at
+  // 5 Hz and 0.5 % outliers, five in a row by chance is a 3e-12 event): the filter is reset
+  // and re-initialises with the DVL's latest sample. The case it exists for: an outlier as
+  // the first DVL sample after initialisation, which the broad initial velocity prior
+  // cannot reject, pins the velocity, and every good sample after it is gated out.
+  int max_consecutive_dvl_rejections = 5;
 };
 using UnderwaterParams = UnderwaterParamsT<models::uw::kStateDim>;
 
@@ -85,6 +91,9 @@ class UnderwaterFuser {
       names.insert(names.end(), {"dvl_error_u", "dvl_error_v", "dvl_error_w", "depth_error",
                                  "range_error"});
     }
+    if constexpr (Process::kHasAttitudeErrors) {
+      names.insert(names.end(), {"roll_error", "pitch_error", "yaw_error"});
+    }
     return names;
   }
 
@@ -101,7 +110,7 @@ class UnderwaterFuser {
     bool have_attitude = false, initialized = false;
     Utime time = 0;
     std::int64_t resets = 0;
-    int consecutive_range_rejections = 0;
+    int consecutive_range_rejections = 0, consecutive_dvl_rejections = 0;
     Sample latest_dvl, latest_depth;
     std::array<Sample, Params::kMaxBeacons> latest_range;
   };
@@ -113,6 +122,7 @@ class UnderwaterFuser {
     s.time = time_;
     s.resets = resets_;
     s.consecutive_range_rejections = consecutive_range_rejections_;
+    s.consecutive_dvl_rejections = consecutive_dvl_rejections_;
     s.latest_dvl = latest_dvl_;
     s.latest_depth = latest_depth_;
     s.latest_range = latest_range_;
@@ -125,6 +135,7 @@ class UnderwaterFuser {
     time_ = s.time;
     resets_ = s.resets;
     consecutive_range_rejections_ = s.consecutive_range_rejections;
+    consecutive_dvl_rejections_ = s.consecutive_dvl_rejections;
     latest_dvl_ = s.latest_dvl;
     latest_depth_ = s.latest_depth;
     latest_range_ = s.latest_range;
@@ -159,6 +170,14 @@ class UnderwaterFuser {
       case SensorKind::Velocity: {
         const filter::Vector<3> z(m.z[VelocityZ::u], m.z[VelocityZ::v], m.z[VelocityZ::w]);
         fuse(dvl_, z, params_.dvl_noise.covariance_for(dvl_, filter_.state()), dvl_gate_, out);
+        if (out.result == FuseResult::RejectedGate) {
+          if (++consecutive_dvl_rejections_ > params_.max_consecutive_dvl_rejections) {
+            reset();
+            remember(m);  // re-initialise with this (agreeing) sample, not the stale one
+          }
+        } else if (out.result == FuseResult::Fused) {
+          consecutive_dvl_rejections_ = 0;
+        }
         break;
       }
       case SensorKind::Depth: {
@@ -198,9 +217,15 @@ class UnderwaterFuser {
     out.set_belief(t, copy);
     out.position = copy.state().template head<3>();
     out.position_covariance = copy.covariance().template topLeftCorner<3, 3>();
-    // The AHRS attitude the process model holds: an input, taken as known.
+    // The AHRS attitude the process model holds: an input, taken as known; with the
+    // attitude errors as states, the reading minus the estimated error, with its covariance.
     out.attitude = Eigen::Vector3d(input_.roll, input_.pitch, input_.yaw);
     out.attitude_covariance.setZero();
+    if constexpr (Process::kHasAttitudeErrors) {
+      out.attitude -= copy.state().template segment<3>(models::uw::kEr);
+      out.attitude_covariance =
+          copy.covariance().template block<3, 3>(models::uw::kEr, models::uw::kEr);
+    }
     return true;
   }
 
@@ -209,6 +234,7 @@ class UnderwaterFuser {
     initialized_ = false;
     filter_ = prototype_;
     consecutive_range_rejections_ = 0;
+    consecutive_dvl_rejections_ = 0;
   }
 
  private:
@@ -274,7 +300,7 @@ class UnderwaterFuser {
     filter::Covariance<N> P0 = filter::Covariance<N>::Zero();
     x0.template head<3>() = fix.position;
     if constexpr (Process::kHasSensorErrors) {
-      for (int i = 0; i < 5; ++i) {
+      for (int i = 0; i < Process::kErrorTerms; ++i) {
         const double sigma = params_.process.sensor_errors().terms[static_cast<std::size_t>(i)].sigma;
         P0(models::uw::kBu + i, models::uw::kBu + i) = sigma * sigma;
       }
@@ -285,7 +311,9 @@ class UnderwaterFuser {
     if (latest_dvl_.valid && now - latest_dvl_.utime <= params_.init_window) {
       x0.template segment<3>(models::uw::kU) =
           Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
-      P0.template block<3, 3>(models::uw::kU, models::uw::kU) = params_.dvl_noise.base();
+      // At the measured speed: a speed-dependent DVL noise is larger than its base.
+      P0.template block<3, 3>(models::uw::kU, models::uw::kU) = params_.dvl_noise.covariance(
+          Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]).norm());
     } else {
       P0.template block<3, 3>(models::uw::kU, models::uw::kU) =
           Eigen::Matrix3d::Identity() * (params_.init_velocity_sigma * params_.init_velocity_sigma);
@@ -309,6 +337,7 @@ class UnderwaterFuser {
   Utime time_ = 0;
   std::int64_t resets_ = 0;
   int consecutive_range_rejections_ = 0;
+  int consecutive_dvl_rejections_ = 0;
   Sample latest_dvl_, latest_depth_;
   std::array<Sample, Params::kMaxBeacons> latest_range_;
 };

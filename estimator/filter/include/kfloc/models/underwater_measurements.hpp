@@ -1,7 +1,9 @@
 #pragma once
 // Underwater measurement models over the state of underwater_process.hpp, N = 6
-// [n, e, d, u, v, w] or N = 11 (with the sensor errors [bu, bv, bw, bd, br] appended):
-//   Dvl            z = [u, v, w] (+ [bu, bv, bw])   body velocity (bottom lock), M = 3
+// [n, e, d, u, v, w], N = 11 (with the sensor errors [bu, bv, bw, bd, br] appended) or N = 14
+// (and the attitude errors, which no measurement sees directly):
+//   Dvl            z = [u, v, w] (+ [bu, bv, bw])   body velocity (bottom lock), M = 3,
+//                  distance(x) = |v|: a speed-dependent MeasurementNoise scales R with it
 //   Depth          z = d (+ bd)                     pressure depth, M = 1
 //   RangeToBeacon  z = |p - b| (+ br)               slant range to a beacon at b (NED), M = 1,
 //                  H = [(p - b)' / |p - b|, 0 ..., (1)];  distance(x) = |p - b|, which a
@@ -18,7 +20,7 @@ namespace kfloc::models {
 
 namespace uw {
 template <int N>
-inline constexpr bool kHasSensorErrors = N == kSensorErrorStateDim;
+inline constexpr bool kHasSensorErrors = N >= kSensorErrorStateDim;
 }  // namespace uw
 
 template <int N_>
@@ -41,6 +43,10 @@ class DvlT : public filter::MeasurementModelBase<N_, 3> {
     if constexpr (uw::kHasSensorErrors<N>) J.template block<3, 3>(0, uw::kBu).setIdentity();
     return J;
   }
+
+  // The speed through the body frame: a DVL's error grows with it (data sheets give
+  // sigma(V)^2 = sigma0^2 + (k V)^2, the quadratic MeasurementNoise form).
+  double distance(const StateType& x) const { return x.template segment<3>(uw::kU).norm(); }
 };
 
 template <int N_>

@@ -21,6 +21,13 @@
 //   b_k+1 = phi b_k,  phi = exp(-dt / tau),  Q_b = sigma^2 (1 - phi^2)   (exact)
 // so the filter separates a slowly varying error from the vehicle's motion instead of
 // treating every sample as independent.
+//
+// The attitude-error variant (N = 14) appends the AHRS's slowly varying attitude error
+// e = [er, ep, ey] (measured minus true roll, pitch, yaw), three more Gauss-Markov states. The
+// vehicle moves with its true attitude y - e, y the AHRS reading, so to first order in e
+//   p_k+1 = p + (R - sum_i e_i D_i) v dt,   R = R_nb(y),  D_i = dR_nb/d(angle i) at y
+// which couples e into the position through the velocity: a 1-degree heading error at 1 m/s
+// is a 1.7 cm/s drift that a white attitude term cannot represent.
 #include <array>
 #include <cmath>
 #include <limits>
@@ -36,10 +43,15 @@ namespace uw {
 // Indices into the underwater state.
 enum Index : int {
   kN = 0, kE = 1, kD = 2, kU = 3, kV = 4, kW = 5,        // vehicle
-  kBu = 6, kBv = 7, kBw = 8, kBd = 9, kBr = 10,          // sensor errors (N = 11 only)
+  kBu = 6, kBv = 7, kBw = 8, kBd = 9, kBr = 10,          // sensor errors (N >= 11)
+  kEr = 11, kEp = 12, kEy = 13,                          // attitude errors (N = 14)
 };
 inline constexpr int kStateDim = 6;
 inline constexpr int kSensorErrorStateDim = 11;
+inline constexpr int kAttitudeErrorStateDim = 14;
+// The Gauss-Markov states of a model with N states: none, the five sensor errors, or those
+// and the three attitude errors.
+inline constexpr int error_terms(int n) { return n - kStateDim; }
 }  // namespace uw
 
 // A first-order Gauss-Markov error: stationary standard deviation sigma, correlation time tau.
@@ -48,16 +60,19 @@ struct GaussMarkov {
   double tau = 1.0;  // s
 };
 
-// The Gauss-Markov errors of the N = 11 state, in state order (bu, bv, bw, bd, br).
+// The Gauss-Markov errors in state order: bu, bv, bw, bd, br (N >= 11), er, ep, ey (N = 14).
 struct SensorErrors {
-  std::array<GaussMarkov, 5> terms{};
+  std::array<GaussMarkov, 8> terms{};
 
   GaussMarkov& dvl(int axis) { return terms[static_cast<std::size_t>(axis)]; }
   GaussMarkov& depth() { return terms[3]; }
   GaussMarkov& range() { return terms[4]; }
-  // Each sigma > 0 and tau > 0 (a zero sigma would leave a state with no variance).
-  bool valid() const {
-    for (const auto& t : terms) {
+  GaussMarkov& attitude(int axis) { return terms[static_cast<std::size_t>(5 + axis)]; }
+  // The first `count` terms (those of the model's states) each have sigma > 0 and tau > 0
+  // (a zero sigma would leave a state with no variance).
+  bool valid(int count = 5) const {
+    for (int i = 0; i < count; ++i) {
+      const auto& t = terms[static_cast<std::size_t>(i)];
       if (!(t.sigma > 0.0 && t.tau > 0.0 && std::isfinite(t.sigma) && std::isfinite(t.tau))) {
         return false;
       }
@@ -87,24 +102,45 @@ struct Attitude {
     return R_;
   }
 
+  // dR_nb / d(roll), d(pitch), d(yaw), cached like rotation(): the N = 14 model needs them at
+  // every step and at every sigma point.
+  const std::array<Eigen::Matrix3d, 3>& rotation_derivatives() const {
+    if (roll != dcached_[0] || pitch != dcached_[1] || yaw != dcached_[2]) {
+      const RotationFactors r = rotation_factors(roll, pitch, yaw);
+      dR_[0] = r.z * r.y * r.dx;
+      dR_[1] = r.z * r.dy * r.x;
+      dR_[2] = r.dz * r.y * r.x;
+      dcached_[0] = roll;
+      dcached_[1] = pitch;
+      dcached_[2] = yaw;
+    }
+    return dR_;
+  }
+
  private:
   mutable Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
   mutable double cached_[3] = {0.0, 0.0, 0.0};  // R_ above is R_nb(0, 0, 0)
+  mutable std::array<Eigen::Matrix3d, 3> dR_{};
+  mutable double dcached_[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};  // unset
 };
 
 template <int N_>
 class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
-  static_assert(N_ == uw::kStateDim || N_ == uw::kSensorErrorStateDim,
-                "the underwater state has 6 (vehicle) or 11 (vehicle and sensor errors) states");
+  static_assert(N_ == uw::kStateDim || N_ == uw::kSensorErrorStateDim ||
+                    N_ == uw::kAttitudeErrorStateDim,
+                "the underwater state has 6 (vehicle), 11 (and sensor errors) or 14 (and attitude "
+                "errors) states");
 
  public:
   static constexpr int N = N_;
-  static constexpr bool kHasSensorErrors = N_ == uw::kSensorErrorStateDim;
+  static constexpr bool kHasSensorErrors = N_ >= uw::kSensorErrorStateDim;
+  static constexpr bool kHasAttitudeErrors = N_ == uw::kAttitudeErrorStateDim;
+  static constexpr int kErrorTerms = uw::error_terms(N_);
   using Input = Attitude;
   using StateT = filter::State<N>;
 
   // accel_psd: Sa, body-frame spectral density of the acceleration (m^2/s^3). errors: the
-  // Gauss-Markov terms of the N = 11 state (ignored for N = 6).
+  // Gauss-Markov terms of the N = 11 or 14 state (ignored for N = 6).
   explicit UnderwaterProcessT(
       const Eigen::Matrix3d& accel_psd = Eigen::Matrix3d::Identity() * 0.01,
       bool use_attitude_covariance = false, const SensorErrors& errors = SensorErrors{})
@@ -115,35 +151,47 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   const SensorErrors& sensor_errors() const { return errors_; }
 
   StateT f(const StateT& x, const Input& u, double dt) const {
-    const Eigen::Matrix3d& R = u.rotation();
     StateT out = x;
-    out.template head<3>() += R * x.template segment<3>(uw::kU) * dt;
+    out.template head<3>() += true_rotation(x, u) * x.template segment<3>(uw::kU) * dt;
     if constexpr (kHasSensorErrors) {
-      for (int i = 0; i < 5; ++i) out[uw::kBu + i] *= decay(i, dt);
+      for (int i = 0; i < kErrorTerms; ++i) out[uw::kBu + i] *= decay(i, dt);
     }
     return out;
   }
 
-  filter::Jacobian<N, N> F(const StateT& /*x*/, const Input& u, double dt) const {
+  filter::Jacobian<N, N> F(const StateT& x, const Input& u, double dt) const {
     filter::Jacobian<N, N> J = filter::Jacobian<N, N>::Identity();
-    J.template block<3, 3>(uw::kN, uw::kU) = u.rotation() * dt;
+    J.template block<3, 3>(uw::kN, uw::kU) = true_rotation(x, u) * dt;
+    if constexpr (kHasAttitudeErrors) {
+      J.template block<3, 3>(uw::kN, uw::kEr) = attitude_coupling(x, u) * dt;
+    }
     if constexpr (kHasSensorErrors) {
-      for (int i = 0; i < 5; ++i) J(uw::kBu + i, uw::kBu + i) = decay(i, dt);
+      for (int i = 0; i < kErrorTerms; ++i) J(uw::kBu + i, uw::kBu + i) = decay(i, dt);
     }
     return J;
   }
 
-  // out = F P F' from the structure of F = [I, A, 0; 0, I, 0; 0, 0, D], A = R dt,
-  // D = diag(phi): rows p += A rows v, then columns p += columns v A', then rows and columns
-  // of the error states scaled by phi. O(N) 3 x 3 products instead of two dense N x N ones.
-  void propagate_covariance(const StateT& /*x*/, const filter::Covariance<N>& P, const Input& u,
+  // out = F P F' from the structure of F = [I, A, 0, G; 0, I, 0, 0; 0, 0, D, 0; 0, 0, 0, D'],
+  // A = R dt (with the attitude errors: (R - sum e_i D_i) dt), G = the attitude coupling dt
+  // (N = 14 only), D = diag(phi): rows p += A rows v (+ G rows e), then columns p += columns
+  // v A' (+ columns e G'), then rows and columns of the error states scaled by phi (scaling
+  // commutes with the row and column sums). O(N) 3 x 3 products instead of two dense N x N.
+  void propagate_covariance(const StateT& x, const filter::Covariance<N>& P, const Input& u,
                             double dt, filter::Covariance<N>& out) const {
-    const Eigen::Matrix3d A = u.rotation() * dt;
+    const Eigen::Matrix3d A = true_rotation(x, u) * dt;
     out = P;
-    out.template topRows<3>().noalias() += A * P.template middleRows<3>(uw::kU);
-    out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose();
+    if constexpr (kHasAttitudeErrors) {
+      const Eigen::Matrix3d G = attitude_coupling(x, u) * dt;
+      out.template topRows<3>().noalias() +=
+          A * P.template middleRows<3>(uw::kU) + G * P.template middleRows<3>(uw::kEr);
+      out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose() +
+                                              out.template middleCols<3>(uw::kEr) * G.transpose();
+    } else {
+      out.template topRows<3>().noalias() += A * P.template middleRows<3>(uw::kU);
+      out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose();
+    }
     if constexpr (kHasSensorErrors) {
-      for (int i = 0; i < 5; ++i) {
+      for (int i = 0; i < kErrorTerms; ++i) {
         const double phi = decay(i, dt);
         out.row(uw::kBu + i) *= phi;
         out.col(uw::kBu + i) *= phi;
@@ -165,7 +213,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
       q.template block<3, 3>(uw::kN, uw::kN) += J * u.covariance * J.transpose() * dt2;
     }
     if constexpr (kHasSensorErrors) {
-      for (int i = 0; i < 5; ++i) {
+      for (int i = 0; i < kErrorTerms; ++i) {
         const double phi = decay(i, dt);
         const double sigma = errors_.terms[static_cast<std::size_t>(i)].sigma;
         q(uw::kBu + i, uw::kBu + i) = sigma * sigma * (1.0 - phi * phi);
@@ -175,12 +223,35 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   }
 
  private:
+  // The rotation the vehicle moved with: R_nb(y) at N < 14; R_nb(y) - sum_i e_i D_i, its
+  // first-order expansion at the AHRS reading y, when the attitude errors e are states.
+  Eigen::Matrix3d true_rotation(const StateT& x, const Input& u) const {
+    if constexpr (kHasAttitudeErrors) {
+      const auto& D = u.rotation_derivatives();
+      return u.rotation() - x[uw::kEr] * D[0] - x[uw::kEp] * D[1] - x[uw::kEy] * D[2];
+    } else {
+      (void)x;
+      return u.rotation();
+    }
+  }
+
+  // d(p_dot)/d(e) = -[D_0 v, D_1 v, D_2 v] (N = 14).
+  Eigen::Matrix3d attitude_coupling(const StateT& x, const Input& u) const {
+    const auto& D = u.rotation_derivatives();
+    const Eigen::Vector3d v = x.template segment<3>(uw::kU);
+    Eigen::Matrix3d G;
+    for (int i = 0; i < 3; ++i) G.col(i) = -D[static_cast<std::size_t>(i)] * v;
+    return G;
+  }
+
   // phi = exp(-dt / tau) per term, recomputed only when dt changed since the last call: the UKF
   // evaluates f at 2N + 1 sigma points with the same dt, and F and Q need phi again. (As with
   // Attitude::rotation(), the cache makes one model object unsafe to share between threads.)
   double decay(int term, double dt) const {
     if (dt != decay_dt_) {
-      for (std::size_t i = 0; i < decay_.size(); ++i) decay_[i] = std::exp(-dt / errors_.terms[i].tau);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(kErrorTerms); ++i) {
+        decay_[i] = std::exp(-dt / errors_.terms[i].tau);
+      }
       decay_dt_ = dt;
     }
     return decay_[static_cast<std::size_t>(term)];
@@ -190,11 +261,12 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   bool use_attitude_covariance_;
   SensorErrors errors_;
   mutable double decay_dt_ = std::numeric_limits<double>::quiet_NaN();  // NaN != any dt
-  mutable std::array<double, 5> decay_{};
+  mutable std::array<double, 8> decay_{};
 };
 
-// The vehicle alone, and the vehicle with its sensors' correlated errors.
+// The vehicle alone; with its sensors' correlated errors; and with the AHRS's attitude error.
 using UnderwaterProcess = UnderwaterProcessT<uw::kStateDim>;
 using UnderwaterSensorErrorProcess = UnderwaterProcessT<uw::kSensorErrorStateDim>;
+using UnderwaterAttitudeErrorProcess = UnderwaterProcessT<uw::kAttitudeErrorStateDim>;
 
 }  // namespace kfloc::models
