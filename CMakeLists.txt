@@ -44,6 +44,16 @@ find_package(Threads REQUIRED)
 # LCM 1.5.x from its Python wheel; scripts/test passes lcm_DIR. See README.
 find_package(lcm 1.5 REQUIRED)
 include(${LCM_USE_FILE})
+# A cross build links the target's liblcm (lcm_DIR) but runs lcm-gen on the build machine:
+# KFLOC_HOST_LCM_GEN replaces the lcm package's lcm-gen (scripts/cross-build, docs/cross-build.md).
+set(KFLOC_HOST_LCM_GEN "" CACHE FILEPATH "lcm-gen to run at build time instead of lcm_DIR's (cross builds)")
+if(KFLOC_HOST_LCM_GEN)
+  get_target_property(_kfloc_lcm_gen_configs lcm-gen IMPORTED_CONFIGURATIONS)
+  foreach(_config IN LISTS _kfloc_lcm_gen_configs)
+    set_property(TARGET lcm-gen PROPERTY IMPORTED_LOCATION_${_config} "${KFLOC_HOST_LCM_GEN}")
+  endforeach()
+  set_property(TARGET lcm-gen PROPERTY IMPORTED_LOCATION "${KFLOC_HOST_LCM_GEN}")
+endif()
 find_package(Java 11 COMPONENTS Development)
 
 # Warnings on for our own targets only (not for generated or third-party code).
