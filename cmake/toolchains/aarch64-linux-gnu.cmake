@@ -20,6 +20,9 @@ set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
 set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
 set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 set(KFLOC_AARCH64_CROSS_ROOT /usr/aarch64-linux-gnu)
+# GCC's note that the aarch64 passing of some structs changed in GCC 10.1 (-Wpsabi) is
+# about linking with code built by an older GCC; every part here is built by GCC 12.
+string(APPEND CMAKE_CXX_FLAGS_INIT " -Wno-psabi")
 
 # try_compile() projects read this file again: hand them the sysroot too.
 list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES KFLOC_AARCH64_SYSROOT)
