@@ -68,7 +68,7 @@ def test_every_script_answers_help_without_running(root):
     """--help prints the usage and exits 0 without set-up, build or a run (each would take
     minutes: a run that slipped through would time out here)."""
     for script in ("setup", "test", "demo", "spy", "launch", "evaluate", "verify-sensors",
-                   "montecarlo", "indoor-experiments", "golden-update", "fuzz"):
+                   "montecarlo", "indoor-experiments", "golden-update", "fuzz", "cross-build"):
         result = subprocess.run([str(root / "scripts" / script), "--help"], capture_output=True,
                                 text=True, timeout=20)
         assert result.returncode == 0, (script, result.stderr)
