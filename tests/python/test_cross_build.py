@@ -1,4 +1,4 @@
-"""scripts/cross-build: the cheap part only (the cross build itself takes about 20 minutes
+"""scripts/cross-build: the cheap part only (the cross build itself takes about 30 minutes
 and runs by hand, docs/cross-build.md): --help and usage errors have no side effects, and
 the toolchain file configures a project."""
 import os
