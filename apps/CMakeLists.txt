@@ -11,8 +11,10 @@ add_executable(kfloc-replay replay_main.cpp)
 target_link_libraries(kfloc-replay PRIVATE kfloc_estimator kfloc_warnings)
 add_executable(kfloc-bridge bridge_main.cpp)
 target_link_libraries(kfloc-bridge PRIVATE kfloc_bridges kfloc_warnings)
+add_executable(kfloc-logger logger_main.cpp)
+target_link_libraries(kfloc-logger PRIVATE kfloc_common kfloc_warnings)
 install(TARGETS kfloc-simulator kfloc-driver kfloc-batch-generate kfloc-estimator kfloc-replay
-        kfloc-bridge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+        kfloc-bridge kfloc-logger RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # LCM comes from its Python wheel (README): its library is installed beside ours, so that the
 # installed processes start with nothing else set (their RPATH is $ORIGIN/../lib).
 install(IMPORTED_RUNTIME_ARTIFACTS lcm LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -17,9 +17,10 @@ namespace {
 void log_status(const DriverNode& node) {
   const auto& c = node.counters();
   const auto& s = node.sampler_counters();
-  spdlog::info("t={:.1f} s truth {} (malformed {}), published {}, dropouts {}, no truth {}, "
-               "before start {}", to_seconds(node.last_truth_utime()), c.truth_received,
-               c.truth_malformed, c.published, s.dropped, s.no_truth, s.before_start);
+  spdlog::info("t={:.1f} s truth {} (malformed {}), published {}, publish failures {}, "
+               "dropouts {}, no truth {}, before start {}", to_seconds(node.last_truth_utime()),
+               c.truth_received, c.truth_malformed, c.published, c.publish_failed, s.dropped,
+               s.no_truth, s.before_start);
 }
 }  // namespace
 

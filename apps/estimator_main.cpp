@@ -16,11 +16,16 @@ class LcmPublisher final : public kfloc::estimator::Publisher {
  public:
   explicit LcmPublisher(lcm::LCM& lcm) : lcm_(lcm) {}
   void publish(const std::string& channel, const void* data, int size) override {
-    lcm_.publish(channel, data, static_cast<unsigned>(size));
+    if (lcm_.publish(channel, data, static_cast<unsigned>(size)) != 0 && failed_++ == 0) {
+      spdlog::warn("publishing on {} failed: the message is lost (the periodic line "
+                   "counts publish failures)", channel);
+    }
   }
+  std::int64_t failed() const { return failed_; }
 
  private:
   lcm::LCM& lcm_;
+  std::int64_t failed_ = 0;
 };
 
 }  // namespace
@@ -53,11 +58,11 @@ int main(int argc, char** argv) {
     LcmPublisher publisher(*lcm);
     kfloc::estimator::EstimatorNode node(std::move(core), options, publisher);
     for (const auto& channel : node.channels()) {
-      lcm->subscribeFunction(channel, +[](const lcm::ReceiveBuffer* rbuf,
+      kfloc::with_queue_capacity(lcm->subscribeFunction(channel, +[](const lcm::ReceiveBuffer* rbuf,
                                           const std::string& chan,
                                           kfloc::estimator::EstimatorNode* n) {
         n->on_message(chan, rbuf->data, static_cast<int>(rbuf->data_size), rbuf->recv_utime);
-      }, &node);
+      }, &node));
     }
     for (const auto& warning : kfloc::apply_realtime(rt)) spdlog::warn("{}", warning);
     spdlog::info("{} ({}) listening on {} channels", name, algorithm, node.channels().size());
@@ -85,11 +90,12 @@ int main(int argc, char** argv) {
       }
       if (kfloc::monotonic_utime() - last_log > 10000000) {
         last_log = kfloc::monotonic_utime();
-        spdlog::info("{}", to_string(node.counters()));
+        spdlog::info("{}, publish failures {}", to_string(node.counters()), publisher.failed());
       }
     }
     node.flush();
-    spdlog::info("stopping: {}", to_string(node.counters()));
+    spdlog::info("stopping: {}, publish failures {}", to_string(node.counters()),
+                 publisher.failed());
     return 0;
   });
 }

@@ -2,7 +2,7 @@
 """Soak: the underwater launch file for a long simulated time with random kill -9.
 
 Runs config/launch/underwater.yaml (simulator, seven drivers, EKF and UKF estimators,
-lcm-logger) under scripts/launch in a private network namespace, for --sim-seconds of
+kfloc-logger) under scripts/launch in a private network namespace, for --sim-seconds of
 simulated time at --speed. Every U(--kill-every) wall seconds one driver or estimator of the
 run, drawn at random (--seed), gets SIGKILL; the launcher restarts it. Every 2 s the resident
 memory of each estimator process is sampled from /proc. After the run the log is read back:
@@ -16,7 +16,8 @@ memory of each estimator process is sampled from /proc. After the run the log is
   RSS        per estimator process that lived longer than --rss-warmup s: the spread of its
              resident memory after the warm-up
 
-    bench/soak.py [--sim-seconds 3600] [--speed 10] [--kill-every 30 90] [--seed 1] [--json F]
+    bench/soak.py [--sim-seconds 3600] [--speed 10] [--kill-every 30 90] [--seed 1]
+                  [--logger kfloc|lcm] [--json F]
 
 Needs `unshare --net` (root or user namespaces) and a built tree (scripts/test builds it).
 """
@@ -79,7 +80,7 @@ def rss_kb(pid):
 def run(args, out_dir):
     launch = [str(ROOT / "scripts" / "launch"), str(ROOT / "config/launch/underwater.yaml"),
               "--speed", str(args.speed), "--out", str(out_dir), "--status-interval", "30",
-              "--args", f"simulator=--duration {args.sim_seconds}"]
+              "--args", f"simulator=--duration {args.sim_seconds}", "--logger", args.logger]
     inner = NETNS_SETUP + " && exec " + " ".join(shlex.quote(a) for a in launch)
     env = dict(os.environ)
     env.pop("LCM_DEFAULT_URL", None)
@@ -202,6 +203,8 @@ def main():
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--recovered", type=float, default=0.1, help="error bound, m (default 0.1)")
     p.add_argument("--rss-warmup", type=float, default=20.0, help="wall s before RSS counts")
+    p.add_argument("--logger", choices=("kfloc", "lcm"), default="kfloc",
+                   help="the launcher's logger: kfloc-logger (default) or lcm-logger")
     p.add_argument("--keep", help="keep the run folder here")
     p.add_argument("--json", help="write the results as JSON")
     args = p.parse_args()
@@ -242,7 +245,7 @@ def main():
                              "first_kb": after[0], "last_kb": after[-1],
                              "spread_kb": max(after) - min(after)})
     total, total_lost = sum(count.values()), sum(lost.values())
-    result = {"launcher_exit": code, "sim_seconds": args.sim_seconds, "speed": args.speed,
+    result = {"launcher_exit": code, "logger": args.logger, "sim_seconds": args.sim_seconds, "speed": args.speed,
               "kills": rows, "rss": rss_rows, "messages": total, "lost": total_lost,
               "lost_by_channel": dict(lost),
               "truth_end_s": truth_t_us[-1] / 1e6 if truth_t_us else 0.0}

@@ -10,6 +10,7 @@ add_library(kfloc_common
   src/lcm_io.cpp
   src/log_reader.cpp
   src/log_writer.cpp
+  src/lcm_recorder.cpp
   src/realtime.cpp
   src/yaml_emit.cpp
   src/angles.cpp)

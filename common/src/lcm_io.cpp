@@ -17,6 +17,11 @@ std::unique_ptr<lcm::LCM> open_lcm(const std::string& requested) {
   return lcm;
 }
 
+lcm::Subscription* with_queue_capacity(lcm::Subscription* subscription, int capacity) {
+  if (subscription != nullptr) subscription->setQueueCapacity(capacity);
+  return subscription;
+}
+
 bool handle_for(lcm::LCM& lcm, int timeout_ms) { return lcm.handleTimeout(timeout_ms) >= 0; }
 
 }  // namespace kfloc

@@ -12,8 +12,8 @@ DriverNode::DriverNode(lcm::LCM& lcm, const scenario::Scenario& scenario, const 
       scenario_(scenario),
       sensor_(sensor_name),
       sampler_(std::make_unique<SensorSampler>(scenario, sensor_name)) {
-  lcm_.subscribe(scenario::kTruthChannel, &DriverNode::on_truth, this);
-  lcm_.subscribe(scenario::kScenarioChannel, &DriverNode::on_scenario, this);
+  with_queue_capacity(lcm_.subscribe(scenario::kTruthChannel, &DriverNode::on_truth, this));
+  with_queue_capacity(lcm_.subscribe(scenario::kScenarioChannel, &DriverNode::on_scenario, this));
 }
 
 void DriverNode::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
@@ -47,7 +47,14 @@ void DriverNode::on_truth(const lcm::ReceiveBuffer* rbuf, const std::string& /*c
     queue_.push(m.publish_utime, encode_noise(m));
   }
   queue_.release(last_truth_, [&](Utime, const EncodedMessage& e) {
-    lcm_.publish(e.channel, e.bytes.data(), static_cast<unsigned>(e.bytes.size()));
+    if (lcm_.publish(e.channel, e.bytes.data(), static_cast<unsigned>(e.bytes.size())) != 0) {
+      // The kernel refused the datagram (ENOBUFS, EAGAIN): lost at the source, and said so.
+      if (counters_.publish_failed++ == 0) {
+        spdlog::warn("publishing on {} failed: the message is lost (the periodic line "
+                     "counts publish failures)", e.channel);
+      }
+      return;
+    }
     if (e.channel.rfind("SENSOR_", 0) == 0) ++counters_.published;
   });
 }

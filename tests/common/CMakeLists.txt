@@ -1,5 +1,6 @@
 kfloc_add_test(common kfloc_common_test
   SOURCES config_test.cpp clock_test.cpp lcm_decode_test.cpp log_io_test.cpp
+          lcm_recorder_test.cpp
   LIBS kfloc_common kfloc_lcmtypes)
 
 # Encodes one message of every kind in C++ for the cross-language round-trip test.

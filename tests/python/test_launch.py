@@ -89,7 +89,7 @@ def test_duration_run_restarts_the_crash_and_logs_both_channels(env, tmp_path):
     data = summary(out)
     assert data["stop_reason"] == "duration of 2 s over"
     assert data["exit_code"] == 0 and data["failed"] == []
-    assert set(data["by_name"]) == {"truth", "dvl", "lcm-logger"}
+    assert set(data["by_name"]) == {"truth", "dvl", "logger"}
     dvl = data["by_name"]["dvl"]
     assert dvl["exit_codes"] == [1, 0] and dvl["restarts"] == 1 and not dvl["failed"]
     assert all(p["stopped_by_launcher"] for p in data["processes"])
@@ -138,7 +138,7 @@ def test_signal_stops_everything(env, tmp_path, sig):
     data = summary(out)
     assert data["stop_reason"] == f"{sig.name} received"
     assert {p["name"]: p["exit_codes"][-1] for p in data["processes"]} == \
-        {"truth": 0, "dvl": 0, "lcm-logger": 0}
+        {"truth": 0, "dvl": 0, "logger": 0}
     assert not any(p["killed"] for p in data["processes"])
     assert_all_gone(data)
     assert {ch for ch, _ in read_log(out / "run.lcmlog")} == {"SIM_TRUTH", "SENSOR_DVL"}
@@ -443,7 +443,7 @@ def test_status_line_redraws_in_place_on_a_terminal(env, tmp_path):
     assert proc.wait(timeout=10) == 0
     text = b"".join(chunks).decode(errors="replace")
     assert "\r\033[K" in text and "up 3/3" in text
-    assert "\033[36m[lcm-logger]" in text  # coloured prefixes on a terminal
+    assert "\033[36m[logger]" in text  # coloured prefixes on a terminal
 
 
 # --- launch-file validation -------------------------------------------------------------
@@ -517,6 +517,7 @@ def test_defaults_of_a_minimal_file_and_values_at_their_bounds(tmp_path):
     ("processes: []\n", ":1: processes: lists no process"),
     ("process:\n  - {name: a}\n", ":1: process: unknown key"),
     ("processes:\n  - {name: lcm-logger, command: [x]}\n", "is used by the launcher itself"),
+    ("processes:\n  - {name: logger, command: [x]}\n", "is used by the launcher itself"),
     ("processes:\n  - name: a\n    command: [x\n", "not valid YAML"),
     ("processes:\n  - name: a\n    command: [x\n", "test.yaml:4: not valid YAML"),
     ("processes:\n  - name: a\n    command: [x]\n    max_restarts: -1\n",

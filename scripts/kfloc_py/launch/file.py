@@ -16,7 +16,7 @@ import yaml
 RESTART_POLICIES = ("never", "on-failure", "always")
 # Names the launcher uses itself: its own log and the logger's log live beside the
 # process logs in the run folder.
-RESERVED_NAMES = ("launch", "lcm-logger")
+RESERVED_NAMES = ("launch", "logger", "lcm-logger")
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 SUBSTITUTION = re.compile(r"\$\$|\$\{([^}]*)\}")
 

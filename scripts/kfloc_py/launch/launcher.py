@@ -24,7 +24,7 @@ from .console import Console
 from .process import ManagedProcess, describe_exit
 from .rates import SELF_TEST_CHANNEL, LcmListener, LcmUrlError, RateCounter
 
-LOGGER_NAME = "lcm-logger"
+LOGGER_NAME = "logger"
 LOG_FILE = "run.lcmlog"
 TICK = 0.1                # loop period when nothing happens, s
 TTY_STATUS_PERIOD = 0.5   # redraw of the in-place status line, s
@@ -37,7 +37,7 @@ DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 def parse_args(argv):
     parser = argparse.ArgumentParser(
         prog="scripts/launch",
-        description="Start every process of a launch file plus lcm-logger, supervise "
+        description="Start every process of a launch file plus a logger, supervise "
                     "them (restart, stop) and keep the run's logs in one folder.")
     parser.add_argument("launch_file", type=pathlib.Path, help="the launch YAML file")
     parser.add_argument("--duration", type=float, metavar="S",
@@ -65,7 +65,10 @@ def parse_args(argv):
     parser.add_argument("--skip", metavar="NAME,...", type=_names, default=[],
                         help="do not start these processes (comma-separated)")
     parser.add_argument("--no-logger", action="store_true",
-                        help="no lcm-logger here (another host's launcher logs the run)")
+                        help="no logger here (another host's launcher logs the run)")
+    parser.add_argument("--logger", choices=("kfloc", "lcm"), default="kfloc",
+                        help="kfloc-logger (default), or the lcm wheel's lcm-logger, which "
+                             "drops messages silently when it falls 30 behind (docs/launch.md)")
     parser.add_argument("--status-interval", type=float, default=5.0, metavar="S",
                         help="period of the status line when the output is not a "
                              "terminal (default 5)")
@@ -106,7 +109,7 @@ def default_out_dir(root):
     return out
 
 
-def find_logger():
+def find_lcm_logger():
     """The wheel's lcm-logger binary itself: the .venv/bin/lcm-logger entry point is a
     Python wrapper that returns on Ctrl-C without waiting for the logger it started,
     so stopping through it would not tell when the log is complete."""
@@ -122,6 +125,20 @@ def find_logger():
         raise launch_file.LaunchFileError("lcm-logger", None, None,
                                           "not found (run scripts/setup: it comes with the lcm wheel)")
     return found
+
+
+def logger_argv(kind, build, log_path):
+    """The logger's command: kfloc-logger from build/bin (or PATH), or lcm-logger. Both skip
+    LCM_SELF_TEST, the message every new UDP LCM instance sends to itself."""
+    if kind == "lcm":
+        return [find_lcm_logger(), "--flush-interval=100", "--invert-channels",
+                f"--channel={SELF_TEST_CHANNEL}", "-f", str(log_path)]
+    exe = launch_file.resolve_executable("kfloc-logger", str(build / "bin"),
+                                         os.environ.get("PATH", os.defpath))
+    if exe is None:
+        raise launch_file.LaunchFileError("kfloc-logger", None, None,
+                                          f"not found in {build / 'bin'} or PATH (build the project)")
+    return [exe, "--skip", SELF_TEST_CHANNEL, "--flush-interval", "0.1", str(log_path)]
 
 
 class Run:
@@ -164,9 +181,8 @@ class Run:
         base_env.setdefault("PYTHONUNBUFFERED", "1")
         self.lcm_url = base_env.get("LCM_DEFAULT_URL")
         self.logger_env = base_env
-        # LCM's UDP self-test message (sent by every new LCM instance) is not run data.
-        self.logger_argv = [find_logger(), "--flush-interval=100", "--invert-channels",
-                            f"--channel={SELF_TEST_CHANNEL}", "-f", str(self.out / LOG_FILE)]
+        self.logger_argv = (logger_argv(args.logger, self.build, self.out / LOG_FILE)
+                            if self.with_logger else None)
 
         self.processes = []
         for p in self.spec.processes:
@@ -203,9 +219,9 @@ class Launcher:
         self.logger = None
         if run.with_logger:
             self.logger = make(LOGGER_NAME, run.logger_argv, run.logger_env, required=True)
-            # Its once-a-second summary stays in lcm-logger.log; the status line has the rates.
+            # Its periodic summary stays in logger.log; the status line has the rates.
             self.logger.on_line = lambda name, line: (
-                None if not line.strip() or line.startswith("Summary:")
+                None if not line.strip() or line.startswith("Summary:") or "summary:" in line
                 else self.console.line(name, line))
         self.procs = [make(p.name, argv, env, required=p.required, restart=p.restart,
                            max_restarts=p.max_restarts, restart_delay=p.restart_delay,
@@ -327,7 +343,7 @@ class Launcher:
                     p.kill_hung()
             if self.stop_reason is None and self.logger is not None and self.logger.finished:
                 self.logger_lost = True
-                self._begin_stop("lcm-logger exited: the log is incomplete", now)
+                self._begin_stop("the logger exited: the log is incomplete", now)
             if self.stop_reason is None and all(p.finished for p in self.procs):
                 self._begin_stop("every process has exited", now)
             if self.stop_reason is not None:

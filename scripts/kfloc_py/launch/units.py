@@ -18,7 +18,7 @@ import shlex
 import sys
 
 from . import file as launch_file
-from .launcher import DEFAULT_LCM_URL, find_logger
+from .launcher import DEFAULT_LCM_URL, find_lcm_logger
 
 RESTART = {"never": "no", "on-failure": "on-failure", "always": "always"}
 
@@ -108,7 +108,7 @@ def generate(launch_path, out, host=None, prefix="/opt/kfloc", user=None):
         names.append(unit)
     logger = "kfloc-lcm-logger.service"
     installed_logger = prefix / "bin" / "lcm-logger"  # cmake --install puts the wheel's there
-    logger_exe = str(installed_logger) if installed_logger.is_file() else find_logger()
+    logger_exe = str(installed_logger) if installed_logger.is_file() else find_lcm_logger()
     (out / logger).write_text(service(
         "kfloc lcm-logger: records every channel", [logger_exe, "--flush-interval=100",
                                                    "--invert-channels", "--channel=LCM_SELF_TEST"],

@@ -18,6 +18,17 @@ namespace kfloc {
 inline constexpr const char* kDefaultLcmUrl =
     "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
 
+// Messages liblcm may hold for one subscription before its receive thread drops the next
+// ones without a trace: LCM's default is 30 (lcm.c), a 3 ms stall of the handling thread at
+// the 9,000 messages/s of an underwater run at --speed 10, and the loss is counted nowhere
+// (not in the socket's statistics: the kernel delivered the packet). kfloc subscribes with
+// room for seconds of traffic instead (set_queue_capacity below; kfloc-logger has its own).
+inline constexpr int kReceiveQueueCapacity = 10000;
+
+// Sets kReceiveQueueCapacity on a subscription; returns it.
+lcm::Subscription* with_queue_capacity(lcm::Subscription* subscription,
+                                       int capacity = kReceiveQueueCapacity);
+
 // Opens `url`, or the default above when it is empty and LCM_DEFAULT_URL is unset.
 // Throws std::runtime_error when the provider cannot be opened.
 std::unique_ptr<lcm::LCM> open_lcm(const std::string& url);

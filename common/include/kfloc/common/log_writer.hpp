@@ -29,12 +29,12 @@ class LogWriter {
              std::int32_t size);
   // Writes what is buffered and closes the file; throws LogError (Io) on failure (a full disk).
   void close();
+  // Writes what is buffered to the file now (a live log that others read as it grows).
+  void flush();
   std::int64_t events() const { return events_; }
   const std::string& path() const { return path_; }
 
  private:
-  void flush();
-
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<std::uint8_t> buffer_;  // capacity fixed at construction

@@ -24,6 +24,7 @@ struct DriverCounters {
   std::int64_t truth_malformed = 0;  // did not decode, or non-finite / negative time
   std::int64_t truth_time_rejected = 0;  // time far ahead of the stream, or out of range
   std::int64_t published = 0;        // measurements published
+  std::int64_t publish_failed = 0;   // messages LCM could not send (lcm_publish != 0)
   std::int64_t resets = 0;
   std::int64_t scenario_seed_mismatch = 0;
 };
