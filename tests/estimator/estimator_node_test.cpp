@@ -64,6 +64,58 @@ TEST(EstimatorNode, PublishesEstimatesInnovationsAndStatus) {
   EXPECT_GT(status.sensors[testing::kRange1].fused_count, 250);
 }
 
+// A clone is the estimator in the same state (the fuzz harness starts every input from a
+// clone of one built estimator): a node on a clone of a fresh core publishes byte for byte
+// what a node on a newly built core publishes (but the wall-clock latency in its status), and a
+// clone taken halfway holds the state.
+TEST(EstimatorNode, CloneOfTheCoreContinuesExactlyAsTheOriginal) {
+  for (const std::string algorithm : {"ekf", "ukf"}) {
+    const auto input = as_messages(testing::make_dataset(10.0, 5));
+    const auto scenario = Config::parse(testing::kScenario, "test-scenario");
+    const auto options = read_node_options(scenario.child("estimator"), algorithm);
+    const auto built = make_estimator(scenario, algorithm);
+    const auto fresh_copy = built->clone();
+    RecordingPublisher pub_built, pub_clone;
+    EstimatorNode from_built(make_estimator(scenario, algorithm), options, pub_built);
+    EstimatorNode from_clone(fresh_copy->clone(), options, pub_clone);
+    for (const auto& m : input) {
+      from_built.on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
+      from_clone.on_message(m.channel, m.bytes.data(), static_cast<int>(m.bytes.size()), 0);
+    }
+    ASSERT_GT(pub_built.messages.size(), 1000u);
+    ASSERT_EQ(pub_built.messages.size(), pub_clone.messages.size()) << algorithm;
+    for (std::size_t i = 0; i < pub_built.messages.size(); ++i) {
+      ASSERT_EQ(pub_built.messages[i].channel, pub_clone.messages[i].channel) << i;
+      // A status carries the measured processing latency (wall time): the rest is compared.
+      if (pub_built.messages[i].channel.rfind("STATUS_", 0) == 0) continue;
+      const auto& x = pub_built.messages[i].bytes;
+      const auto& y = pub_clone.messages[i].bytes;
+      std::size_t first = 0;
+      while (first < x.size() && first < y.size() && x[first] == y[first]) ++first;
+      ASSERT_EQ(x, y) << algorithm << " message " << i << " on " << pub_built.messages[i].channel
+                      << ", first difference at byte " << first;
+    }
+    // Halfway: the copy holds the original's state.
+    const auto half = input.size() / 2;
+    RecordingPublisher pub_a;
+    EstimatorNode node_a(make_estimator(scenario, algorithm), options, pub_a);
+    for (std::size_t i = 0; i < half; ++i) {
+      node_a.on_message(input[i].channel, input[i].bytes.data(),
+                        static_cast<int>(input[i].bytes.size()), 0);
+    }
+    const auto b = node_a.core().clone();
+    EXPECT_EQ(b->newest(), node_a.core().newest());
+    EXPECT_EQ(b->fused_until(), node_a.core().fused_until());
+    EXPECT_EQ(b->initialized(), node_a.core().initialized());
+    Estimate ea, eb;
+    ASSERT_TRUE(node_a.core().estimate_at(node_a.core().fused_until(), ea));
+    ASSERT_TRUE(b->estimate_at(b->fused_until(), eb));
+    EXPECT_EQ(ea.x, eb.x);
+    EXPECT_EQ(ea.P, eb.P);
+    EXPECT_EQ(b->rewinds(), node_a.core().rewinds());
+  }
+}
+
 // Garbage bytes and non-finite values are counted and dropped; the estimate stays finite.
 TEST(EstimatorNode, MalformedAndNonFiniteMessagesAreCountedAndDropped) {
   const auto input = as_messages(testing::make_dataset(20.0, 9));

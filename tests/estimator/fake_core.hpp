@@ -2,6 +2,7 @@
 // An EstimatorCore whose answers the test sets: for the units around the engine (status,
 // publishing) without running a filter.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ class FakeCore final : public EstimatorCore {
   const std::string& model() const override { return model_; }
   const char* frame() const override { return "ned"; }
   const std::string& algorithm() const override { return algorithm_; }
+  std::unique_ptr<EstimatorCore> clone() const override {
+    return std::make_unique<FakeCore>(*this);
+  }
 
   bool initialized_ = false;
   Utime newest_ = kInvalidUtimeForTests;

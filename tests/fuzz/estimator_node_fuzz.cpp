@@ -3,7 +3,10 @@
 // structured messages on every channel: times raw (any int64) or as steps from the last,
 // values near plausible or raw bits (NaN, Inf, huge), and raw garbage bytes. Every output
 // must decode, every estimate must be finite, and the number of messages published must
-// stay bounded by the input (no loop on a bound taken from a message).
+// stay bounded by the input (no loop on a bound taken from a message). Each input runs on a
+// fresh copy of an estimator built once per process (variant() below), so inputs stay
+// independent and a crash input replays alone.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -61,8 +64,8 @@ void send(kfloc::estimator::EstimatorNode& node, const std::string& channel, con
   node.on_message(channel, bytes.data(), static_cast<int>(bytes.size()), 0);
 }
 
-// The estimator section with the smallest horizon (16): a fresh estimator per input then
-// costs 64 times less to build, and a full horizon (which shrinks) is reached far more often.
+// The estimator section with the smallest horizon (16): a fresh copy per input then costs
+// 64 times less, and a full horizon (which shrinks) is reached far more often.
 std::string with_small_horizon(std::string text) {
   const std::string section = "\nestimator:\n";
   const auto at = text.find(section);
@@ -169,22 +172,45 @@ void fuzz_indoor(kfloc::estimator::EstimatorNode& node, FuzzReader& in, Utime& t
   }
 }
 
+// The four estimators (underwater or indoor, EKF or UKF), built once per process: each
+// input starts from a fresh copy of one (EstimatorCore::clone, a copy of the horizon), so
+// inputs stay independent and reproducible while the building (config reading, model set-up,
+// chi-square quantiles) is paid once instead of per input.
+struct Variant {
+  std::unique_ptr<kfloc::estimator::EstimatorCore> core;
+  kfloc::estimator::NodeOptions options;
+};
+
+const Variant& variant(bool indoor, bool ukf) {
+  using Variants = std::array<std::array<Variant, 2>, 2>;  // [indoor][ukf]
+  static const Variants variants = [] {
+    const auto underwater = kfloc::Config::parse(
+        with_small_horizon(kfloc::estimator::testing::kScenario), "fuzz-underwater");
+    const auto in_door = kfloc::Config::parse(with_small_horizon(indoor_scenario()), "indoor.yaml");
+    auto make = [](const kfloc::Config& config, const char* algorithm) {
+      return Variant{kfloc::estimator::make_estimator(config, algorithm),
+                     kfloc::estimator::read_node_options(config.child("estimator"), algorithm)};
+    };
+    Variants v;
+    v[0][0] = make(underwater, "ekf");
+    v[0][1] = make(underwater, "ukf");
+    v[1][0] = make(in_door, "ekf");
+    v[1][1] = make(in_door, "ukf");
+    return v;
+  }();
+  return variants[indoor][ukf];
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzReader in(data, size);
   const auto setup = in.take<std::uint8_t>();
   const bool indoor = setup & 1;
-  const char* algorithm = setup & 2 ? "ukf" : "ekf";
-  static const auto underwater_config = kfloc::Config::parse(
-      with_small_horizon(kfloc::estimator::testing::kScenario), "fuzz-underwater");
-  static const auto indoor_config =
-      kfloc::Config::parse(with_small_horizon(indoor_scenario()), "indoor.yaml");
-  const auto& config = indoor ? indoor_config : underwater_config;
+  const bool ukf = setup & 2;
   CheckingPublisher pub;
-  kfloc::estimator::EstimatorNode node(
-      kfloc::estimator::make_estimator(config, algorithm),
-      kfloc::estimator::read_node_options(config.child("estimator"), algorithm), pub);
+  const Variant& v = variant(indoor, ukf);
+  kfloc::estimator::EstimatorNode node(v.core->clone(), v.options, pub);
 
   Utime t = 1000000;
   if (!indoor) {  // a plausible start: attitude, depth and three ranges initialise the filter

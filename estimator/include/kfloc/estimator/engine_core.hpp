@@ -58,6 +58,9 @@ class EngineCore final : public EstimatorCore {
   const std::string& model() const override { return model_; }
   const char* frame() const override { return Fuser::frame(); }
   const std::string& algorithm() const override { return algorithm_; }
+  std::unique_ptr<EstimatorCore> clone() const override {
+    return std::make_unique<EngineCore>(*this);
+  }
 
   const FusionEngine<Fuser>& engine() const { return engine_; }
 

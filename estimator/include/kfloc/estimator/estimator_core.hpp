@@ -54,6 +54,9 @@ class EstimatorCore {
   // The world frame of position and attitude ("ned" or "floor", docs/messages.md).
   virtual const char* frame() const = 0;
   virtual const std::string& algorithm() const = 0;
+  // A copy in the same state: the fuzz harness builds an estimator once and starts each
+  // input from a fresh copy (as cheap as a copy of the horizon) instead of building anew.
+  virtual std::unique_ptr<EstimatorCore> clone() const = 0;
 };
 
 // Builds the estimator for `algorithm` ("ekf" or "ukf") from the scenario's section named
