@@ -51,7 +51,12 @@ def launch_file(tmp, seconds):
         else:
             cmd = ["kfloc-logger", "--skip", "LCM_SELF_TEST", *args, f"${{out}}/{name}.lcmlog"]
         extra.append(f"  - name: rec-{name}\n    required: false\n    command: {json.dumps(cmd)}\n")
-    snap = f"sleep {max(1.0, seconds - 3)}; cat /proc/net/udp > ${{out}}/proc-net-udp.txt; sleep 3600"
+    snap = (f"sleep {max(1.0, seconds - 3)}; cat /proc/net/udp > OUT/proc-net-udp.txt; "
+            "for p in /proc/[0-9]*; do for f in $p/fd/*; do l=$(readlink $f 2>/dev/null); "
+            "case $l in socket:*) echo \"${l#socket:} $(tr '\\0' ' ' < $p/cmdline | cut -c1-60)\";; "
+            "esac; done; done > OUT/sockets.txt 2>/dev/null; sleep 3600")
+    # The launcher substitutes ${...}: a literal $ is $$ there.
+    snap = snap.replace("$", "$$").replace("OUT", "${out}")
     extra.append(f"  - name: sockets\n    required: false\n    command: [bash, -c, {json.dumps(snap)}]\n")
     path = tmp / "launch" / "loss.yaml"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -105,7 +110,14 @@ def main():
             for line in udp.read_text().splitlines()[1:]:
                 f = line.split()
                 sockets.append({"local": f[1], "rx_queue": int(f[4].split(":")[1], 16),
-                                "drops": int(f[-1])})
+                                "drops": int(f[-1]), "inode": f[9]})
+        owners = {}
+        if (out / "sockets.txt").exists():
+            for line in (out / "sockets.txt").read_text().splitlines():
+                inode, _, cmd = line.partition(" ")
+                owners.setdefault(inode.strip("[]"), cmd.strip())
+        for sock in sockets:
+            sock["owner"] = owners.get(sock["inode"], "?")
         logs = {"run.lcmlog (" + args.logger + ")": out / "run.lcmlog"}
         logs.update({name: out / f"{name}.lcmlog" for name in RECORDERS})
         results = {}
@@ -125,8 +137,8 @@ def main():
     print("\nkernel UDP counters in the namespace over the run: "
           + ", ".join(f"{k} {kernel.get(k, 0)}" for k in
                       ("InDatagrams", "RcvbufErrors", "SndbufErrors", "InErrors", "NoPorts")))
-    print("per-socket drops (/proc/net/udp, 3 s before the end): "
-          + ", ".join(str(s["drops"]) for s in sockets))
+    print("sockets with drops (/proc/net/udp, 3 s before the end): "
+          + ("; ".join(f"{s['drops']} {s['owner']}" for s in sockets if s["drops"]) or "none"))
     if warnings:
         print("kfloc-logger-30 said: " + warnings[0])
     if args.json:

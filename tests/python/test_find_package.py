@@ -14,7 +14,7 @@ def lcm_cmake_dir():
 
 
 PROCESSES = ["kfloc-simulator", "kfloc-driver", "kfloc-batch-generate", "kfloc-estimator",
-             "kfloc-replay", "kfloc-bridge"]
+             "kfloc-replay", "kfloc-bridge", "kfloc-logger"]
 
 
 @pytest.fixture(scope="module")
