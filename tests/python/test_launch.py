@@ -406,6 +406,21 @@ def test_second_sigint_kills_without_waiting_for_the_grace_period(env, tmp_path)
     assert stubborn["killed"] and stubborn["exit_codes"] == [-signal.SIGKILL]
 
 
+def test_logger_choice_kfloc_by_default_lcm_logger_on_request(env, tmp_path):
+    for choice, exe in (("kfloc", "kfloc-logger"), ("lcm", "lcm-logger")):
+        out = tmp_path / choice
+        args = ["--duration", 1.2, "--out", out] + (["--logger", "lcm"] if choice == "lcm" else [])
+        result = run_launch(env, FIXTURES / "two-publishers.yaml", *args)
+        assert result.returncode == 0, result.stdout
+        logger = summary(out)["by_name"]["logger"]
+        assert pathlib.Path(logger["command"][0]).name == exe, logger
+        import kfloc
+        truths = [kfloc.truth_t.decode(d) for ch, d in read_log(out / "run.lcmlog")
+                  if ch == "SIM_TRUTH"]
+        assert len(truths) > 20 and [t.seq for t in truths] == list(range(len(truths)))
+    assert "queue high-water" in (tmp_path / "kfloc" / "logger.log").read_text()
+
+
 def test_launch_file_lcm_url_is_used_by_logger_and_rates(env, tmp_path):
     path = write_launch(tmp_path, f"""\
         environment:
