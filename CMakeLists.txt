@@ -22,7 +22,8 @@ set(KFLOC_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...)
 # instrumentation, so that the fuzzer sees the code it drives, not only the harness.
 option(KFLOC_FUZZ "Build the fuzz harnesses for libFuzzer (clang only)" OFF)
 if(KFLOC_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_compile_options(-fsanitize=fuzzer-no-link
+    -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/coverage_ignore.txt)
 endif()
 if(KFLOC_SANITIZE)
   add_compile_options(-fsanitize=${KFLOC_SANITIZE} -fno-sanitize-recover=all

@@ -12,6 +12,9 @@ namespace {
 // Read block: large enough that a system call's cost is small against copying its bytes,
 // small enough to stay in the cache next to the filter.
 constexpr std::size_t kBlock = std::size_t{1} << 20;
+// A small file gets a smaller buffer (at least this): zeroing 1 MiB would cost more than
+// reading it.
+constexpr std::size_t kMinBlock = std::size_t{4} << 10;
 // An event this large in a file whose size is unknown (a pipe) is taken as a corrupt length.
 constexpr std::size_t kMaxEventInStream = std::size_t{1} << 30;
 
@@ -26,8 +29,14 @@ std::uint64_t be64(const std::uint8_t* p) {
 
 }  // namespace
 
-LogReader::LogReader(const std::string& path) : path_(path), buffer_(kBlock) {
+LogReader::LogReader(const std::string& path) : path_(path) {
   file_ = log_format::open_unbuffered(path, "rb");  // buffer_ is the only buffer
+  std::size_t block = kBlock;
+  struct stat st {};
+  if (::fstat(fileno(file_), &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0) {
+    block = std::clamp(static_cast<std::size_t>(st.st_size), kMinBlock, kBlock);
+  }
+  buffer_.resize(block);  // grows in fill() for an event larger than it
   event_.channel.reserve(log_format::kMaxChannelLength);
 }
 

@@ -16,7 +16,10 @@ namespace {
 // LogReader reads files: each input is written to one temporary file, created once.
 const std::string& scratch_path() {
   static const std::string path = [] {
-    std::string p = "/tmp/kfloc_log_reader_fuzz_XXXXXX";
+    // On tmpfs where there is one: on ext4, truncating and closing the file each time
+    // writes it back (auto_da_alloc), three quarters of an execution.
+    std::string p = (::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp") +
+                    std::string("/kfloc_log_reader_fuzz_XXXXXX");
     const int fd = ::mkstemp(p.data());
     if (fd < 0) std::abort();
     ::close(fd);
