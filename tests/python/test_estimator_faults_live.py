@@ -4,10 +4,11 @@ Inside a private network namespace this file runs itself as the injector: it sta
 simulator (--speed 5), every underwater driver and one kfloc-estimator (EKF), listens to
 EST_EKF and STATUS_EKF, and in the middle of the run sends what broke estimators before:
 a range with utime now + 1e12 us, one with now + 20 s, six copies of a real range message,
-a burst of 2,000 copies of another, an AHRS attitude of 1e9 rad and a negative range. It
-then stops the estimator with SIGINT. The test checks that the estimator kept publishing,
-never published an estimate from the made-up future, counted each fault under its reason
-and exited 0 at once.
+a burst of 2,000 copies of another, an AHRS attitude of 1e9 rad and a negative range, one
+every 2 wall seconds (10 simulated). It then stops the estimator with SIGINT. The test checks that the estimator kept publishing,
+never published an estimate from the made-up future, counted each fault under its reason,
+had its error back under 0.1 m within 2 simulated seconds of each injection, and exited 0
+at once.
 """
 import json
 import pathlib
@@ -19,7 +20,8 @@ import time
 import sim_capture
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-SPEED, DURATION = 5.0, 40.0
+SPEED, DURATION = 5.0, 100.0
+GAP = 2.0  # wall s between injections: 10 simulated s
 DRIVERS = ["dvl", "ahrs", "depth", "range1", "range2", "range3", "range4"]
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=16777216"
 
@@ -76,19 +78,31 @@ def listen(bin_dir, config):
         r.utime, r.seq, r.beacon_id, r.range = utime, seq, beacon, value
         lc.publish(f"SENSOR_RANGE{beacon}", r.encode())
 
+    # One fault at a time, GAP wall seconds apart (GAP * SPEED simulated), each at the newest
+    # truth time heard when it was sent: the error is judged after each one.
+    injections = []
+
+    def inject(name, send):
+        injections.append({"name": name, "utime": heard["truth_utime"]})
+        send(heard["truth_utime"])
+        spin(GAP)
+
+    def copies(channel, data, n):
+        for _ in range(n):
+            lc.publish(channel, data)
+
+    def bad_attitude(t):
+        a = ahrs_t()
+        a.utime, a.seq, a.attitude, a.angular_rate = t, 10**9, [1e9, 0.0, 0.0], [0.0, 0.0, 0.0]
+        lc.publish("SENSOR_AHRS", a.encode())
+
     injected_at = time.monotonic()
-    send_range(1, now + 10**12, 50.0)
-    send_range(2, now + 20 * 10**6, 50.0)
-    for _ in range(6):
-        lc.publish("SENSOR_RANGE3", heard["range3"])
-    spin(0.3)
-    for _ in range(2000):
-        lc.publish("SENSOR_RANGE4", heard["range4"])
-    a = ahrs_t()
-    a.utime, a.seq, a.attitude, a.angular_rate = now, 10**9, [1e9, 0.0, 0.0], [0.0, 0.0, 0.0]
-    lc.publish("SENSOR_AHRS", a.encode())
-    send_range(1, now, -5.0, seq=10**9 + 1)
-    spin(3.0)
+    inject("range1 at now + 1e12 us", lambda t: send_range(1, t + 10**12, 50.0))
+    inject("range2 at now + 20 s", lambda t: send_range(2, t + 20 * 10**6, 50.0))
+    inject("6 copies of a range3", lambda t: copies("SENSOR_RANGE3", heard["range3"], 6))
+    inject("2000 copies of a range4", lambda t: copies("SENSOR_RANGE4", heard["range4"], 2000))
+    inject("attitude 1e9 rad", bad_attitude)
+    inject("range1 of -5 m", lambda t: send_range(1, t, -5.0, seq=10**9 + 1))
     sigint_at = time.monotonic()
     estimator.send_signal(signal.SIGINT)
     try:
@@ -111,12 +125,20 @@ def listen(bin_dir, config):
     after = [w for w, _ in heard["status"] if w > injected_at]
     errors = position_errors(heard["est"], heard["truth"])  # (utime, m)
     back = next((u for u, e in errors if u >= now and e < 0.1), None)
+    for k, inj in enumerate(injections):  # the window up to the next one
+        t0 = inj["utime"]
+        t1 = injections[k + 1]["utime"] if k + 1 < len(injections) else t0 + int(GAP * SPEED * 1e6)
+        ok = next((u for u, e in errors if u >= t0 and e < 0.1), None)
+        inj["recovered_after_s"] = None if ok is None else (ok - t0) / 1e6
+        inj["max_error_after_2s"] = max((e for u, e in errors if t0 + 2 * 10**6 <= u < t1),
+                                        default=None)
     print(json.dumps({
         "code": code, "stop_s": stop_s, "counts": counts, "health": last.health,
         "max_est_utime": max(u for u, _, _ in heard["est"]), "truth_end": truth_end,
         "recovered_after_s": None if back is None else (back - now) / 1e6,
         "max_error_before": max(e for u, e in errors if u < now),
         "max_error_after_2s": max(e for u, e in errors if u >= now + 2 * 10**6),
+        "injections": injections,
         "status_after": len(after),
         "max_status_gap": max((b - a) for a, b in zip(after, after[1:])) if len(after) > 1 else 99,
         "est_after": sum(1 for _, w, _ in heard["est"] if w > injected_at + 0.5),
@@ -165,6 +187,13 @@ def test_crafted_messages_neither_hang_nor_poison_a_live_estimator(build_dir):
     # faults change nothing, so at once), and stays as it was before them.
     assert data["recovered_after_s"] is not None and data["recovered_after_s"] <= 2.0, data
     assert data["max_error_after_2s"] < max(0.2, 2 * data["max_error_before"]), data
+    # And after each injection on its own: under 0.1 m within 2 simulated s, and in the rest
+    # of its 10 s window no worse than before the faults.
+    assert len(data["injections"]) == 6
+    for inj in data["injections"]:
+        assert inj["recovered_after_s"] is not None and inj["recovered_after_s"] <= 2.0, inj
+        assert inj["max_error_after_2s"] is not None, inj
+        assert inj["max_error_after_2s"] < max(0.2, 2 * data["max_error_before"]), inj
     assert data["health"] == 1  # HEALTH_OK
 
 
