@@ -12,7 +12,9 @@ Runs config/launch/underwater.yaml under scripts/launch in a private network nam
 Every log is counted as bench/soak.py counts (seq gaps on SIM_TRUTH, SIM_NOISE_*, EST_*,
 STATUS_*). Inside the namespace the kernel's UDP counters (/proc/net/snmp: InDatagrams,
 RcvbufErrors, SndbufErrors, InErrors) are read before and after the run, and each socket's
-drop counter (/proc/net/udp) shortly before its end. --busy N runs N busy loops (outside the
+drop counter (/proc/net/udp) shortly before its end (which process owns a socket cannot be
+read here: /proc/<pid>/fd of other processes is closed in this sandbox; a logger whose log
+has no gap lost nothing on its socket either). --busy N runs N busy loops (outside the
 namespace) during the run.
 
     bench/logger_loss.py [--seconds 60] [--speed 10] [--busy 0] [--json F]
@@ -51,12 +53,7 @@ def launch_file(tmp, seconds):
         else:
             cmd = ["kfloc-logger", "--skip", "LCM_SELF_TEST", *args, f"${{out}}/{name}.lcmlog"]
         extra.append(f"  - name: rec-{name}\n    required: false\n    command: {json.dumps(cmd)}\n")
-    snap = (f"sleep {max(1.0, seconds - 3)}; cat /proc/net/udp > OUT/proc-net-udp.txt; "
-            "for p in /proc/[0-9]*; do for f in $p/fd/*; do l=$(readlink $f 2>/dev/null); "
-            "case $l in socket:*) echo \"${l#socket:} $(tr '\\0' ' ' < $p/cmdline | cut -c1-60)\";; "
-            "esac; done; done > OUT/sockets.txt 2>/dev/null; sleep 3600")
-    # The launcher substitutes ${...}: a literal $ is $$ there.
-    snap = snap.replace("$", "$$").replace("OUT", "${out}")
+    snap = f"sleep {max(1.0, seconds - 3)}; cat /proc/net/udp > ${{out}}/proc-net-udp.txt; sleep 3600"
     extra.append(f"  - name: sockets\n    required: false\n    command: [bash, -c, {json.dumps(snap)}]\n")
     path = tmp / "launch" / "loss.yaml"
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -111,13 +108,6 @@ def main():
                 f = line.split()
                 sockets.append({"local": f[1], "rx_queue": int(f[4].split(":")[1], 16),
                                 "drops": int(f[-1]), "inode": f[9]})
-        owners = {}
-        if (out / "sockets.txt").exists():
-            for line in (out / "sockets.txt").read_text().splitlines():
-                inode, _, cmd = line.partition(" ")
-                owners.setdefault(inode.strip("[]"), cmd.strip())
-        for sock in sockets:
-            sock["owner"] = owners.get(sock["inode"], "?")
         logs = {"run.lcmlog (" + args.logger + ")": out / "run.lcmlog"}
         logs.update({name: out / f"{name}.lcmlog" for name in RECORDERS})
         results = {}
@@ -138,7 +128,8 @@ def main():
           + ", ".join(f"{k} {kernel.get(k, 0)}" for k in
                       ("InDatagrams", "RcvbufErrors", "SndbufErrors", "InErrors", "NoPorts")))
     print("sockets with drops (/proc/net/udp, 3 s before the end): "
-          + ("; ".join(f"{s['drops']} {s['owner']}" for s in sockets if s["drops"]) or "none"))
+          + (", ".join(str(s["drops"]) for s in sockets if s["drops"]) or "none")
+          + f" of {len(sockets)} sockets")
     if warnings:
         print("kfloc-logger-30 said: " + warnings[0])
     if args.json:
