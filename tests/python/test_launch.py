@@ -89,7 +89,7 @@ def test_duration_run_restarts_the_crash_and_logs_both_channels(env, tmp_path):
     data = summary(out)
     assert data["stop_reason"] == "duration of 2 s over"
     assert data["exit_code"] == 0 and data["failed"] == []
-    assert set(data["by_name"]) == {"truth", "dvl", "lcm-logger"}
+    assert set(data["by_name"]) == {"truth", "dvl", "logger"}
     dvl = data["by_name"]["dvl"]
     assert dvl["exit_codes"] == [1, 0] and dvl["restarts"] == 1 and not dvl["failed"]
     assert all(p["stopped_by_launcher"] for p in data["processes"])
@@ -138,7 +138,7 @@ def test_signal_stops_everything(env, tmp_path, sig):
     data = summary(out)
     assert data["stop_reason"] == f"{sig.name} received"
     assert {p["name"]: p["exit_codes"][-1] for p in data["processes"]} == \
-        {"truth": 0, "dvl": 0, "lcm-logger": 0}
+        {"truth": 0, "dvl": 0, "logger": 0}
     assert not any(p["killed"] for p in data["processes"])
     assert_all_gone(data)
     assert {ch for ch, _ in read_log(out / "run.lcmlog")} == {"SIM_TRUTH", "SENSOR_DVL"}
@@ -406,6 +406,21 @@ def test_second_sigint_kills_without_waiting_for_the_grace_period(env, tmp_path)
     assert stubborn["killed"] and stubborn["exit_codes"] == [-signal.SIGKILL]
 
 
+def test_logger_choice_kfloc_by_default_lcm_logger_on_request(env, tmp_path):
+    for choice, exe in (("kfloc", "kfloc-logger"), ("lcm", "lcm-logger")):
+        out = tmp_path / choice
+        args = ["--duration", 1.2, "--out", out] + (["--logger", "lcm"] if choice == "lcm" else [])
+        result = run_launch(env, FIXTURES / "two-publishers.yaml", *args)
+        assert result.returncode == 0, result.stdout
+        logger = summary(out)["by_name"]["logger"]
+        assert pathlib.Path(logger["command"][0]).name == exe, logger
+        import kfloc
+        truths = [kfloc.truth_t.decode(d) for ch, d in read_log(out / "run.lcmlog")
+                  if ch == "SIM_TRUTH"]
+        assert len(truths) > 20 and [t.seq for t in truths] == list(range(len(truths)))
+    assert "queue high-water" in (tmp_path / "kfloc" / "logger.log").read_text()
+
+
 def test_launch_file_lcm_url_is_used_by_logger_and_rates(env, tmp_path):
     path = write_launch(tmp_path, f"""\
         environment:
@@ -443,7 +458,7 @@ def test_status_line_redraws_in_place_on_a_terminal(env, tmp_path):
     assert proc.wait(timeout=10) == 0
     text = b"".join(chunks).decode(errors="replace")
     assert "\r\033[K" in text and "up 3/3" in text
-    assert "\033[36m[lcm-logger]" in text  # coloured prefixes on a terminal
+    assert "\033[36m[logger]" in text  # coloured prefixes on a terminal
 
 
 # --- launch-file validation -------------------------------------------------------------
@@ -517,6 +532,7 @@ def test_defaults_of_a_minimal_file_and_values_at_their_bounds(tmp_path):
     ("processes: []\n", ":1: processes: lists no process"),
     ("process:\n  - {name: a}\n", ":1: process: unknown key"),
     ("processes:\n  - {name: lcm-logger, command: [x]}\n", "is used by the launcher itself"),
+    ("processes:\n  - {name: logger, command: [x]}\n", "is used by the launcher itself"),
     ("processes:\n  - name: a\n    command: [x\n", "not valid YAML"),
     ("processes:\n  - name: a\n    command: [x\n", "test.yaml:4: not valid YAML"),
     ("processes:\n  - name: a\n    command: [x]\n    max_restarts: -1\n",
