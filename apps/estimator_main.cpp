@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   kfloc::add_process_options(app, common);
   std::string config_path, algorithm = "ekf", name, requested_section;
   kfloc::RealtimeOptions rt;
-  app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
+  app.add_option("--config", config_path, "scenario YAML file (its estimator sections)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--filter", algorithm, "ekf or ukf")->check(CLI::IsMember({"ekf", "ukf"}));
   app.add_option("--name", name, "instance name: channels EST_<NAME>, ... (default: --filter)");

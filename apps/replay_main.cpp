@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   std::string config_path, in_path, out_path;
   std::vector<std::string> filters{"ekf"}, names, sections;
   bool estimates_only = false, no_innovations = false, follow_inputs = false;
-  app.add_option("--config", config_path, "scenario YAML file (its `estimator` section)")
+  app.add_option("--config", config_path, "scenario YAML file (its estimator sections)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--in", in_path, "input lcm-log")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_path, "output lcm-log (inputs + estimates)")->required();

@@ -102,26 +102,10 @@ struct Attitude {
     return R_;
   }
 
-  // dR_nb / d(roll), d(pitch), d(yaw), cached like rotation(): the N = 14 model needs them at
-  // every step and at every sigma point.
-  const std::array<Eigen::Matrix3d, 3>& rotation_derivatives() const {
-    if (roll != dcached_[0] || pitch != dcached_[1] || yaw != dcached_[2]) {
-      const RotationFactors r = rotation_factors(roll, pitch, yaw);
-      dR_[0] = r.z * r.y * r.dx;
-      dR_[1] = r.z * r.dy * r.x;
-      dR_[2] = r.dz * r.y * r.x;
-      dcached_[0] = roll;
-      dcached_[1] = pitch;
-      dcached_[2] = yaw;
-    }
-    return dR_;
-  }
 
  private:
   mutable Eigen::Matrix3d R_ = Eigen::Matrix3d::Identity();
   mutable double cached_[3] = {0.0, 0.0, 0.0};  // R_ above is R_nb(0, 0, 0)
-  mutable std::array<Eigen::Matrix3d, 3> dR_{};
-  mutable double dcached_[3] = {std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};  // unset
 };
 
 template <int N_>
@@ -227,7 +211,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   // first-order expansion at the AHRS reading y, when the attitude errors e are states.
   Eigen::Matrix3d true_rotation(const StateT& x, const Input& u) const {
     if constexpr (kHasAttitudeErrors) {
-      const auto& D = u.rotation_derivatives();
+      const auto& D = rotation_derivatives(u);
       return u.rotation() - x[uw::kEr] * D[0] - x[uw::kEp] * D[1] - x[uw::kEy] * D[2];
     } else {
       (void)x;
@@ -237,11 +221,28 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
 
   // d(p_dot)/d(e) = -[D_0 v, D_1 v, D_2 v] (N = 14).
   Eigen::Matrix3d attitude_coupling(const StateT& x, const Input& u) const {
-    const auto& D = u.rotation_derivatives();
+    const auto& D = rotation_derivatives(u);
     const Eigen::Vector3d v = x.template segment<3>(uw::kU);
     Eigen::Matrix3d G;
     for (int i = 0; i < 3; ++i) G.col(i) = -D[static_cast<std::size_t>(i)] * v;
     return G;
+  }
+
+  // dR_nb / d(roll), d(pitch), d(yaw) at the input's angles, recomputed only when they changed
+  // (N = 14: every step and every sigma point needs them). Kept here, not in Attitude, so that
+  // the engine's snapshots of the input stay small for every model.
+  const std::array<Eigen::Matrix3d, 3>& rotation_derivatives(const Input& u) const {
+    if (u.roll != derivative_angles_[0] || u.pitch != derivative_angles_[1] ||
+        u.yaw != derivative_angles_[2]) {
+      const RotationFactors r = rotation_factors(u.roll, u.pitch, u.yaw);
+      derivatives_[0] = r.z * r.y * r.dx;
+      derivatives_[1] = r.z * r.dy * r.x;
+      derivatives_[2] = r.dz * r.y * r.x;
+      derivative_angles_[0] = u.roll;
+      derivative_angles_[1] = u.pitch;
+      derivative_angles_[2] = u.yaw;
+    }
+    return derivatives_;
   }
 
   // phi = exp(-dt / tau) per term, recomputed only when dt changed since the last call: the UKF
@@ -262,6 +263,10 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   SensorErrors errors_;
   mutable double decay_dt_ = std::numeric_limits<double>::quiet_NaN();  // NaN != any dt
   mutable std::array<double, 8> decay_{};
+  mutable std::array<Eigen::Matrix3d, 3> derivatives_{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
+                                                      Eigen::Matrix3d::Zero()};
+  mutable std::array<double, 3> derivative_angles_{std::numeric_limits<double>::quiet_NaN(), 0.0,
+                                                   0.0};  // NaN: none computed yet
 };
 
 // The vehicle alone; with its sensors' correlated errors; and with the AHRS's attitude error.
