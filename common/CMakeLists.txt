@@ -21,6 +21,11 @@ target_include_directories(kfloc_common PUBLIC
 target_link_libraries(kfloc_common
   PUBLIC Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11 lcm kfloc_lcmtypes
   PRIVATE kfloc_warnings)
+# The recorder subscribes with LCM's C++ callbacks, which UBSan rejects (the open finding in
+# sensors/CMakeLists.txt): built without UBSan, ASan still covers it.
+if(KFLOC_SANITIZE MATCHES "undefined")
+  set_source_files_properties(src/lcm_recorder.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=undefined)
+endif()
 # Every process answers --version with the project's version.
 set_source_files_properties(src/process.cpp PROPERTIES
   COMPILE_DEFINITIONS "KFLOC_VERSION=\"${PROJECT_VERSION}\"")
