@@ -13,6 +13,8 @@ import pytest
 
 from kfloc_py.launch import netns
 
+import sim_capture
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=16777216"
 N = 6000
@@ -45,9 +47,7 @@ PUBLISHER = textwrap.dedent(f"""\
 
 @pytest.fixture(scope="module")
 def namespaces():
-    if not netns.available() or subprocess.run(netns.wrap(["true"]),
-                                               capture_output=True).returncode != 0:
-        pytest.skip("no private network namespace (unshare --net) on this machine")
+    sim_capture.require_netns()
 
 
 def run_logger(build_dir, tmp_path, *args):
