@@ -174,6 +174,21 @@ State<11> random_state_with_errors(Gaussian& g) {
   return x;
 }
 
+// F and the three measurement Jacobians of an underwater model with N states against
+// central differences at x.
+template <int N>
+void expect_jacobians_match_numeric(const UnderwaterProcessT<N>& process, const DvlT<N>& dvl,
+                                    const DepthT<N>& depth, const RangeToBeaconT<N>& range,
+                                    const State<N>& x, const Attitude& a, double dt) {
+  const auto fn = [&](const Vector<N>& s) -> Vector<N> { return process.f(s, a, dt); };
+  expect_close(process.F(x, a, dt), numeric_jacobian<N, N>(fn, x));
+  expect_close(dvl.H(x), numeric_jacobian<3, N>([&](const Vector<N>& s) { return dvl.h(s); }, x));
+  expect_close(depth.H(x),
+               numeric_jacobian<1, N>([&](const Vector<N>& s) { return depth.h(s); }, x));
+  expect_close(range.H(x),
+               numeric_jacobian<1, N>([&](const Vector<N>& s) { return range.h(s); }, x));
+}
+
 TEST(UnderwaterSensorErrors, JacobiansMatchNumeric) {
   Gaussian g(5);
   const UnderwaterSensorErrorProcess process(Eigen::Matrix3d::Identity() * 0.01, true,
@@ -185,14 +200,7 @@ TEST(UnderwaterSensorErrors, JacobiansMatchNumeric) {
     const State<11> x = random_state_with_errors(g);
     const Attitude a = random_attitude(g);
     const double dt = 0.2 * g.uniform();
-    const auto fn = [&](const Vector<11>& s) -> Vector<11> { return process.f(s, a, dt); };
-    expect_close(process.F(x, a, dt), numeric_jacobian<11, 11>(fn, x));
-    expect_close(dvl.H(x),
-                 numeric_jacobian<3, 11>([&](const Vector<11>& s) { return dvl.h(s); }, x));
-    expect_close(depth.H(x),
-                 numeric_jacobian<1, 11>([&](const Vector<11>& s) { return depth.h(s); }, x));
-    expect_close(range.H(x),
-                 numeric_jacobian<1, 11>([&](const Vector<11>& s) { return range.h(s); }, x));
+    expect_jacobians_match_numeric(process, dvl, depth, range, x, a, dt);
     // The sensor errors add to what the sensors see; the vehicle part is the 6-state model's.
     EXPECT_NEAR(range.h(x)[0], range.distance(x) + x[uw::kBr], 1e-12);
     EXPECT_NEAR(depth.h(x)[0], x[uw::kD] + x[uw::kBd], 1e-15);
@@ -264,13 +272,7 @@ TEST(UnderwaterAttitudeErrors, JacobiansMatchNumericAndTheVehicleMovesWithTheTru
     const State<14> x = random_state_with_attitude_errors(g);
     const Attitude a = random_attitude(g);
     const double dt = 0.2 * g.uniform();
-    const auto fn = [&](const Vector<14>& s) -> Vector<14> { return process.f(s, a, dt); };
-    expect_close(process.F(x, a, dt), numeric_jacobian<14, 14>(fn, x));
-    expect_close(dvl.H(x), numeric_jacobian<3, 14>([&](const Vector<14>& s) { return dvl.h(s); }, x));
-    expect_close(depth.H(x),
-                 numeric_jacobian<1, 14>([&](const Vector<14>& s) { return depth.h(s); }, x));
-    expect_close(range.H(x),
-                 numeric_jacobian<1, 14>([&](const Vector<14>& s) { return range.h(s); }, x));
+    expect_jacobians_match_numeric(process, dvl, depth, range, x, a, dt);
     // e = AHRS reading - true attitude: the position moves with R(reading - e) v, to first
     // order in e (|e| ~ 0.02 rad here: the second-order remainder is below 1e-3 of the step).
     const State<14> next = process.f(x, a, dt);
