@@ -36,6 +36,12 @@ beacons:
   - {id: 3, position: [125.0, 105.0, 35.0]}
   - {id: 4, position: [-25.0, 105.0, 50.0]}
 
+# A support ship on station 40 m west of the survey area with a USBL transceiver on a pole
+# 3 m below the surface: its sensor `usbl` gives position fixes of the vehicle at 40-130 m
+# slant range, never from straight above (docs/sensors.md, "USBL").
+usbl:
+  transceiver: [50.0, -40.0, 3.0]   # NED, m
+
 sensors:
   preset: seed-table-3.6   # or: datasheet (config/presets/<name>.yaml)
   outliers: true           # false: the clean case (every outlier probability 0)
@@ -50,7 +56,8 @@ sensors:
 estimator:
   model: underwater
   tuned_for: seed-table-3.6  # the sensor preset its noise models match (--section: docs/results.md)
-  lag: 0.3                 # s: late measurements inside this horizon are fused in order
+  lag: 0.5                 # s: late measurements inside this horizon are fused in order
+                           # (the USBL's fixes arrive 0.3-0.35 s after their instant)
   gate_probability: 0.999  # chi-square gate per update
   max_consecutive_range_rejections: 40   # then the filter re-initialises
   process:
@@ -101,6 +108,10 @@ estimator:
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}
     range4: {channel: SENSOR_RANGE4, type: range, beacon: 4, period: 0.1,
              noise: {covariance: [0.1], form: linear, slope: [0.0]}}
+    # USBL fix: sigma of (slant range m, azimuth rad, elevation rad), the preset's; R on
+    # the position is J diag(sigma^2) J' at the predicted geometry (docs/models.md, "USBL").
+    usbl: {channel: SENSOR_USBL, type: usbl, period: 1.0,
+           noise: {covariance: [0.1, 0.0087266, 0.0087266]}}
 
 # The estimator matched to the datasheet preset (config/presets/datasheet.yaml): chosen
 # instead of `estimator` when sensors.preset is datasheet (`tuned_for`), e.g.
@@ -109,7 +120,7 @@ estimator:
 estimator_datasheet:
   model: underwater
   tuned_for: datasheet
-  lag: 0.3
+  lag: 0.5
   gate_probability: 0.999
   max_consecutive_range_rejections: 40
   process:
@@ -152,3 +163,5 @@ estimator_datasheet:
              noise: {covariance: [0.015], form: quadratic, slope: [0.001]}}
     range4: {channel: SENSOR_RANGE4, type: range, beacon: 4, period: 0.1,
              noise: {covariance: [0.015], form: quadratic, slope: [0.001]}}
+    usbl: {channel: SENSOR_USBL, type: usbl, period: 1.0,
+           noise: {covariance: [0.015, 0.001, 0.001]}}

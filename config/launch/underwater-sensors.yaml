@@ -33,3 +33,6 @@ processes:
   - name: range4
     command: [kfloc-driver, --sensor, range4, --config, "${config_dir}/underwater.yaml"]
     restart: on-failure
+  - name: usbl
+    command: [kfloc-driver, --sensor, usbl, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure

@@ -55,3 +55,7 @@ processes:
     host: simulation
     command: [kfloc-driver, --sensor, range4, --config, "${config_dir}/underwater.yaml"]
     restart: on-failure
+  - name: usbl
+    host: simulation
+    command: [kfloc-driver, --sensor, usbl, --config, "${config_dir}/underwater.yaml"]
+    restart: on-failure

@@ -56,3 +56,16 @@ sensors:
     correlated: {sigma: 0.01, t_gap: 2.0, shared: true, group: range}
     outliers: {probability: 0.01, distribution: multipath, low: 0.2, scale: 1.0}
     dropout_probability: 0.02
+  usbl:                          # only in a scenario with a `usbl:` transceiver
+    # MF USBL: range precision better than 15 mm, positioning about 0.1 % of slant range,
+    # i.e. 1 mrad (0.057 deg) across the line of sight in azimuth and elevation.
+    # Channels: slant range (m), azimuth, elevation (rad).
+    period: 1.0
+    jitter_sigma: 0.01
+    latency: 0.25                # the ship's processing and the telemetry link
+    time_of_flight: true
+    noise: {sigma: [0.015, 0.001, 0.001]}
+    resolution: [0.001, 0.0, 0.0]
+    # A wrong detection: 1.1 deg (1.2 m at 60 m) across the line of sight
+    outliers: {probability: 0.01, distribution: gaussian, scale: 0.02}
+    dropout_probability: 0.05    # fixes lost to the telemetry link

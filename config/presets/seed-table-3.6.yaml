@@ -42,3 +42,13 @@ sensors:
     # 0.0004 m^2, the size of the off-diagonal terms of the thesis' equation (22).
     correlated: {sigma: 0.02, t_gap: 1.0, shared: true, group: range}
     outliers: {probability: 0.02, distribution: multipath, low: 0.5, scale: 2.0}
+  usbl:                          # only in a scenario with a `usbl:` transceiver
+    # Not in Table 3.6: a USBL of the same class as its ranges (0.1 m) with 0.5 deg angles,
+    # white, as the thesis' other sensors. Channels: slant range (m), azimuth, elevation (rad).
+    period: 1.0
+    jitter_sigma: 0.01
+    latency: 0.25                # the ship's processing and the telemetry link
+    time_of_flight: true         # + slant range / sound_speed
+    noise: {sigma: [0.1, 0.0087266, 0.0087266]}
+    # A wrong detection: 5.7 deg (6 m at 60 m) across the line of sight, 0.1 m along it
+    outliers: {probability: 0.02, distribution: gaussian, scale: 0.1}

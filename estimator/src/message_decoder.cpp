@@ -5,6 +5,7 @@
 #include "kfloc/dvl_t.hpp"
 #include "kfloc/lrf_scan_t.hpp"
 #include "kfloc/range_t.hpp"
+#include "kfloc/usbl_t.hpp"
 #include "kfloc/wheel_odometry_t.hpp"
 
 namespace kfloc::estimator {
@@ -70,6 +71,20 @@ Decoded decode_range(const SensorSpec& spec, const void* data, int size, Measure
   return Decoded::Ok;
 }
 
+Decoded decode_usbl(const SensorSpec&, const void* data, int size, Measurement& m,
+                    DecodedMessage& out) {
+  usbl_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  for (std::size_t k = 0; k < 3; ++k) {
+    m.z[UsblZ::n + k] = msg.position[k];
+    m.z[UsblZ::transceiver_n + k] = msg.transceiver[k];
+  }
+  out.parts.push_back(m);
+  return Decoded::Ok;
+}
+
 // aux = the interval dt (s).
 Decoded decode_odometry(const SensorSpec&, const void* data, int size, Measurement& m,
                         DecodedMessage& out) {
@@ -124,6 +139,7 @@ DecodeFn decoder_of(SensorKind kind) {
     case SensorKind::Velocity: return decode_dvl;
     case SensorKind::Depth: return decode_depth;
     case SensorKind::Range: return decode_range;
+    case SensorKind::Usbl: return decode_usbl;
     case SensorKind::Odometry: return decode_odometry;
     case SensorKind::Landmark: return decode_lrf;
   }

@@ -10,6 +10,7 @@ const char* to_string(SensorKind kind) {
     case SensorKind::Velocity: return "velocity";
     case SensorKind::Depth: return "depth";
     case SensorKind::Range: return "range";
+    case SensorKind::Usbl: return "usbl";
     case SensorKind::Odometry: return "odometry";
     case SensorKind::Landmark: return "landmark";
   }
@@ -22,6 +23,7 @@ int dimension(SensorKind kind) {
     case SensorKind::Velocity: return 3;
     case SensorKind::Depth: return 1;
     case SensorKind::Range: return 1;
+    case SensorKind::Usbl: return 6;
     case SensorKind::Odometry: return 4;
     case SensorKind::Landmark: return 2;
   }
@@ -43,6 +45,8 @@ Limits default_limits(SensorKind kind) {
       return {{-20.0}, {11000.0}};
     case SensorKind::Range:  // m: acoustic ranges reach about 7 km
       return {{0.0}, {10000.0}};
+    case SensorKind::Usbl:  // m: fix and transceiver, NED, inside 100 km (an acoustic link's reach)
+      return {{-1e5, -1e5, -1e5, -1e5, -1e5, -1e5}, {1e5, 1e5, 1e5, 1e5, 1e5, 1e5}};
     case SensorKind::Odometry:  // velocity (m/s), yaw rate (rad/s), wheel travel (m)
       return {{-10.0, -20.0, -10.0, -10.0}, {10.0, 20.0, 10.0, 10.0}};
     case SensorKind::Landmark:  // range (m), bearing (rad)

@@ -11,10 +11,11 @@ namespace {
 
 SensorKind read_kind(const Config& sensor) {
   const std::string type =
-      sensor.get_choice("type", {"attitude", "velocity", "depth", "range"});
+      sensor.get_choice("type", {"attitude", "velocity", "depth", "range", "usbl"});
   if (type == "attitude") return SensorKind::Attitude;
   if (type == "velocity") return SensorKind::Velocity;
   if (type == "depth") return SensorKind::Depth;
+  if (type == "usbl") return SensorKind::Usbl;
   return SensorKind::Range;
 }
 
@@ -120,6 +121,17 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
         b.model = models::RangeToBeaconT<N>(beacon_position(scenario, spec.id, s));
         b.noise = read_noise<1>(s.child("noise"));
         params.beacons.push_back(b);
+        break;
+      }
+      case SensorKind::Usbl: {
+        // `covariance` over (slant range m, azimuth rad, elevation rad): sigmas or a 3x3
+        // matrix. R on the fix follows from the geometry, so there is no distance form.
+        const Config noise = s.child("noise");
+        const auto policy = read_noise<3>(noise);
+        if (policy.form() != filter::NoiseForm::Fixed) {
+          noise.fail("form", "must be fixed for a USBL (its R grows with range by geometry)");
+        }
+        params.usbl_noise = policy.base();
         break;
       }
       default:

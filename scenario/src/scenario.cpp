@@ -103,9 +103,10 @@ const Beacon& Scenario::beacon(int id) const {
   throw std::invalid_argument("scenario '" + name + "' has no beacon " + std::to_string(id));
 }
 
-Eigen::Vector3d Scenario::beacon_position(const SensorParams& range) const {
-  return range.kind == SensorKind::range ? beacon(range.beacon_id).position
-                                         : Eigen::Vector3d::Zero();
+Eigen::Vector3d Scenario::anchor_position(const SensorParams& sensor) const {
+  if (sensor.kind == SensorKind::range) return beacon(sensor.beacon_id).position;
+  if (sensor.kind == SensorKind::usbl) return usbl.transceiver;
+  return Eigen::Vector3d::Zero();
 }
 
 Scenario load_scenario(const std::string& path) {
@@ -133,6 +134,11 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
     s.sound_speed = root.get_positive("sound_speed", s.sound_speed);
     s.mission = read_mission(root.child("mission"));
     s.beacons = read_beacons(root);
+    if (const auto usbl = root.optional_child("usbl")) {
+      s.usbl.present = true;
+      s.usbl.transceiver = usbl->get_vector("transceiver", 3);
+      if (!s.usbl.transceiver.allFinite()) usbl->fail("transceiver", "must be finite");
+    }
   }
 
   const Config sensors = root.child("sensors");
@@ -162,9 +168,12 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
   if (!s.indoor()) {
     names = {"dvl", "ahrs", "depth"};
     for (const auto& b : s.beacons) names.push_back("range" + std::to_string(b.id));
+    if (s.usbl.present) names.push_back("usbl");
   }
   std::optional<Config> preset_sensors;
   if (preset) preset_sensors = preset->child("sensors");
+  // A preset describes the USBL for the scenarios that have a ship with one.
+  if (preset_sensors && !s.usbl.present) preset_sensors->ignore("usbl");
   for (const auto& sensor_name : names) {
     SensorParams p = default_params(sensor_name);
     p.odometry.wheel_radius = s.robot.wheel_radius;  // the odometry's nominal geometry
@@ -223,6 +232,7 @@ std::string resolved_yaml(const Scenario& s) {
       beacons.push_back(beacon);
     }
     doc["beacons"] = beacons;
+    if (s.usbl.present) doc["usbl"]["transceiver"] = yaml_list(s.usbl.transceiver);
   }
   doc["sensors"]["preset"] = "none";
   doc["sensors"]["resolved_from"] = s.preset;

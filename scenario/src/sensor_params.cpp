@@ -102,6 +102,7 @@ std::string kind_name(SensorKind kind) {
     case SensorKind::ahrs: return "ahrs";
     case SensorKind::depth: return "depth";
     case SensorKind::range: return "range";
+    case SensorKind::usbl: return "usbl";
     case SensorKind::odometry: return "odometry";
     case SensorKind::lrf: return "lrf";
   }
@@ -114,6 +115,7 @@ SensorKind kind_of(const std::string& name) {
   if (name == "dvl") return SensorKind::dvl;
   if (name == "ahrs") return SensorKind::ahrs;
   if (name == "depth") return SensorKind::depth;
+  if (name == "usbl") return SensorKind::usbl;
   if (name == "odometry") return SensorKind::odometry;
   if (name == "lrf") return SensorKind::lrf;
   if (name.size() > 5 && name.compare(0, 5, "range") == 0 &&
@@ -121,7 +123,7 @@ SensorKind kind_of(const std::string& name) {
     return SensorKind::range;
   }
   throw std::invalid_argument("unknown sensor '" + name +
-                              "' (sensors: dvl, ahrs, depth, range1, range2, ..., odometry, lrf)");
+                              "' (sensors: dvl, ahrs, depth, range1, range2, ..., usbl, odometry, lrf)");
 }
 
 int channel_count(SensorKind kind) {
@@ -130,6 +132,7 @@ int channel_count(SensorKind kind) {
     case SensorKind::ahrs: return 6;
     case SensorKind::depth: return 1;
     case SensorKind::range: return 1;
+    case SensorKind::usbl: return 3;
     case SensorKind::odometry: return 2;
     case SensorKind::lrf: return 2;
   }
@@ -142,6 +145,7 @@ std::vector<std::string> channel_names(SensorKind kind) {
     case SensorKind::ahrs: return {"roll", "pitch", "yaw", "p", "q", "r"};
     case SensorKind::depth: return {"depth"};
     case SensorKind::range: return {"range"};
+    case SensorKind::usbl: return {"range", "azimuth", "elevation"};
     case SensorKind::odometry: return {"left", "right"};
     case SensorKind::lrf: return {"range", "bearing"};
   }
@@ -151,6 +155,7 @@ std::vector<std::string> channel_names(SensorKind kind) {
 std::vector<bool> angle_channels(SensorKind kind) {
   std::vector<bool> angles(static_cast<size_t>(channel_count(kind)), false);
   if (kind == SensorKind::ahrs) angles[0] = angles[1] = angles[2] = true;
+  if (kind == SensorKind::usbl) angles[1] = angles[2] = true;
   if (kind == SensorKind::lrf) angles[1] = true;
   return angles;
 }
@@ -167,7 +172,7 @@ SensorParams default_params(const std::string& sensor_name) {
   p.bias.constant = Eigen::VectorXd::Zero(n);
   p.bias.gauss_markov_sigma = Eigen::VectorXd::Zero(n);
   p.resolution = Eigen::VectorXd::Zero(n);
-  p.time_of_flight = p.kind == SensorKind::range;
+  p.time_of_flight = p.kind == SensorKind::range || p.kind == SensorKind::usbl;
   return p;
 }
 
@@ -186,8 +191,8 @@ SensorParams read_sensor_params(const Config& c, SensorParams p) {
   p.jitter_sigma = c.get_nonnegative("jitter_sigma", p.jitter_sigma);
   p.latency = c.get_nonnegative("latency", p.latency);
   p.time_of_flight = c.get<bool>("time_of_flight", p.time_of_flight);
-  if (p.time_of_flight && p.kind != SensorKind::range) {
-    c.fail("time_of_flight", "applies to acoustic ranges only");
+  if (p.time_of_flight && p.kind != SensorKind::range && p.kind != SensorKind::usbl) {
+    c.fail("time_of_flight", "applies to acoustic ranges and the USBL only");
   }
   if (is_indoor(p.kind)) {
     read_indoor_keys(c, p);

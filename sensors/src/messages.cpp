@@ -10,6 +10,8 @@
 #include "kfloc/lrf_scan_t.hpp"
 #include "kfloc/range_t.hpp"
 #include "kfloc/sensor_noise_t.hpp"
+#include "kfloc/sensors/sensor_models.hpp"
+#include "kfloc/usbl_t.hpp"
 #include "kfloc/wheel_odometry_t.hpp"
 
 namespace kfloc::sensors {
@@ -66,6 +68,15 @@ EncodedMessage encode_measurement(const Measurement& m) {
       msg.seq = m.seq;
       msg.beacon_id = p.beacon_id;
       msg.range = z[0];
+      out.bytes = encode(msg);
+      break;
+    }
+    case scenario::SensorKind::usbl: {
+      usbl_t msg;
+      msg.utime = m.utime;
+      msg.seq = m.seq;
+      copy3(m.anchor + usbl_offset(z[0], z[1], z[2]), msg.position);
+      copy3(m.anchor, msg.transceiver);
       out.bytes = encode(msg);
       break;
     }

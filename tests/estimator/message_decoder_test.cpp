@@ -5,6 +5,7 @@
 
 #include "kfloc/estimator/message_decoder.hpp"
 #include "kfloc/lrf_scan_t.hpp"
+#include "kfloc/usbl_t.hpp"
 #include "kfloc/wheel_odometry_t.hpp"
 #include "node_messages.hpp"
 
@@ -74,6 +75,29 @@ TEST(MessageDecoder, AhrsDvlDepthAndRangeFillTheirComponentsAndHeader) {
   ASSERT_EQ(range.outcome, Decoded::Ok);
   EXPECT_EQ(range.parts[0].id, 2);
   EXPECT_DOUBLE_EQ(range.parts[0].z[0], 40.0);
+}
+
+TEST(MessageDecoder, UsblCarriesTheFixAndItsTransceiverAndAShortMessageIsMalformed) {
+  usbl_t u{};
+  u.utime = 3000;
+  u.seq = 9;
+  for (int k = 0; k < 3; ++k) {
+    u.position[k] = 10.0 * (k + 1);
+    u.transceiver[k] = -1.0 * (k + 1);
+  }
+  const auto fix = decode(spec(SensorKind::Usbl), encode("SENSOR_USBL", u));
+  ASSERT_EQ(fix.outcome, Decoded::Ok);
+  ASSERT_EQ(fix.parts.size(), 1u);
+  const Measurement& m = fix.parts[0];
+  EXPECT_EQ(m.kind, SensorKind::Usbl);
+  EXPECT_EQ(m.dim, 6);
+  EXPECT_EQ(m.seq, 9);
+  EXPECT_DOUBLE_EQ(m.z[UsblZ::n], 10.0);
+  EXPECT_DOUBLE_EQ(m.z[UsblZ::d], 30.0);
+  EXPECT_DOUBLE_EQ(m.z[UsblZ::transceiver_e], -2.0);
+  Message truncated = encode("SENSOR_USBL", u);
+  truncated.bytes.resize(truncated.bytes.size() - 8);
+  EXPECT_EQ(decode(spec(SensorKind::Usbl), truncated).outcome, Decoded::Malformed);
 }
 
 TEST(MessageDecoder, AnotherBeaconsRangeIsNotThisSensorsAndNoBottomLockIsNoFix) {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <string>
 
 #include "kfloc/estimator/estimator_core.hpp"
 #include "kfloc/estimator/underwater_fuser.hpp"
@@ -111,6 +113,69 @@ TEST_P(UnderwaterFuserTest, EstimatesACommonRangeError) {
   EXPECT_EQ(modelled.resets, 0);
 }
 
+// A ship-side USBL at 1 Hz (transceiver at (0, -100, 2), slant range 0.1 m, azimuth and
+// elevation 0.5 deg, drawn in those coordinates as the driver draws them), merged into the
+// data set in time order as sensor `sensor`; with keep_ranges false the ranges are dropped.
+testing::Dataset with_usbl(const testing::Dataset& in, unsigned seed, bool keep_ranges, int sensor) {
+  const Eigen::Vector3d transceiver(0.0, -100.0, 2.0);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  testing::Dataset out;
+  out.truth = in.truth;
+  for (const auto& m : in.measurements) {
+    if (m.kind == SensorKind::Range && !keep_ranges) continue;
+    out.measurements.push_back(m);
+    if (m.kind != SensorKind::Attitude || m.utime % 1000000 != 0) continue;
+    const Eigen::Vector3d d = testing::truth_at(in, m.utime) - transceiver;
+    const double r = d.norm() + 0.1 * unit(rng);
+    const double azimuth = std::atan2(d.y(), d.x()) + 0.0087266 * unit(rng);
+    const double elevation = std::atan2(d.z(), d.head<2>().norm()) + 0.0087266 * unit(rng);
+    const Eigen::Vector3d fix = transceiver + r * Eigen::Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                                                  std::cos(elevation) * std::sin(azimuth),
+                                                                  std::sin(elevation));
+    Measurement u;
+    u.utime = m.utime;
+    u.sensor = sensor;
+    u.kind = SensorKind::Usbl;
+    u.dim = 6;
+    u.z = {fix.x(), fix.y(), fix.z(), transceiver.x(), transceiver.y(), transceiver.z()};
+    out.measurements.push_back(u);
+  }
+  return out;
+}
+
+std::string scenario_with_usbl(bool keep_ranges) {
+  std::string s = testing::kScenario;
+  if (!keep_ranges) {
+    for (int k = 1; k <= 4; ++k) {
+      const auto begin = s.find("    range" + std::to_string(k) + ":");
+      s.erase(begin, s.find('\n', begin) + 1 - begin);
+    }
+  }
+  return s + "    usbl: {channel: SENSOR_USBL, type: usbl, noise: {covariance: [0.1, 0.0087266, 0.0087266]}}\n";
+}
+
+// Without beacons the filter initialises from a USBL fix and tracks well below the single
+// fix's error (about 1 m across the line of sight at 60-140 m) and consistently; beside the
+// beacons the USBL is one more, weaker source and does not make the estimate worse.
+TEST_P(UnderwaterFuserTest, UsblAloneInitialisesAndTracksAndHelpsBesideTheBeacons) {
+  const auto data = testing::make_dataset(200.0, 24);
+  const RunResult alone = run(GetParam(), with_usbl(data, 5, false, 3), scenario_with_usbl(false));
+  ASSERT_GT(alone.samples, 8000);
+  EXPECT_EQ(alone.resets, 0);
+  // 10001 depth, 1001 DVL and 201 USBL samples: all fused but the few before the start
+  // and the gate's 0.1 %.
+  EXPECT_GT(alone.fused, 11150);
+  EXPECT_LT(alone.rmse, 0.6) << GetParam();
+  EXPECT_GT(alone.mean_nees, 1.0) << GetParam();
+  EXPECT_LT(alone.mean_nees, 6.0) << GetParam();
+
+  const RunResult beacons = run(GetParam(), data);
+  const RunResult both = run(GetParam(), with_usbl(data, 5, true, 7), scenario_with_usbl(true));
+  EXPECT_LT(both.rmse, 1.02 * beacons.rmse) << "beacons alone " << beacons.rmse;
+  EXPECT_EQ(both.resets, 0);
+}
+
 TEST(UnderwaterFuserConfig, SensorErrorsNeedEveryTermWithPositiveSigma) {
   const auto with = [](const std::string& from, const std::string& to) {
     std::string s = testing::scenario_with_sensor_errors();
@@ -129,6 +194,19 @@ TEST(UnderwaterFuserConfig, SensorErrorsNeedEveryTermWithPositiveSigma) {
   const Config typo = with("tau: 100.0", "tau: 100.0, rho: 1");  // as the processes check it
   make_estimator(typo, "ekf");
   EXPECT_THROW(typo.child("estimator").finish(), ConfigError);
+}
+
+TEST(UnderwaterFuserConfig, UsblNoiseIsSphericalWithoutADistanceForm) {
+  EXPECT_NO_THROW(make_estimator(Config::parse(scenario_with_usbl(false), "test-scenario"), "ekf"));
+  std::string linear = scenario_with_usbl(false);
+  const std::string from = "0.0087266]}";
+  linear.replace(linear.rfind(from), from.size(), "0.0087266], form: linear, slope: [0.001, 0.0, 0.0]}");
+  try {
+    make_estimator(Config::parse(linear, "test-scenario"), "ekf");
+    FAIL() << "a distance form was accepted for the USBL";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("usbl.noise.form"), std::string::npos) << e.what();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(BothFilters, UnderwaterFuserTest, ::testing::Values("ekf", "ukf"));

@@ -306,6 +306,51 @@ TEST(UnderwaterMeasurements, DvlDistanceIsTheSpeed) {
   EXPECT_NEAR(noise.covariance_for(DvlT<11>(), x)(0, 0), 0.0085 * 0.0085 + 0.0159 * 0.0159, 1e-15);
 }
 
+// The USBL fix's R is the (range, azimuth, elevation) noise carried through the spherical
+// to NED map at the predicted position: J Sigma J' with J the numeric Jacobian of that map,
+// the range variance along the line of sight and the angles' across it, times the range.
+TEST(UnderwaterMeasurements, UsblCovarianceIsTheSphericalNoiseThroughTheGeometry) {
+  const Eigen::Vector3d transceiver(50.0, -40.0, 3.0);
+  const UsblFixT<14> fix(transceiver);
+  State<14> x = State<14>::Zero();
+  x.head<3>() << 20.0, 35.0, 12.0;
+  x.segment<3>(uw::kBu) << 1.0, 1.0, 1.0;  // the error states are not seen by a fix
+  expect_close(fix.H(x), numeric_jacobian<3, 14>([&](const Vector<14>& s) { return fix.h(s); }, x));
+  EXPECT_DOUBLE_EQ(fix.distance(x), (x.head<3>() - transceiver).norm());
+
+  const auto offset = [](const Vector<3>& rae) {
+    const double horizontal = rae[0] * std::cos(rae[2]);
+    return Vector<3>(horizontal * std::cos(rae[1]), horizontal * std::sin(rae[1]),
+                     rae[0] * std::sin(rae[2]));
+  };
+  const Eigen::Vector3d d = x.head<3>() - transceiver;
+  const Vector<3> rae(d.norm(), std::atan2(d.y(), d.x()), std::atan2(d.z(), d.head<2>().norm()));
+  ASSERT_LT((offset(rae) - d).norm(), 1e-12);
+  Covariance<3> sigma;  // a full matrix: the off-diagonal terms must carry through as well
+  sigma << 0.01, 1e-5, 0.0, 1e-5, 7.6e-5, 2e-6, 0.0, 2e-6, 7.6e-5;
+  const Jacobian<3, 3> J = numeric_jacobian<3, 3>(offset, rae);
+  const Covariance<3> R = fix.covariance(x, sigma);
+  expect_close(R, J * sigma * J.transpose(), 1e-9);
+  EXPECT_EQ(R, R.transpose());
+  EXPECT_EQ(R.llt().info(), Eigen::Success);
+
+  // Diagonal Sigma: the line of sight carries the range variance; across it the angle
+  // variances grow with the square of the range.
+  const Covariance<3> diag = Eigen::Vector3d(0.01, 7.6e-5, 7.6e-5).asDiagonal();
+  const Eigen::Vector3d los = d.normalized();
+  EXPECT_NEAR(los.dot(fix.covariance(x, diag) * los), 0.01, 1e-12);
+  State<14> far = x;
+  far.head<3>() = transceiver + 2.0 * d;
+  const Eigen::Vector3d across = los.cross(Eigen::Vector3d::UnitZ()).normalized();
+  EXPECT_NEAR(across.dot(fix.covariance(far, diag) * across),
+              4.0 * across.dot(fix.covariance(x, diag) * across), 1e-9);
+  // At the transceiver itself R stays finite and positive definite.
+  State<14> at = x;
+  at.head<3>() = transceiver;
+  EXPECT_TRUE(fix.covariance(at, diag).allFinite());
+  EXPECT_EQ(fix.covariance(at, diag).llt().info(), Eigen::Success);
+}
+
 TEST(UnderwaterProcess, StructuredCovariancePropagationEqualsDenseProduct) {
   static_assert(filter::has_covariance_propagation_v<UnderwaterProcess>);
   Gaussian g(21);

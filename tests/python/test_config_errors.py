@@ -26,9 +26,9 @@ CASES = [
      "sensors.outlierz"),
     (["kfloc-batch-generate", "--duration", "1", "--out", "{tmp}/x.lcmlog"],
      "  outliers: true ", "  outlierz: true ", "sensors.outlierz"),
-    (["kfloc-estimator"], "  lag: 0.3", "  lagg: 0.3", "estimator.lagg"),
+    (["kfloc-estimator"], "  lag: 0.5", "  lagg: 0.5", "estimator.lagg"),
     (["kfloc-replay", "--in", "{tmp}/underwater.yaml", "--out", "{tmp}/y.lcmlog"],
-     "  lag: 0.3", "  lag: 0.3\n  lag: 0.2", "estimator.lag"),
+     "  lag: 0.5", "  lag: 0.5\n  lag: 0.2", "estimator.lag"),
     (["kfloc-estimator"], "output: {publish_rate: 10.0,", "output: {publish_rate: 1e9,",
      "estimator.output.publish_rate"),
 ]

@@ -22,7 +22,7 @@ import sim_capture
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SPEED, DURATION = 5.0, 100.0
 GAP = 2.0  # wall s between injections: 10 simulated s
-DRIVERS = ["dvl", "ahrs", "depth", "range1", "range2", "range3", "range4"]
+DRIVERS = ["dvl", "ahrs", "depth", "range1", "range2", "range3", "range4", "usbl"]
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=16777216"
 
 

@@ -230,7 +230,7 @@ def test_a_configuration_error_at_start_up_stops_the_run_without_restarts(env, t
 def test_an_estimator_with_a_config_error_fails_the_launch_in_two_seconds(env, tmp_path):
     scenario = (ROOT / "config" / "underwater.yaml").read_text()
     broken = tmp_path / "broken.yaml"
-    broken.write_text(scenario.replace("  lag: 0.3", "  lagg: 0.3", 1))
+    broken.write_text(scenario.replace("  lag: 0.5", "  lagg: 0.5", 1))
     path = write_launch(tmp_path, f"""\
         processes:
           - name: ekf

@@ -115,6 +115,20 @@ def test_set_parses_yaml_values_and_creates_missing_mappings(tmp_path, root):
         overrides.derived_scenario(root / "config" / "underwater.yaml", ["sensors.outliers.x=1"], tmp_path / "x")
 
 
+def test_unset_removes_a_key_and_a_missing_key_is_an_error(tmp_path, root):
+    assert overrides.unset("estimator.sensors.usbl") == "-estimator.sensors.usbl"
+    for bad in ("", "a..b", "a=1"):
+        with pytest.raises(ValueError, match="dotted KEY"):
+            overrides.unset(bad)
+    out = overrides.derived_scenario(root / "config" / "underwater.yaml",
+                                     ["-estimator.sensors.usbl", "-estimator.sensors.range2"], tmp_path)
+    sensors = yaml.safe_load(out.read_text())["estimator"]["sensors"]
+    assert "usbl" not in sensors and "range2" not in sensors and "range1" in sensors
+    with pytest.raises(ValueError, match="estimator.sensors.sonar: the scenario has no such key"):
+        overrides.derived_scenario(root / "config" / "underwater.yaml", ["-estimator.sensors.sonar"],
+                                   tmp_path / "x")
+
+
 # --- the real pipeline -------------------------------------------------------------
 
 def _montecarlo(root, build_dir, tmp_path, *args):

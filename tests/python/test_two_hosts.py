@@ -20,7 +20,7 @@ import sim_capture
 
 SPEED, SIM_SECONDS = 1, 6
 LINK = "10.201.{}.{}/24"
-SENSORS = ["SENSOR_" + s for s in ("DVL", "AHRS", "DEPTH", "RANGE1", "RANGE2", "RANGE3", "RANGE4")]
+SENSORS = ["SENSOR_" + s for s in ("DVL", "AHRS", "DEPTH", "RANGE1", "RANGE2", "RANGE3", "RANGE4", "USBL")]
 
 
 def sh(*argv):
@@ -113,7 +113,7 @@ def test_with_ttl_1_every_message_crosses_and_the_remote_estimates_are_exact(
     assert not missing and truth == sorted(truth), (missing, kernel)
     for channel in SENSORS:
         s = heard.get(channel, [])
-        assert len(s) > 10, channel
+        assert len(s) >= (4 if channel == "SENSOR_USBL" else 10), channel   # the USBL: 1 Hz
         # Designed dropouts are gaps too: every missing seq must be one the driver annotated
         # as not published; here simply no seq twice and none out of order.
         assert s == sorted(set(s)), channel
@@ -135,7 +135,7 @@ def test_with_ttl_1_every_message_crosses_and_the_remote_estimates_are_exact(
         delay = transport.transport_delay(sender, name)
         assert set(delay) == {c.removeprefix("SENSOR_").lower() for c in SENSORS}, delay
         for sensor, d in delay.items():
-            assert d["n"] > 5 and abs(d["p50"]) < 0.005, (name, sensor, d)
+            assert d["n"] >= (4 if sensor == "usbl" else 10) and abs(d["p50"]) < 0.005, (name, sensor, d)
 
 
 def test_with_ttl_0_nothing_leaves_the_simulation_host(root, build_dir, hosts, tmp_path):

@@ -137,4 +137,4 @@ def test_every_underwater_driver_passes_on_real_generator_output(build_dir, root
     doc, failed = _failed(tmp_path / "v.json")
     assert doc["passed"] and not failed and not doc["designed_but_absent"]
     checked = {c["sensor"] for c in doc["checks"] if c["passed"] is True}
-    assert {"dvl", "ahrs", "depth", "range1", "range2", "range3", "range4"} <= checked, checked
+    assert {"dvl", "ahrs", "depth", "range1", "range2", "range3", "range4", "usbl"} <= checked, checked

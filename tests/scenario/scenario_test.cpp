@@ -41,9 +41,10 @@ std::string error_of(const std::string& extra) {
 TEST(Scenario, TheShippedScenarioLoadsWithBothPresets) {
   const Scenario s = load_scenario(source_dir() + "/config/underwater.yaml");
   EXPECT_EQ(s.preset, "seed-table-3.6");
-  ASSERT_EQ(s.sensors.size(), 7u);
+  ASSERT_EQ(s.sensors.size(), 8u);
   EXPECT_EQ(s.sensors[3].name, "range1");
   EXPECT_EQ(s.sensors[6].name, "range4");
+  EXPECT_EQ(s.sensors[7].name, "usbl");
   EXPECT_EQ(s.beacons.size(), 4u);
   // Table 3.6 and Table 2.4.
   EXPECT_DOUBLE_EQ(s.sensor("dvl").noise_covariance(1, 1), 0.01);
@@ -103,6 +104,31 @@ TEST(Scenario, OverridesApplyPerKindAndPerBeacon) {
   EXPECT_DOUBLE_EQ(s.sensor("range1").period, 0.1);  // the rest stays the preset's
 }
 
+// The USBL exists where the scenario has a ship with a transceiver (`usbl:`); its channels
+// are slant range, azimuth and elevation, with the time of flight, and the resolved scenario
+// keeps the transceiver.
+TEST(Scenario, AUsblTransceiverAddsTheUsblSensor) {
+  const Scenario without = parse_scenario(kMinimal, "t.yaml", presets());
+  EXPECT_THROW(without.sensor("usbl"), std::invalid_argument);
+  const Scenario s = parse_scenario(std::string(kMinimal) + "usbl: {transceiver: [10.0, -40.0, 3.0]}\n",
+                                    "u.yaml", presets());
+  const SensorParams& u = s.sensor("usbl");
+  EXPECT_EQ(u.kind, SensorKind::usbl);
+  EXPECT_EQ(channel_names(u.kind), (std::vector<std::string>{"range", "azimuth", "elevation"}));
+  EXPECT_EQ(angle_channels(u.kind), (std::vector<bool>{false, true, true}));
+  EXPECT_TRUE(u.time_of_flight);
+  EXPECT_DOUBLE_EQ(u.period, 1.0);
+  EXPECT_NEAR(u.noise_covariance(1, 1), 0.0087266 * 0.0087266, 1e-15);
+  EXPECT_EQ(s.anchor_position(u), Eigen::Vector3d(10.0, -40.0, 3.0));
+  EXPECT_EQ(s.anchor_position(s.sensor("range2")), s.beacon(2).position);
+  const std::string resolved = resolved_yaml(s);
+  EXPECT_EQ(resolved_yaml(parse_scenario(resolved, "r.yaml", "/nonexistent")), resolved);
+  EXPECT_NE(resolved.find("transceiver"), std::string::npos);
+  EXPECT_NE(error_of("usbl: {transceiver: [1.0, 2.0]}\n").find("usbl.transceiver"), std::string::npos);
+  EXPECT_NE(error_of("usbl: {transceiver: [1.0, 2.0, 3.0], ship: 1}\n").find("usbl.ship"),
+            std::string::npos);
+}
+
 TEST(Scenario, OneKeySwitchesOffOutliersAndCorrelatedNoise) {
   const Scenario s =
       parse_scenario(std::string(kMinimal) + "  outliers: false\n  correlated: false\n",
@@ -131,7 +157,7 @@ TEST(Scenario, ConfigErrorsNameFileKeyAndLine) {
             std::string::npos);
   EXPECT_NE(error_of("  ahrs: {dropout_probability: 1.5}\n").find("probability"),
             std::string::npos);
-  EXPECT_NE(error_of("  depth: {time_of_flight: true}\n").find("acoustic ranges only"),
+  EXPECT_NE(error_of("  depth: {time_of_flight: true}\n").find("acoustic ranges and the USBL only"),
             std::string::npos);
   EXPECT_NE(error_of("  range1: {correlated: {t_gap: 3.0}}\n").find("share the correlated group"),
             std::string::npos);

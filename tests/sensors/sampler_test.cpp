@@ -17,7 +17,9 @@
 #include "kfloc/sensors/batch_generator.hpp"
 #include "kfloc/sensors/driver_node.hpp"
 #include "kfloc/sensors/messages.hpp"
+#include "kfloc/sensors/sensor_models.hpp"
 #include "kfloc/sensors/sensor_sampler.hpp"
+#include "kfloc/usbl_t.hpp"
 
 using namespace kfloc;
 using namespace kfloc::scenario;
@@ -90,6 +92,37 @@ TEST(SensorSampler, MeasurementsAtJitteredInstantsWithTimeOfFlightLatency) {
     EXPECT_EQ(out[i].publish_utime, out[i].utime + to_utime(out[i].latency));
     EXPECT_LE(out[i].clean[0], (beacon - s.mission.start_position).norm() + 11.0);
     EXPECT_NEAR(out[i].noise.error[0], out[i].noise.measured[0] - out[i].clean[0], 1e-12);
+  }
+}
+
+// The USBL measures (slant range, azimuth, elevation) from the ship's transceiver with the
+// time of flight on top of its constant latency, and publishes the position they give with
+// the transceiver (noise-free, the true position).
+TEST(SensorSampler, UsblPublishesThePositionItsSphericalMeasurementGives) {
+  Scenario s = underwater_scenario();
+  const Eigen::Vector3d transceiver = s.usbl.transceiver;
+  const auto truth = truth_run(s, 2001);  // 20 s
+  const Eigen::VectorXd clean = clean_usbl(truth[500], transceiver);
+  EXPECT_LT((transceiver + usbl_offset(clean[0], clean[1], clean[2]) - truth[500].position).norm(), 1e-12);
+  EXPECT_NEAR(clean[0], (truth[500].position - transceiver).norm(), 1e-12);
+
+  SensorSampler usbl(s, "usbl");
+  std::vector<Measurement> all;
+  for (const auto& t : truth) usbl.push_truth(t, all);
+  const std::vector<Measurement> out = measured_only(all);
+  ASSERT_GE(out.size(), 15u);
+  for (const auto& m : out) {
+    EXPECT_NEAR(m.latency, 0.25 + m.clean[0] / s.sound_speed, 1e-12);
+    EXPECT_EQ(m.anchor, transceiver);
+    usbl_t msg;
+    const EncodedMessage e = encode_measurement(m);
+    ASSERT_EQ(e.channel, "SENSOR_USBL");
+    ASSERT_EQ(msg.decode(e.bytes.data(), 0, static_cast<int>(e.bytes.size())),
+              static_cast<int>(e.bytes.size()));
+    const Eigen::Vector3d published(msg.position[0], msg.position[1], msg.position[2]);
+    const Eigen::VectorXd& z = m.noise.measured;
+    EXPECT_LT((published - transceiver - usbl_offset(z[0], z[1], z[2])).norm(), 1e-9);
+    EXPECT_EQ(Eigen::Vector3d(msg.transceiver[0], msg.transceiver[1], msg.transceiver[2]), transceiver);
   }
 }
 

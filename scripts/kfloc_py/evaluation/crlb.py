@@ -15,6 +15,9 @@ Model (the Gaussian, outlier-free reading of the scenario):
     range_k = |p - B_k|       H = [(p - B_k)' / |p - B_k|, 0]
     depth   = d               H = [0 0 1 0 0 0]
     dvl     = v_b             H = [0 I]
+    usbl    = (|D|, atan2(D_e, D_n), atan2(D_d, |D_ne|)), D = p - T (T the transceiver):
+              the slant range, azimuth and elevation the USBL measures, with its designed
+              noise on them; H = [dr/dp; daz/dp; del/dp, 0]
   the designed Gauss-Markov biases (`bias.gauss_markov_sigma`/`_tau`, exact first-order
   processes in the drivers) as states appended to x: a measurement bias adds to its
   sensor's channel (H column 1), and the AHRS's attitude bias e (reading - truth) moves
@@ -136,20 +139,11 @@ def process_model(R: np.ndarray, dt: float, Sa: np.ndarray):
 
 
 def measurement_jacobian(kind: str, position: np.ndarray, beacon=None) -> np.ndarray:
-    """H over the vehicle state [p, v_b] (6 columns)."""
-    if kind == "range":
-        b = np.asarray(beacon, dtype=float)
-        d = position[: len(b)] - b
-        H = np.zeros((1, 6))
-        H[0, : len(b)] = d / np.linalg.norm(d)
-        return H
-    if kind == "depth":
-        H = np.zeros((1, 6))
-        H[0, 2] = 1.0
-        return H
-    if kind == "dvl":
-        return np.hstack([np.zeros((3, 3)), np.eye(3)])
-    raise ValueError(kind)
+    """H over the vehicle state [p, v_b] (6 columns): the kind's, from sensors/kinds.py."""
+    jacobian = kinds.KINDS[kind].bound_jacobian if kind in kinds.KINDS else None
+    if jacobian is None:
+        raise ValueError(kind)
+    return jacobian(position, beacon)
 
 
 def joseph_update(P, H, R, identity=None):
@@ -228,7 +222,7 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
         H.append(Hm)
         R = np.asarray(m.R, dtype=float)
         if m.relative_sigma > 0:
-            clean = (np.linalg.norm(tr.position[k] - m.beacon) if m.kind == "range"
+            clean = (np.linalg.norm(tr.position[k] - m.beacon) if m.beacon is not None
                      else np.linalg.norm(tr.velocity_body[k]) if m.kind == "dvl"
                      else abs(tr.position[k][2]))
             R = R + np.eye(len(R)) * (m.relative_sigma * clean) ** 2
@@ -281,7 +275,7 @@ def measurement_list(sensor_times: dict, designs: dict, include_correlated: bool
         d = designs.get(name)
         if d is None or d.noise_cov is None:
             continue
-        if kind.name == "range" and d.beacon_position is None:
+        if kind.anchor is not None and d.beacon_position is None:
             continue
         R = np.array(d.noise_cov, dtype=float)
         if include_correlated:

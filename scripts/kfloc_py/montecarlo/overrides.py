@@ -1,6 +1,7 @@
-"""A temporary copy of a scenario with --set KEY=VALUE overrides (scripts/montecarlo and
-scripts/indoor-experiments), so that a Monte Carlo can switch a parameter without editing
-the scenario file."""
+"""A temporary copy of a scenario with --set KEY=VALUE overrides and --unset KEY removals
+(scripts/montecarlo and scripts/indoor-experiments), so that a Monte Carlo can switch a
+parameter, or leave a sensor out of an estimator, without editing the scenario file. A
+removal is kept among the overrides as "-KEY"."""
 from __future__ import annotations
 
 import pathlib
@@ -8,8 +9,21 @@ import pathlib
 import yaml
 
 
+UNSET = object()   # the value of a removal
+
+
+def unset(key: str) -> str:
+    """The overrides' entry that removes `key` (argparse type of --unset)."""
+    if not key or any(not p for p in key.split(".")) or "=" in key:
+        raise ValueError(f"--unset {key!r}: expected a dotted KEY, e.g. estimator.sensors.usbl")
+    return "-" + key
+
+
 def parse_set(item: str):
-    """'a.b.c=VALUE' -> (['a', 'b', 'c'], VALUE parsed as YAML: false, 0.1, [1, 2])."""
+    """'a.b.c=VALUE' -> (['a', 'b', 'c'], VALUE parsed as YAML: false, 0.1, [1, 2]);
+    '-a.b.c' -> (['a', 'b', 'c'], UNSET)."""
+    if item.startswith("-"):
+        return unset(item[1:])[1:].split("."), UNSET
     key, sep, value = item.partition("=")
     if not sep or not key or any(not p for p in key.split(".")):
         raise ValueError(f"--set {item!r}: expected KEY=VALUE with a dotted KEY, e.g. sensors.outliers=false")
@@ -22,7 +36,16 @@ def parse_set(item: str):
 
 def apply_set(doc: dict, path: list, value) -> None:
     """Sets doc[path] = value; missing mappings on the way are created (a per-sensor
-    override such as sensors.range3.dropout_probability), a non-mapping is an error."""
+    override such as sensors.range3.dropout_probability), a non-mapping is an error.
+    value UNSET removes doc[path], which must exist (a misspelt key is an error)."""
+    if value is UNSET:
+        node = doc
+        for p in path[:-1]:
+            node = node.get(p) if isinstance(node, dict) else None
+        if not isinstance(node, dict) or path[-1] not in node:
+            raise ValueError(f"--unset {'.'.join(path)}: the scenario has no such key")
+        del node[path[-1]]
+        return
     node = doc
     for i, p in enumerate(path[:-1]):
         nxt = node.get(p)
@@ -45,7 +68,7 @@ def derived_scenario(scenario: pathlib.Path, sets: list, directory: pathlib.Path
         apply_set(doc, *parse_set(item))
     out = directory / scenario.name
     with open(out, "w") as f:
-        f.write(f"# {scenario} with --set {' '.join(sets) or '(none)'} (scripts/montecarlo)\n")
+        f.write(f"# {scenario} with overrides {' '.join(sets) or '(none)'} (scripts/montecarlo)\n")
         yaml.safe_dump(doc, f, sort_keys=False)
     presets = scenario.resolve().parent / "presets"
     if presets.is_dir():

@@ -24,7 +24,7 @@ from ..common.jsonio import finite_or_null
 from ..evaluation import evaluate, thesis
 from . import executors, run_statistics as mcs
 from .binaries import kfloc_binary, run_checked
-from .overrides import derived_scenario
+from .overrides import derived_scenario, unset
 from .progress import Progress
 
 SCHEMA = "kfloc.montecarlo/1"
@@ -275,6 +275,9 @@ def main(argv=None) -> int:
     p.add_argument("--seed0", type=int, default=1, metavar="K", help="seeds K..K+N-1 (default 1)")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario key in a temporary copy (repeatable), e.g. sensors.outliers=false")
+    p.add_argument("--unset", dest="sets", action="append", type=unset, metavar="KEY",
+                   help="remove a scenario key in the copy (repeatable), e.g. estimator.sensors.usbl "
+                        "to leave a sensor out of the estimator")
     p.add_argument("--skip", type=float, default=0.0, metavar="S",
                    help="leave out each estimator's first S seconds (as scripts/evaluate --skip)")
     p.add_argument("--keep", action="store_true", help="keep the temporary directory with the logs")

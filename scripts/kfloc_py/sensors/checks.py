@@ -193,20 +193,13 @@ def clean_vs_truth_check(s, d, truth: Truth | None) -> list:
     kind = kinds.find_kind(name)
     if kind is None or kind.indoor:  # the indoor sensors have checks of their own (indoor_checks.py)
         return []
-    # The measurement model of each kind at the truth (sensors/src/sensor_models.cpp).
-    if kind.name == "range":
-        if d.beacon_position is None:
-            return [Check.info(name, "clean vs truth", np.nan, note="no beacon position in the scenario")]
-        b = d.beacon_position
-        model = np.linalg.norm(tr.position[:, : len(b)] - b, axis=1)[:, None]
-    elif kind.name == "depth":
-        model = tr.position[:, 2:3]
-    elif kind.name == "dvl":
-        model = tr.velocity_body
-    elif kind.name == "ahrs":
-        model = tr.attitude if s.dim == 3 else np.hstack([tr.attitude, tr.angular_rate])
-    else:
+    # The measurement model of the kind at the truth (sensors/src/sensor_models.cpp).
+    if kind.truth_model is None:
         raise ValueError(f"{name}: no measurement model of kind {kind.name} for the clean-vs-truth check")
+    if kind.anchor is not None and d.beacon_position is None:
+        return [Check.info(name, "clean vs truth", np.nan, note="no beacon or transceiver position "
+                           "in the scenario")]
+    model = kind.truth_model(tr, d.beacon_position, s.dim)
     diff = s.clean[ok] - model
     angles = list(kind.angle_channels)
     if angles:

@@ -35,7 +35,7 @@ class SensorDesign:
     scale_factor: float = 0.0         # relative, e.g. 0.003 for 0.3 % of the value
     resolution: np.ndarray | None = None  # quantization step per channel, 0 = none
     dropout_probability: float = 0.0
-    beacon_position: np.ndarray | None = None  # range sensors: the beacon (NED, m)
+    beacon_position: np.ndarray | None = None  # ranges: the beacon; usbl: the transceiver (NED, m)
     raw: dict = dataclasses.field(default_factory=dict)
 
     @property
@@ -122,14 +122,10 @@ def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
 
 
 def _beacon_position(name: str, scenario: dict):
-    """Beacon of a range sensor `range<k>`: the entry of `beacons:` with id k."""
-    k = kinds.beacon_id(name)
-    if k is None:
-        return None
-    for b in scenario.get("beacons") or []:
-        if isinstance(b, dict) and int(b.get("id", -1)) == k:
-            return np.asarray(b["position"], dtype=float)
-    return None
+    """The fixed point the sensor measures from (a range's beacon, the USBL's transceiver:
+    sensors/kinds.py), None for a sensor measured from nothing fixed or not found."""
+    kind = kinds.find_kind(name)
+    return None if kind is None or kind.anchor is None else kind.anchor(name, scenario)
 
 
 def parse_scenario(resolved_yaml: str) -> dict:

@@ -1,15 +1,19 @@
 """The kinds of sensor kfloc simulates and every fact about a kind that the Python tools
-use, in one table. The C++ side has the same facts in scenario/src/sensor_params.cpp
+use, in one table: names, message, channels, and the kind's measurement model at the truth
+(for the generator check) and its Jacobian (for the Cramer-Rao bound), so that no other
+module branches on the kind. The C++ side has the same facts in scenario/src/sensor_params.cpp
 (kind_of, channel_names, angle_channels, is_indoor); the two must agree.
 
-A sensor's name says its kind: `dvl`, `ahrs`, `depth`, `odometry`, `lrf`, and `range<k>`
-(k >= 1, the id of its beacon) for the acoustic ranges. It publishes its measurements on
+A sensor's name says its kind: `dvl`, `ahrs`, `depth`, `usbl`, `odometry`, `lrf`, and
+`range<k>` (k >= 1, the id of its beacon) for the acoustic ranges. It publishes its measurements on
 SENSOR_<NAME>, and its driver annotates what it injected on SIM_NOISE_<NAME>.
 """
 from __future__ import annotations
 
 import dataclasses
 from typing import Callable
+
+import numpy as np
 
 SENSOR_PREFIX = "SENSOR_"
 NOISE_PREFIX = "SIM_NOISE_"
@@ -29,10 +33,76 @@ class SensorKind:
     # The published value of one message as a flat list of n values; None for the LRF,
     # whose scan holds a varying number of observations (sensors/indoor_checks.py reads it).
     published_values: Callable | None
+    # The noise-free channels at the truth (sensors/src/sensor_models.cpp): f(truth states,
+    # anchor, n) -> (N, n), the anchor the range's beacon or the USBL's transceiver; None for
+    # the indoor kinds (sensors/indoor_checks.py has their models).
+    truth_model: Callable | None = None
+    # Where the fixed point a sensor of the kind measures from is in the resolved scenario:
+    # f(sensor name, scenario dict) -> (3,) or None when it is not there; None for a kind
+    # measured from nothing fixed.
+    anchor: Callable | None = None
+    # The bound's H over the vehicle state [p, v_b]: f(position (3,), anchor) -> (n, 6);
+    # None where crlb_measurement is False.
+    bound_jacobian: Callable | None = None
 
     @property
     def dimension(self) -> int:
         return len(self.channel_names)
+
+
+def usbl_spherical(offset):
+    """(slant range, azimuth, elevation) of NED offsets (..., 3) from the transceiver, the
+    USBL's channels (sensors/src/sensor_models.cpp: clean_usbl)."""
+    import numpy as np
+    d = np.asarray(offset, dtype=float)
+    return np.stack([np.linalg.norm(d, axis=-1), np.arctan2(d[..., 1], d[..., 0]),
+                     np.arctan2(d[..., 2], np.linalg.norm(d[..., :2], axis=-1))], axis=-1)
+
+
+def _usbl_values(m, n):
+    # The message holds the fix; its channels are the spherical values it was made from.
+    offset = [p - t for p, t in zip(m.position, m.transceiver)]
+    return [float(v) for v in usbl_spherical(offset)]
+
+
+def _beacon_of(name, scenario):
+    """The `beacons:` entry with id k of a range sensor `range<k>`."""
+    k = beacon_id(name)
+    for b in scenario.get("beacons") or []:
+        if isinstance(b, dict) and int(b.get("id", -1)) == k:
+            return np.asarray(b["position"], dtype=float)
+    return None
+
+
+def _transceiver_of(name, scenario):
+    t = (scenario.get("usbl") or {}).get("transceiver")
+    return None if t is None else np.asarray(t, dtype=float)
+
+
+def _unit_rows(n, columns):
+    H = np.zeros((len(columns), n))
+    H[np.arange(len(columns)), columns] = 1.0
+    return H
+
+
+def _range_jacobian(position, beacon):
+    b = np.asarray(beacon, dtype=float)
+    d = position[: len(b)] - b
+    H = np.zeros((1, 6))
+    H[0, : len(b)] = d / np.linalg.norm(d)
+    return H
+
+
+def _usbl_jacobian(position, transceiver):
+    """Rows d(slant range, azimuth, elevation)/dp."""
+    dn, de, dd = position - np.asarray(transceiver, dtype=float)
+    h2 = dn * dn + de * de
+    r2, h = h2 + dd * dd, np.sqrt(h2)
+    H = np.zeros((3, 6))
+    H[0, :3] = np.array([dn, de, dd]) / np.sqrt(r2)
+    H[1, :2] = np.array([-de, dn]) / h2
+    H[2, :3] = np.array([-dd * dn / h, -dd * de / h, h]) / r2
+    return H
 
 
 def _ahrs_values(m, n):
@@ -42,13 +112,25 @@ def _ahrs_values(m, n):
 
 KINDS = {k.name: k for k in (
     SensorKind("dvl", "dvl_t", ("u", "v", "w"), (), indoor=False, crlb_measurement=True,
-               published_values=lambda m, n: list(m.velocity)),
+               published_values=lambda m, n: list(m.velocity),
+               truth_model=lambda tr, anchor, n: tr.velocity_body,
+               bound_jacobian=lambda p, anchor: _unit_rows(6, [3, 4, 5])),
     SensorKind("ahrs", "ahrs_t", ("roll", "pitch", "yaw", "p", "q", "r"), (0, 1, 2), indoor=False,
-               crlb_measurement=False, published_values=_ahrs_values),
+               crlb_measurement=False, published_values=_ahrs_values,
+               truth_model=lambda tr, anchor, n: tr.attitude if n == 3 else
+               np.hstack([tr.attitude, tr.angular_rate])),
     SensorKind("depth", "depth_t", ("depth",), (), indoor=False, crlb_measurement=True,
-               published_values=lambda m, n: [m.depth]),
+               published_values=lambda m, n: [m.depth],
+               truth_model=lambda tr, anchor, n: tr.position[:, 2:3],
+               bound_jacobian=lambda p, anchor: _unit_rows(6, [2])),
     SensorKind("range", "range_t", ("range",), (), indoor=False, crlb_measurement=True,
-               published_values=lambda m, n: [m.range]),
+               published_values=lambda m, n: [m.range],
+               truth_model=lambda tr, b, n: np.linalg.norm(tr.position[:, : len(b)] - b, axis=1)[:, None],
+               anchor=_beacon_of, bound_jacobian=_range_jacobian),
+    SensorKind("usbl", "usbl_t", ("range", "azimuth", "elevation"), (1, 2), indoor=False,
+               crlb_measurement=True, published_values=_usbl_values,
+               truth_model=lambda tr, t, n: usbl_spherical(tr.position - t),
+               anchor=_transceiver_of, bound_jacobian=_usbl_jacobian),
     SensorKind("odometry", "wheel_odometry_t", ("left", "right"), (), indoor=True, crlb_measurement=False,
                published_values=lambda m, n: [m.delta_left, m.delta_right]),
     SensorKind("lrf", "lrf_scan_t", ("range", "bearing"), (1,), indoor=True, crlb_measurement=False,
@@ -81,7 +163,7 @@ def kind_of(sensor_name: str) -> SensorKind:
     kind = find_kind(sensor_name)
     if kind is None:
         raise UnknownSensorKind(f"unknown sensor '{sensor_name}' (sensors: dvl, ahrs, depth, range1, "
-                                "range2, ..., odometry, lrf; kfloc_py/sensors/kinds.py)")
+                                "range2, ..., usbl, odometry, lrf; kfloc_py/sensors/kinds.py)")
     return kind
 
 

@@ -15,6 +15,7 @@ enum class SensorKind : std::uint8_t {
   Velocity,   // DVL body velocity
   Depth,      // pressure depth
   Range,      // acoustic range to beacon `id`
+  Usbl,       // USBL position fix, with the transceiver position it was measured from
   Odometry,   // wheel odometry: the indoor motion input
   Landmark,   // LRF range and bearing to landmark `id` (-1: to be associated)
 };
@@ -27,6 +28,7 @@ struct AttitudeZ { enum : std::size_t { roll, pitch, yaw, p, q, r }; };    // ra
 struct VelocityZ { enum : std::size_t { u, v, w }; };                      // body, m/s
 struct DepthZ { enum : std::size_t { depth }; };                           // m, down
 struct RangeZ { enum : std::size_t { range }; };                           // m
+struct UsblZ { enum : std::size_t { n, e, d, transceiver_n, transceiver_e, transceiver_d }; };  // NED, m
 struct OdometryZ { enum : std::size_t { velocity, yaw_rate, delta_left, delta_right }; };
 struct LandmarkZ { enum : std::size_t { range, bearing }; };               // m, rad
 

@@ -1,10 +1,10 @@
 #pragma once
 // The underwater vehicle as the fusion engine sees it (state and equations: docs/models.md).
-// AHRS attitude is the process model's input (held between AHRS samples); DVL, depth and
-// ranges are measurement updates, each with its noise policy and chi-square gate.
-// Initialisation: trilateration from the latest range of at least three beacons (within
-// `init_window`) and the latest depth, velocity from the latest DVL sample; sensor-error
-// states (N = 11) start at zero with their stationary variance.
+// AHRS attitude is the process model's input (held between AHRS samples); DVL, depth,
+// ranges and USBL fixes are measurement updates, each with its noise policy and chi-square
+// gate. Initialisation: trilateration from the latest range of at least three beacons (within
+// `init_window`) and the latest depth, or else the latest USBL fix; velocity from the latest
+// DVL sample; sensor-error states (N = 11) start at zero with their stationary variance.
 // A filter that keeps rejecting every range (it lost track) or fails numerically is reset
 // and initialised again; resets() counts it.
 
@@ -45,6 +45,10 @@ struct UnderwaterParamsT {
         filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.01);
   };
   std::vector<Beacon> beacons;
+  // USBL: Sigma over (slant range m, azimuth rad, elevation rad); R on the fix follows from
+  // the geometry (models::UsblFixT::covariance).
+  filter::Covariance<3> usbl_noise = filter::Covariance<3>(
+      Eigen::Vector3d(0.01, 1e-4, 1e-4).asDiagonal());
   double max_predict_step = 0.05;   // s: longer predictions are split into steps
   double max_predict_gap = 60.0;    // s: a longer gap without data re-initialises instead
   Utime init_window = 1000000;      // us: ranges older than this are not used to initialise
@@ -72,6 +76,7 @@ class UnderwaterFuser {
         filter_(prototype),
         params_(std::move(params)),
         dvl_gate_(params_.gate_probability),
+        usbl_gate_(params_.gate_probability),
         scalar_gate_(params_.gate_probability) {
     latest_range_.fill(Sample{});
   }
@@ -81,6 +86,7 @@ class UnderwaterFuser {
     Utime utime = 0;
     bool valid = false;
     std::array<double, 3> z{};
+    std::array<double, 3> anchor{};  // USBL: the transceiver the fix was measured from
   };
 
   static const char* frame() { return "ned"; }
@@ -111,7 +117,7 @@ class UnderwaterFuser {
     Utime time = 0;
     std::int64_t resets = 0;
     int consecutive_range_rejections = 0, consecutive_dvl_rejections = 0;
-    Sample latest_dvl, latest_depth;
+    Sample latest_dvl, latest_depth, latest_usbl;
     std::array<Sample, Params::kMaxBeacons> latest_range;
   };
   void save(Snapshot& s) const {
@@ -125,6 +131,7 @@ class UnderwaterFuser {
     s.consecutive_dvl_rejections = consecutive_dvl_rejections_;
     s.latest_dvl = latest_dvl_;
     s.latest_depth = latest_depth_;
+    s.latest_usbl = latest_usbl_;
     s.latest_range = latest_range_;
   }
   void restore(const Snapshot& s) {
@@ -138,6 +145,7 @@ class UnderwaterFuser {
     consecutive_dvl_rejections_ = s.consecutive_dvl_rejections;
     latest_dvl_ = s.latest_dvl;
     latest_depth_ = s.latest_depth;
+    latest_usbl_ = s.latest_usbl;
     latest_range_ = s.latest_range;
   }
 
@@ -200,6 +208,14 @@ class UnderwaterFuser {
         } else if (out.result == FuseResult::Fused) {
           consecutive_range_rejections_ = 0;
         }
+        break;
+      }
+      case SensorKind::Usbl: {
+        const models::UsblFixT<N> fix(Eigen::Vector3d(m.z[UsblZ::transceiver_n],
+                                                      m.z[UsblZ::transceiver_e],
+                                                      m.z[UsblZ::transceiver_d]));
+        const filter::Vector<3> z(m.z[UsblZ::n], m.z[UsblZ::e], m.z[UsblZ::d]);
+        fuse(fix, z, fix.covariance(filter_.state(), params_.usbl_noise), usbl_gate_, out);
         break;
       }
       default:
@@ -279,11 +295,16 @@ class UnderwaterFuser {
       for (std::size_t i = 0; i < params_.beacons.size() && i < latest_range_.size(); ++i) {
         if (params_.beacons[i].sensor == m.sensor) latest_range_[i] = Sample{m.utime, true, {m.z[0]}};
       }
+    } else if (m.kind == SensorKind::Usbl) {
+      latest_usbl_ = Sample{m.utime, true, {m.z[UsblZ::n], m.z[UsblZ::e], m.z[UsblZ::d]},
+                            {m.z[UsblZ::transceiver_n], m.z[UsblZ::transceiver_e],
+                             m.z[UsblZ::transceiver_d]}};
     }
   }
 
-  void try_initialize(Utime now) {
-    if (!have_attitude_ || !latest_depth_.valid) return;
+  // The initial position: trilaterated from three or more recent ranges and the depth, or
+  // else the latest USBL fix with its R. False while neither is at hand.
+  bool initial_position(Utime now, Eigen::Vector3d& position, Eigen::Matrix3d& covariance) const {
     // Runs until the first fix only: the vector here is the one allocation outside set-up.
     std::vector<models::BeaconRange> ranges;
     for (std::size_t i = 0; i < params_.beacons.size() && i < latest_range_.size(); ++i) {
@@ -292,13 +313,35 @@ class UnderwaterFuser {
       ranges.push_back({params_.beacons[i].model.beacon(), s.z[0],
                         std::sqrt(params_.beacons[i].noise.covariance(s.z[0])(0, 0))});
     }
-    if (ranges.size() < 3) return;
-    const auto fix = models::trilaterate(ranges, latest_depth_.z[0],
-                                         std::sqrt(params_.depth_noise.base()(0, 0)));
-    if (!fix.ok()) return;
+    if (ranges.size() >= 3) {
+      const auto fix = models::trilaterate(ranges, latest_depth_.z[0],
+                                           std::sqrt(params_.depth_noise.base()(0, 0)));
+      if (fix.ok()) {
+        position = fix.position;
+        covariance = fix.covariance;
+        return true;
+      }
+    }
+    if (latest_usbl_.valid && now - latest_usbl_.utime <= params_.init_window) {
+      const Sample& u = latest_usbl_;
+      const models::UsblFixT<N> fix(Eigen::Vector3d(u.anchor[0], u.anchor[1], u.anchor[2]));
+      filter::State<N> at = filter::State<N>::Zero();
+      at.template head<3>() = Eigen::Vector3d(u.z[0], u.z[1], u.z[2]);
+      position = at.template head<3>();
+      covariance = fix.covariance(at, params_.usbl_noise);
+      return true;
+    }
+    return false;
+  }
+
+  void try_initialize(Utime now) {
+    if (!have_attitude_ || !latest_depth_.valid) return;
+    Eigen::Vector3d position;
+    Eigen::Matrix3d position_covariance;
+    if (!initial_position(now, position, position_covariance)) return;
     filter::State<N> x0 = filter::State<N>::Zero();
     filter::Covariance<N> P0 = filter::Covariance<N>::Zero();
-    x0.template head<3>() = fix.position;
+    x0.template head<3>() = position;
     if constexpr (Process::kHasSensorErrors) {
       for (int i = 0; i < Process::kErrorTerms; ++i) {
         const double sigma = params_.process.sensor_errors().terms[static_cast<std::size_t>(i)].sigma;
@@ -306,7 +349,7 @@ class UnderwaterFuser {
       }
     }
     P0.template topLeftCorner<3, 3>() =
-        fix.covariance + Eigen::Matrix3d::Identity() * (params_.init_position_sigma_floor *
+        position_covariance + Eigen::Matrix3d::Identity() * (params_.init_position_sigma_floor *
                                                         params_.init_position_sigma_floor);
     if (latest_dvl_.valid && now - latest_dvl_.utime <= params_.init_window) {
       x0.template segment<3>(models::uw::kU) =
@@ -330,6 +373,7 @@ class UnderwaterFuser {
   models::DvlT<N> dvl_;
   models::DepthT<N> depth_;
   filter::ChiSquareGate<3> dvl_gate_;
+  filter::ChiSquareGate<3> usbl_gate_;
   filter::ChiSquareGate<1> scalar_gate_;
   models::Attitude input_;
   bool have_attitude_ = false;
@@ -338,7 +382,7 @@ class UnderwaterFuser {
   std::int64_t resets_ = 0;
   int consecutive_range_rejections_ = 0;
   int consecutive_dvl_rejections_ = 0;
-  Sample latest_dvl_, latest_depth_;
+  Sample latest_dvl_, latest_depth_, latest_usbl_;
   std::array<Sample, Params::kMaxBeacons> latest_range_;
 };
 

@@ -26,6 +26,13 @@ struct Beacon {
   Eigen::Vector3d position;   // world NED, m
 };
 
+// A ship on station with a USBL transceiver (underwater, optional `usbl:` section): its
+// sensor is `usbl`, the vehicle's position fix measured from the transceiver head.
+struct UsblStation {
+  bool present = false;
+  Eigen::Vector3d transceiver = Eigen::Vector3d::Zero();  // world NED, m
+};
+
 struct Scenario {
   std::string vehicle = "underwater";  // "underwater" or "indoor" (truth_t.vehicle)
   std::string name;
@@ -36,6 +43,7 @@ struct Scenario {
   double sound_speed = 1500.0;     // m/s
   MissionSpec mission;        // underwater
   std::vector<Beacon> beacons;     // underwater
+  UsblStation usbl;                // underwater
   FloorPlan world;            // indoor
   RouteSpec route;            // indoor
   RobotSpec robot;            // indoor
@@ -43,7 +51,7 @@ struct Scenario {
   std::string preset;              // name of the preset the sensors came from ("none")
   bool outliers = true;            // false: every outlier probability set to 0
   bool correlated = true;          // false: every correlated sigma set to 0
-  std::vector<SensorParams> sensors;  // dvl, ahrs, depth, range<id> per beacon | odometry, lrf
+  std::vector<SensorParams> sensors;  // dvl, ahrs, depth, range<id> per beacon, usbl | odometry, lrf
   YAML::Node estimator;            // the estimator's section, kept verbatim
   // Every top-level section whose key starts with "estimator" (the default `estimator`
   // and experiment variants such as `estimator_ekf_fixed`), verbatim, in file order.
@@ -54,7 +62,9 @@ struct Scenario {
   // Throws std::invalid_argument listing the known sensors when `name` is not one.
   const SensorParams& sensor(const std::string& name) const;
   const Beacon& beacon(int id) const;
-  Eigen::Vector3d beacon_position(const SensorParams& range) const;
+  // The fixed point a sensor measures from: a range's beacon, the USBL's transceiver (zero
+  // for the other sensors).
+  Eigen::Vector3d anchor_position(const SensorParams& sensor) const;
 };
 
 // Loads a scenario file; presets are looked up as <scenario dir>/presets/<name>.yaml.

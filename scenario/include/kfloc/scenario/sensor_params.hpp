@@ -14,19 +14,20 @@
 
 namespace kfloc::scenario {
 
-enum class SensorKind { dvl, ahrs, depth, range, odometry, lrf };
+enum class SensorKind { dvl, ahrs, depth, range, usbl, odometry, lrf };
 
-// "dvl", "ahrs", "depth", "range", "odometry", "lrf".
+// "dvl", "ahrs", "depth", "range", "usbl", "odometry", "lrf".
 std::string kind_name(SensorKind kind);
 // True for the sensors of the indoor robot (odometry, lrf).
 bool is_indoor(SensorKind kind);
-// The kind of a sensor name: dvl, ahrs, depth, range<k> (k >= 1), odometry, lrf; throws
+// The kind of a sensor name: dvl, ahrs, depth, range<k> (k >= 1), usbl, odometry, lrf; throws
 // otherwise.
 SensorKind kind_of(const std::string& sensor_name);
 // Channels per measurement; for the LRF per observation (range, bearing).
 int channel_count(SensorKind kind);
 std::vector<std::string> channel_names(SensorKind kind);
-// True for angle channels (wrapped to (-pi, pi]): roll, pitch, yaw of the AHRS.
+// True for angle channels (wrapped to (-pi, pi]): roll, pitch, yaw of the AHRS, azimuth and
+// elevation of the USBL, bearing of the LRF.
 std::vector<bool> angle_channels(SensorKind kind);
 
 // Outliers of a sensor: the distributions are described in kfloc/sensors/outliers.hpp.
@@ -105,7 +106,7 @@ struct SensorParams {
   double period = 0.0;         // nominal sample period dt, s
   double jitter_sigma = 0.0;   // sigma_t of the sample-time jitter, s
   double latency = 0.0;        // constant delay measurement -> publication, s
-  bool time_of_flight = false; // ranges: add range / sound_speed to the latency
+  bool time_of_flight = false; // ranges, USBL: add the slant range / sound_speed to the latency
 
   Eigen::MatrixXd noise_covariance;  // white Gaussian noise, full n x n
   double relative_sigma = 0.0;       // + independent N(0, (k |clean|)^2) per channel

@@ -2,7 +2,8 @@
 // One measurement of a simulated sensor with what was injected into it: the value the
 // driver publishes (noise.measured) beside the noise-free value (clean) at its instant.
 // For the LRF the vectors hold (range, bearing) pairs, one per observation; for the
-// odometry (left, right) wheel travel over `interval`.
+// odometry (left, right) wheel travel over `interval`; for the USBL (slant range, azimuth,
+// elevation) of the vehicle seen from `anchor`, published as the position they give.
 
 #include <Eigen/Dense>
 #include <cstdint>
@@ -33,6 +34,7 @@ struct Measurement {
   NoiseDraw noise;
   std::vector<int> landmark_ids;  // LRF: per observation, -1 = unknown / false detection
   double interval = 0.0;          // odometry: seconds covered by the wheel travel
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // USBL: the transceiver it measures from
 };
 
 }  // namespace kfloc::sensors

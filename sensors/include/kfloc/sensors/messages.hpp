@@ -1,7 +1,7 @@
 #pragma once
 // The drivers' side of the channel contract (docs/sensors.md): SENSOR_<NAME> (dvl_t, ahrs_t,
-// depth_t, range_t, wheel_odometry_t, lrf_scan_t) and SIM_NOISE_<NAME> (sensor_noise_t),
-// NAME = DVL, AHRS, DEPTH, RANGE1..., ODOMETRY, LRF. The simulator's SIM_TRUTH and
+// depth_t, range_t, usbl_t, wheel_odometry_t, lrf_scan_t) and SIM_NOISE_<NAME>
+// (sensor_noise_t), NAME = DVL, AHRS, DEPTH, RANGE1..., USBL, ODOMETRY, LRF. The simulator's SIM_TRUTH and
 // SIM_SCENARIO are in kfloc/scenario/truth_messages.hpp.
 
 #include <cstdint>
@@ -21,7 +21,7 @@ struct EncodedMessage {
   std::vector<std::uint8_t> bytes;
 };
 
-// The sensor message (dvl_t, ahrs_t, depth_t, range_t, wheel_odometry_t, lrf_scan_t).
+// The sensor message (dvl_t, ahrs_t, depth_t, range_t, usbl_t, wheel_odometry_t, lrf_scan_t).
 EncodedMessage encode_measurement(const Measurement& m);
 // The sensor_noise_t annotation of a measurement (same utime and seq).
 EncodedMessage encode_noise(const Measurement& m);

@@ -8,6 +8,8 @@
 //   RangeToBeacon  z = |p - b| (+ br)               slant range to a beacon at b (NED), M = 1,
 //                  H = [(p - b)' / |p - b|, 0 ..., (1)];  distance(x) = |p - b|, which a
 //                  distance-adaptive MeasurementNoise scales R with.
+//   UsblFix        z = p                            USBL position fix, M = 3, H = [I 0 ...]; its
+//                  R follows from the geometry seen from the transceiver T (covariance()).
 // Noise covariances are not part of the models: pass R (e.g. from filter::MeasurementNoise).
 #include <cmath>
 
@@ -109,6 +111,60 @@ class RangeToBeaconT : public filter::MeasurementModelBase<N_, 1> {
 
  private:
   Eigen::Vector3d beacon_;
+};
+
+// A USBL measures the vehicle from its transceiver T as (slant range r, azimuth a, elevation
+// e) with D = p - T = r [cos e cos a, cos e sin a, sin e] (e positive down) and publishes the
+// position T + D. Noise Sigma on (r, a, e) is, to first order, R = J Sigma J' on the fix,
+// J = dD/d(r, a, e): the range error along the line of sight, the angle errors across it,
+// growing with r. R is taken at the predicted position, as the distance-adaptive range noise
+// is, so that it does not depend on the measurement's own error.
+template <int N_>
+class UsblFixT : public filter::MeasurementModelBase<N_, 3> {
+  using Base = filter::MeasurementModelBase<N_, 3>;
+
+ public:
+  using Base::M;
+  using Base::N;
+  using typename Base::StateType;
+
+  // Closer than this (m) the line of sight is undefined: R is then taken along north at this
+  // range, finite and positive definite (no real fix is a millimetre from its transceiver).
+  static constexpr double kMinRange = 1e-3;
+
+  explicit UsblFixT(const Eigen::Vector3d& transceiver = Eigen::Vector3d::Zero())
+      : transceiver_(transceiver) {}
+
+  const Eigen::Vector3d& transceiver() const { return transceiver_; }
+
+  filter::Vector<M> h(const StateType& x) const { return x.template head<3>(); }
+  filter::Jacobian<M, N> H(const StateType& /*x*/) const {
+    filter::Jacobian<M, N> J = filter::Jacobian<M, N>::Zero();
+    J.template leftCols<3>().setIdentity();
+    return J;
+  }
+
+  double distance(const StateType& x) const { return (x.template head<3>() - transceiver_).norm(); }
+
+  // R = J Sigma J' at the state's position; Sigma over (range m, azimuth rad, elevation rad).
+  filter::Covariance<M> covariance(const StateType& x, const filter::Covariance<M>& sigma) const {
+    Eigen::Vector3d d = x.template head<3>() - transceiver_;
+    if (!(d.norm() > kMinRange)) d = Eigen::Vector3d(kMinRange, 0.0, 0.0);
+    const double r = d.norm();
+    const double horizontal = d.template head<2>().norm();
+    const double azimuth = std::atan2(d.y(), d.x()), elevation = std::atan2(d.z(), horizontal);
+    const double ca = std::cos(azimuth), sa = std::sin(azimuth);
+    const double ce = std::cos(elevation), se = std::sin(elevation);
+    filter::Jacobian<3, 3> J;
+    J << ce * ca, -r * ce * sa, -r * se * ca,
+         ce * sa, r * ce * ca, -r * se * sa,
+         se, 0.0, r * ce;
+    filter::Covariance<M> R = J * sigma * J.transpose();
+    return 0.5 * (R + R.transpose());
+  }
+
+ private:
+  Eigen::Vector3d transceiver_;
 };
 
 using Dvl = DvlT<uw::kStateDim>;
