@@ -93,6 +93,11 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   if (params.max_consecutive_dvl_rejections < 1) {
     section.fail("max_consecutive_dvl_rejections", "must be >= 1");
   }
+  params.max_consecutive_usbl_rejections =
+      section.get<int>("max_consecutive_usbl_rejections", params.max_consecutive_usbl_rejections);
+  if (params.max_consecutive_usbl_rejections < 1) {
+    section.fail("max_consecutive_usbl_rejections", "must be >= 1");
+  }
 
   std::vector<SensorSpec> specs;
   const Config sensors = section.child("sensors");

@@ -196,6 +196,24 @@ TEST(UnderwaterFuserConfig, SensorErrorsNeedEveryTermWithPositiveSigma) {
   EXPECT_THROW(typo.child("estimator").finish(), ConfigError);
 }
 
+// Without beacons a filter that has lost track would refuse every fix for ever: when the
+// fixes move 30 m at once (here the reported transceiver; a lost filter looks the same), six
+// refusals in a row reset it and it re-initialises from the fixes, tracking them again.
+TEST_P(UnderwaterFuserTest, UsblAloneRecoversFromLostTrackAfterRefusalsInARow) {
+  auto data = with_usbl(testing::make_dataset(120.0, 25), 6, false, 3);
+  for (auto& m : data.measurements) {
+    if (m.kind == SensorKind::Usbl && m.utime >= 60000000) m.z[UsblZ::n] += 30.0;
+  }
+  auto core = make_estimator(Config::parse(scenario_with_usbl(false), "test-scenario"), GetParam());
+  Scorer scorer(data);
+  for (const auto& m : data.measurements) core->push(m, scorer);
+  EXPECT_EQ(core->resets(), 1);
+  // The last estimate follows the shifted fixes: 30 m north of the truth, within 1 m.
+  const Eigen::Vector3d e = scorer.result.last.position - testing::truth_at(data, scorer.result.last.utime);
+  EXPECT_NEAR(e.x(), 30.0, 1.0) << GetParam();
+  EXPECT_LT(e.tail<2>().norm(), 1.0) << GetParam();
+}
+
 TEST(UnderwaterFuserConfig, UsblNoiseIsSphericalWithoutADistanceForm) {
   EXPECT_NO_THROW(make_estimator(Config::parse(scenario_with_usbl(false), "test-scenario"), "ekf"));
   std::string linear = scenario_with_usbl(false);

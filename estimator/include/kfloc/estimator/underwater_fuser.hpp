@@ -61,6 +61,10 @@ struct UnderwaterParamsT {
   // the first DVL sample after initialisation, which the broad initial velocity prior
   // cannot reject, pins the velocity, and every good sample after it is gated out.
   int max_consecutive_dvl_rejections = 5;
+  // The same for USBL fixes (1 Hz, 1-2 % outliers): a filter that refuses this many in a row
+  // has lost track (without beacons nothing else would bring it back); it is reset and
+  // re-initialises from the fix.
+  int max_consecutive_usbl_rejections = 5;
 };
 using UnderwaterParams = UnderwaterParamsT<models::uw::kStateDim>;
 
@@ -117,6 +121,7 @@ class UnderwaterFuser {
     Utime time = 0;
     std::int64_t resets = 0;
     int consecutive_range_rejections = 0, consecutive_dvl_rejections = 0;
+    int consecutive_usbl_rejections = 0;
     Sample latest_dvl, latest_depth, latest_usbl;
     std::array<Sample, Params::kMaxBeacons> latest_range;
   };
@@ -129,6 +134,7 @@ class UnderwaterFuser {
     s.resets = resets_;
     s.consecutive_range_rejections = consecutive_range_rejections_;
     s.consecutive_dvl_rejections = consecutive_dvl_rejections_;
+    s.consecutive_usbl_rejections = consecutive_usbl_rejections_;
     s.latest_dvl = latest_dvl_;
     s.latest_depth = latest_depth_;
     s.latest_usbl = latest_usbl_;
@@ -143,6 +149,7 @@ class UnderwaterFuser {
     resets_ = s.resets;
     consecutive_range_rejections_ = s.consecutive_range_rejections;
     consecutive_dvl_rejections_ = s.consecutive_dvl_rejections;
+    consecutive_usbl_rejections_ = s.consecutive_usbl_rejections;
     latest_dvl_ = s.latest_dvl;
     latest_depth_ = s.latest_depth;
     latest_usbl_ = s.latest_usbl;
@@ -216,6 +223,14 @@ class UnderwaterFuser {
                                                       m.z[UsblZ::transceiver_d]));
         const filter::Vector<3> z(m.z[UsblZ::n], m.z[UsblZ::e], m.z[UsblZ::d]);
         fuse(fix, z, fix.covariance(filter_.state(), params_.usbl_noise), usbl_gate_, out);
+        if (out.result == FuseResult::RejectedGate) {
+          if (++consecutive_usbl_rejections_ > params_.max_consecutive_usbl_rejections) {
+            reset();
+            remember(m);  // re-initialise from this fix
+          }
+        } else if (out.result == FuseResult::Fused) {
+          consecutive_usbl_rejections_ = 0;
+        }
         break;
       }
       default:
@@ -251,6 +266,7 @@ class UnderwaterFuser {
     filter_ = prototype_;
     consecutive_range_rejections_ = 0;
     consecutive_dvl_rejections_ = 0;
+    consecutive_usbl_rejections_ = 0;
   }
 
  private:
@@ -382,6 +398,7 @@ class UnderwaterFuser {
   std::int64_t resets_ = 0;
   int consecutive_range_rejections_ = 0;
   int consecutive_dvl_rejections_ = 0;
+  int consecutive_usbl_rejections_ = 0;
   Sample latest_dvl_, latest_depth_, latest_usbl_;
   std::array<Sample, Params::kMaxBeacons> latest_range_;
 };
