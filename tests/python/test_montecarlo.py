@@ -117,6 +117,7 @@ def test_set_parses_yaml_values_and_creates_missing_mappings(tmp_path, root):
 
 def test_unset_removes_a_key_and_a_missing_key_is_an_error(tmp_path, root):
     assert overrides.unset("estimator.sensors.usbl") == "-estimator.sensors.usbl"
+    assert overrides.as_arguments(["a.b=1", "-c.d"]) == "--set a.b=1 --unset c.d"
     for bad in ("", "a..b", "a=1"):
         with pytest.raises(ValueError, match="dotted KEY"):
             overrides.unset(bad)

@@ -19,6 +19,11 @@ def unset(key: str) -> str:
     return "-" + key
 
 
+def as_arguments(sets: list) -> str:
+    """The overrides as the command line gave them: --set KEY=VALUE ... --unset KEY."""
+    return " ".join(f"--unset {item[1:]}" if item.startswith("-") else f"--set {item}" for item in sets)
+
+
 def parse_set(item: str):
     """'a.b.c=VALUE' -> (['a', 'b', 'c'], VALUE parsed as YAML: false, 0.1, [1, 2]);
     '-a.b.c' -> (['a', 'b', 'c'], UNSET)."""

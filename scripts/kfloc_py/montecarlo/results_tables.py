@@ -16,6 +16,7 @@ import numpy as np
 
 from ..common.formatting import format_interval, format_mean_ci, markdown_table
 from . import run_statistics as mcs
+from .overrides import as_arguments
 
 
 def _load(d: pathlib.Path, name: str):
@@ -129,7 +130,7 @@ def sweep_table(docs: dict) -> str:
 
 
 def header(doc) -> str:
-    return (f"`{doc['scenario']}`{' --set ' + ' '.join(doc['overrides']) if doc['overrides'] else ''}: "
+    return (f"`{doc['scenario']}`{' ' + as_arguments(doc['overrides']) if doc['overrides'] else ''}: "
             f"{doc['runs_ok']} runs, seeds {doc['seeds'][0]}..{doc['seeds'][-1]}, "
             f"{str(doc['duration_s']) + ' s' if doc['duration_s'] else 'the scenario duration'} each; wall {doc['wall_time_s']:.0f} s with {doc['jobs']} jobs")
 

@@ -24,7 +24,7 @@ from ..common.jsonio import finite_or_null
 from ..evaluation import evaluate, thesis
 from . import executors, run_statistics as mcs
 from .binaries import kfloc_binary, run_checked
-from .overrides import derived_scenario, unset
+from .overrides import as_arguments, derived_scenario, unset
 from .progress import Progress
 
 SCHEMA = "kfloc.montecarlo/1"
@@ -205,7 +205,7 @@ def gating_table(summary: dict) -> str:
 
 
 def print_summary(doc: dict, out=sys.stdout):
-    print(f"\n{doc['scenario']}{' --set ' + ' '.join(doc['overrides']) if doc['overrides'] else ''}: "
+    print(f"\n{doc['scenario']}{' ' + as_arguments(doc['overrides']) if doc['overrides'] else ''}: "
           f"{doc['runs_ok']} runs (seeds {doc['seeds'][0]}..{doc['seeds'][-1]}), "
           f"{doc['duration_s'] if doc['duration_s'] is not None else 'scenario'} s each, "
           f"{doc['jobs']} jobs, {doc['wall_time_s']:.1f} s wall", file=out)
