@@ -163,9 +163,10 @@ TEST_P(UnderwaterFuserTest, UsblAloneInitialisesAndTracksAndHelpsBesideTheBeacon
   const RunResult alone = run(GetParam(), with_usbl(data, 5, false, 3), scenario_with_usbl(false));
   ASSERT_GT(alone.samples, 8000);
   EXPECT_EQ(alone.resets, 0);
-  // 10001 depth, 1001 DVL and 201 USBL samples: all fused but the few before the start
-  // and the gate's 0.1 %.
-  EXPECT_GT(alone.fused, 11150);
+  // 10001 depth, 1001 DVL and 201 USBL samples: all fused but those of the first second
+  // (the second fix confirms the first before the filter starts, about 57) and the gate's
+  // 0.1 % (about 11).
+  EXPECT_GT(alone.fused, 11100);
   EXPECT_LT(alone.rmse, 0.6) << GetParam();
   EXPECT_GT(alone.mean_nees, 1.0) << GetParam();
   EXPECT_LT(alone.mean_nees, 6.0) << GetParam();
@@ -212,6 +213,35 @@ TEST_P(UnderwaterFuserTest, UsblAloneRecoversFromLostTrackAfterRefusalsInARow) {
   const Eigen::Vector3d e = scorer.result.last.position - testing::truth_at(data, scorer.result.last.utime);
   EXPECT_NEAR(e.x(), 30.0, 1.0) << GetParam();
   EXPECT_LT(e.tail<2>().norm(), 1.0) << GetParam();
+}
+
+// The filter does not start from one fix: with the first fix 8 m off (a wrong detection),
+// it initialises when two agree (the second and third), so its first estimate is within the
+// fixes' own error and it never needs a reset.
+TEST_P(UnderwaterFuserTest, UsblAloneDoesNotInitialiseFromAnOutlierFix) {
+  auto data = with_usbl(testing::make_dataset(30.0, 26), 7, false, 3);
+  for (auto& m : data.measurements) {
+    if (m.kind == SensorKind::Usbl) {
+      m.z[UsblZ::e] += 8.0;
+      break;
+    }
+  }
+  struct FirstEstimate final : RecordSink {
+    void on_record(const UpdateRecord&, const Estimate* post) override {
+      if (post != nullptr && !seen) {
+        first = *post;
+        seen = true;
+      }
+    }
+    Estimate first;
+    bool seen = false;
+  } sink;
+  auto core = make_estimator(Config::parse(scenario_with_usbl(false), "test-scenario"), GetParam());
+  for (const auto& m : data.measurements) core->push(m, sink);
+  ASSERT_TRUE(sink.seen);
+  EXPECT_GE(sink.first.utime, 2000000);  // not before the second fix
+  EXPECT_LT((sink.first.position - testing::truth_at(data, sink.first.utime)).norm(), 2.0);
+  EXPECT_EQ(core->resets(), 0);
 }
 
 TEST(UnderwaterFuserConfig, UsblNoiseIsSphericalWithoutADistanceForm) {

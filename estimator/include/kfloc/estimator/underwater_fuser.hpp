@@ -122,7 +122,7 @@ class UnderwaterFuser {
     std::int64_t resets = 0;
     int consecutive_range_rejections = 0, consecutive_dvl_rejections = 0;
     int consecutive_usbl_rejections = 0;
-    Sample latest_dvl, latest_depth, latest_usbl;
+    Sample latest_dvl, latest_depth, latest_usbl, previous_usbl;
     std::array<Sample, Params::kMaxBeacons> latest_range;
   };
   void save(Snapshot& s) const {
@@ -138,6 +138,7 @@ class UnderwaterFuser {
     s.latest_dvl = latest_dvl_;
     s.latest_depth = latest_depth_;
     s.latest_usbl = latest_usbl_;
+    s.previous_usbl = previous_usbl_;
     s.latest_range = latest_range_;
   }
   void restore(const Snapshot& s) {
@@ -153,6 +154,7 @@ class UnderwaterFuser {
     latest_dvl_ = s.latest_dvl;
     latest_depth_ = s.latest_depth;
     latest_usbl_ = s.latest_usbl;
+    previous_usbl_ = s.previous_usbl;
     latest_range_ = s.latest_range;
   }
 
@@ -312,6 +314,7 @@ class UnderwaterFuser {
         if (params_.beacons[i].sensor == m.sensor) latest_range_[i] = Sample{m.utime, true, {m.z[0]}};
       }
     } else if (m.kind == SensorKind::Usbl) {
+      previous_usbl_ = latest_usbl_;
       latest_usbl_ = Sample{m.utime, true, {m.z[UsblZ::n], m.z[UsblZ::e], m.z[UsblZ::d]},
                             {m.z[UsblZ::transceiver_n], m.z[UsblZ::transceiver_e],
                              m.z[UsblZ::transceiver_d]}};
@@ -319,7 +322,8 @@ class UnderwaterFuser {
   }
 
   // The initial position: trilaterated from three or more recent ranges and the depth, or
-  // else the latest USBL fix with its R. False while neither is at hand.
+  // else the latest USBL fix with its R once the fix before it agrees. False while neither
+  // is at hand.
   bool initial_position(Utime now, Eigen::Vector3d& position, Eigen::Matrix3d& covariance) const {
     // Runs until the first fix only: the vector here is the one allocation outside set-up.
     std::vector<models::BeaconRange> ranges;
@@ -338,16 +342,44 @@ class UnderwaterFuser {
         return true;
       }
     }
-    if (latest_usbl_.valid && now - latest_usbl_.utime <= params_.init_window) {
-      const Sample& u = latest_usbl_;
-      const models::UsblFixT<N> fix(Eigen::Vector3d(u.anchor[0], u.anchor[1], u.anchor[2]));
-      filter::State<N> at = filter::State<N>::Zero();
-      at.template head<3>() = Eigen::Vector3d(u.z[0], u.z[1], u.z[2]);
-      position = at.template head<3>();
-      covariance = fix.covariance(at, params_.usbl_noise);
-      return true;
+    if (!latest_usbl_.valid || now - latest_usbl_.utime > params_.init_window) return false;
+    Eigen::Matrix3d previous_covariance;
+    usbl_fix(latest_usbl_, position, covariance);
+    if (!previous_usbl_.valid) return false;
+    Eigen::Vector3d previous;
+    usbl_fix(previous_usbl_, previous, previous_covariance);
+    return usbl_fixes_agree(position, covariance, previous, previous_covariance,
+                            to_seconds(latest_usbl_.utime - previous_usbl_.utime));
+  }
+
+  // A remembered USBL fix and its R (at the fix itself: there is no state yet).
+  void usbl_fix(const Sample& u, Eigen::Vector3d& position, Eigen::Matrix3d& covariance) const {
+    const models::UsblFixT<N> fix(Eigen::Vector3d(u.anchor[0], u.anchor[1], u.anchor[2]));
+    filter::State<N> at = filter::State<N>::Zero();
+    at.template head<3>() = Eigen::Vector3d(u.z[0], u.z[1], u.z[2]);
+    position = at.template head<3>();
+    covariance = fix.covariance(at, params_.usbl_noise);
+  }
+
+  // One fix cannot be told from an outlier (a 1-2 % wrong detection is metres off), so the
+  // filter initialises from a fix only when the one before agrees with it: their difference,
+  // less the displacement the latest DVL velocity gives over the interval (held attitude),
+  // inside the chi-square gate of R_1 + R_2 plus the velocity's uncertainty over the interval.
+  bool usbl_fixes_agree(const Eigen::Vector3d& latest, const Eigen::Matrix3d& latest_covariance,
+                        const Eigen::Vector3d& previous,
+                        const Eigen::Matrix3d& previous_covariance, double dt) const {
+    if (!(dt > 0.0) || dt > 3.0) return false;
+    Eigen::Vector3d moved = Eigen::Vector3d::Zero();
+    double velocity_sigma = params_.init_velocity_sigma;
+    if (latest_dvl_.valid && latest_usbl_.utime - latest_dvl_.utime <= params_.init_window) {
+      const Eigen::Vector3d v(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
+      moved = input_.rotation() * v * dt;
+      velocity_sigma = std::sqrt(params_.dvl_noise.covariance(v.norm()).diagonal().maxCoeff());
     }
-    return false;
+    const Eigen::Vector3d d = latest - previous - moved;
+    const Eigen::Matrix3d S = latest_covariance + previous_covariance +
+                              Eigen::Matrix3d::Identity() * (velocity_sigma * velocity_sigma * dt * dt);
+    return usbl_gate_.accepts(d.dot(S.ldlt().solve(d)));
   }
 
   void try_initialize(Utime now) {
@@ -399,7 +431,7 @@ class UnderwaterFuser {
   int consecutive_range_rejections_ = 0;
   int consecutive_dvl_rejections_ = 0;
   int consecutive_usbl_rejections_ = 0;
-  Sample latest_dvl_, latest_depth_, latest_usbl_;
+  Sample latest_dvl_, latest_depth_, latest_usbl_, previous_usbl_;
   std::array<Sample, Params::kMaxBeacons> latest_range_;
 };
 
