@@ -12,18 +12,18 @@ namespace {
 class ChannelSource : public MeasurementSource {
  public:
   ChannelSource(const scenario::Scenario& scenario, const scenario::SensorParams& p)
-      : kind_(p.kind), beacon_(scenario.anchor_position(p)), noise_(p, scenario.seed) {}
+      : kind_(p.kind), anchor_(scenario.anchor_position(p)), noise_(p, scenario.seed) {}
 
   void measure(double t, const std::optional<scenario::TruthState>& state, Measurement& m) override {
-    m.clean = state ? clean_measurement(kind_, *state, beacon_)
+    m.clean = state ? clean_measurement(kind_, *state, anchor_)
                     : Eigen::VectorXd::Zero(scenario::channel_count(kind_));
     m.noise = noise_.apply(t, m.clean);  // drawn even without truth: streams stay aligned
-    m.anchor = beacon_;
+    m.anchor = anchor_;
   }
 
  private:
   scenario::SensorKind kind_;
-  Eigen::Vector3d beacon_;
+  Eigen::Vector3d anchor_;  // a range's beacon, the USBL's transceiver
   NoiseChannel noise_;
 };
 

@@ -53,7 +53,6 @@ class SensorKind:
 def usbl_spherical(offset):
     """(slant range, azimuth, elevation) of NED offsets (..., 3) from the transceiver, the
     USBL's channels (sensors/src/sensor_models.cpp: clean_usbl)."""
-    import numpy as np
     d = np.asarray(offset, dtype=float)
     return np.stack([np.linalg.norm(d, axis=-1), np.arctan2(d[..., 1], d[..., 0]),
                      np.arctan2(d[..., 2], np.linalg.norm(d[..., :2], axis=-1))], axis=-1)

@@ -1,8 +1,8 @@
 #pragma once
 // The drivers' side of the channel contract (docs/sensors.md): SENSOR_<NAME> (dvl_t, ahrs_t,
 // depth_t, range_t, usbl_t, wheel_odometry_t, lrf_scan_t) and SIM_NOISE_<NAME>
-// (sensor_noise_t), NAME = DVL, AHRS, DEPTH, RANGE1..., USBL, ODOMETRY, LRF. The simulator's SIM_TRUTH and
-// SIM_SCENARIO are in kfloc/scenario/truth_messages.hpp.
+// (sensor_noise_t), NAME = DVL, AHRS, DEPTH, RANGE1..., USBL, ODOMETRY, LRF. The
+// simulator's SIM_TRUTH and SIM_SCENARIO are in kfloc/scenario/truth_messages.hpp.
 
 #include <cstdint>
 #include <string>
