@@ -15,6 +15,7 @@ std::string default_channel(const Reading& r) {
   if (std::holds_alternative<dvl_t>(r)) return "SENSOR_DVL";
   if (std::holds_alternative<ahrs_t>(r)) return "SENSOR_AHRS";
   if (std::holds_alternative<depth_t>(r)) return "SENSOR_DEPTH";
+  if (std::holds_alternative<usbl_t>(r)) return "SENSOR_USBL";
   return "SENSOR_RANGE" + std::to_string(std::get<range_t>(r).beacon_id);
 }
 }  // namespace

@@ -30,7 +30,17 @@ ParsedLine parse_csv(std::string_view line) {
     m.range = *r;
     return ParsedLine::ok(m);
   }
-  return ParsedLine::malformed("unknown line type (depth or range)");
+  if (f[0] == "usbl") {  // a fix and the transceiver it was measured from, NED m
+    if (f.size() != 7) return ParsedLine::malformed("usbl wants usbl,<n>,<e>,<d>,<ship n>,<ship e>,<ship d>");
+    usbl_t m{};
+    for (std::size_t k = 0; k < 6; ++k) {
+      const auto v = parse_number(f[k + 1]);
+      if (!v) return ParsedLine::malformed("usbl coordinate is not a number");
+      (k < 3 ? m.position[k] : m.transceiver[k - 3]) = *v;
+    }
+    return ParsedLine::ok(m);
+  }
+  return ParsedLine::malformed("unknown line type (depth, range or usbl)");
 }
 
 }  // namespace kfloc::bridges

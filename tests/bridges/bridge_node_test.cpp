@@ -77,6 +77,20 @@ TEST(BridgeNode, GarbageTooLongLinesAndAPartialLastLineAreCounted) {
   EXPECT_EQ(decoded<range_t>(sent[2]).seq, 0);
 }
 
+TEST(BridgeNode, AUsblFixGoesToSensorUsblStampedWithTheLatency) {
+  std::vector<Sent> sent;
+  BridgeNode node(Protocol::Csv, 0.3, [&](const std::string& c, const std::vector<std::uint8_t>& b) {
+    sent.push_back({c, b});
+  }, "");
+  const std::string line = "usbl,20.5,35.25,12,50,-40,3\n";
+  node.on_bytes(line.data(), line.size(), 5'000'000);
+  ASSERT_EQ(sent.size(), 1u);
+  EXPECT_EQ(sent[0].channel, "SENSOR_USBL");
+  const auto fix = decoded<usbl_t>(sent[0]);
+  EXPECT_EQ(fix.utime, 4'700'000);
+  EXPECT_DOUBLE_EQ(fix.transceiver[2], 3.0);
+}
+
 TEST(BridgeNode, AChannelOverrideAndTheProtocolNames) {
   std::vector<Sent> sent;
   BridgeNode node(Protocol::Pd6, 0.0, [&](const std::string& c, const std::vector<std::uint8_t>& b) {

@@ -99,6 +99,19 @@ TEST(NmeaAttitude, APashrWithoutHeadingTakesTheLastHdt) {
             LineStatus::Malformed);
 }
 
+TEST(CsvLines, AUsblFixCarriesItsTransceiver) {
+  const ParsedLine u = parse_csv("usbl,20.5,35.25,12,50,-40,3");
+  ASSERT_EQ(u.status, LineStatus::Parsed);
+  const auto& m = std::get<usbl_t>(u.reading);
+  EXPECT_DOUBLE_EQ(m.position[1], 35.25);
+  EXPECT_DOUBLE_EQ(m.position[2], 12.0);
+  EXPECT_DOUBLE_EQ(m.transceiver[0], 50.0);
+  EXPECT_DOUBLE_EQ(m.transceiver[1], -40.0);
+  for (const char* bad : {"usbl,1,2,3,4,5", "usbl,1,2,3,4,5,6,7", "usbl,1,2,x,4,5,6", "usbl,1,2,3,4,nan,6"}) {
+    EXPECT_EQ(parse_csv(bad).status, LineStatus::Malformed) << bad;
+  }
+}
+
 TEST(CsvLines, DepthAndRangesAndNothingElse) {
   const ParsedLine d = parse_csv("depth,12.25");
   ASSERT_EQ(d.status, LineStatus::Parsed);

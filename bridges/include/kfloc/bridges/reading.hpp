@@ -9,10 +9,11 @@
 #include "kfloc/depth_t.hpp"
 #include "kfloc/dvl_t.hpp"
 #include "kfloc/range_t.hpp"
+#include "kfloc/usbl_t.hpp"
 
 namespace kfloc::bridges {
 
-using Reading = std::variant<dvl_t, ahrs_t, depth_t, range_t>;
+using Reading = std::variant<dvl_t, ahrs_t, depth_t, range_t, usbl_t>;
 
 enum class LineStatus {
   Parsed,       // `reading` holds the message
