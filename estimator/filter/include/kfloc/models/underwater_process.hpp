@@ -30,6 +30,8 @@
 // is a 1.7 cm/s drift that a white attitude term cannot represent.
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include <Eigen/Core>
@@ -87,6 +89,15 @@ struct Attitude {
   double yaw = 0.0;
   // Covariance of (roll, pitch, yaw) in rad^2; used only when the model inflates Q with it.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+
+  // Sets the angles together with their rotation R = body_to_world(roll, pitch, yaw), computed
+  // elsewhere (a RotationCache): rotation() then returns it without the trigonometry.
+  void set(double new_roll, double new_pitch, double new_yaw, const Eigen::Matrix3d& R) {
+    roll = cached_[0] = new_roll;
+    pitch = cached_[1] = new_pitch;
+    yaw = cached_[2] = new_yaw;
+    R_ = R;
+  }
 
   // R_nb(roll, pitch, yaw), recomputed only when the angles changed since the last call: the
   // UKF evaluates f at 2N + 1 sigma points with the same input, and the trigonometry would
@@ -245,24 +256,42 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     return derivatives_;
   }
 
-  // phi = exp(-dt / tau) per term, recomputed only when dt changed since the last call: the UKF
-  // evaluates f at 2N + 1 sigma points with the same dt, and F and Q need phi again. (As with
-  // Attitude::rotation(), the cache makes one model object unsafe to share between threads.)
+  // phi = exp(-dt / tau) per term, kept for the last distinct values of dt (a direct-mapped
+  // table on the bits of dt, the slot used last looked at first): the UKF evaluates f at 2N + 1
+  // sigma points with the same dt, F and Q need phi again, and a fusion engine's rewind
+  // predicts again over the same intervals as before. A slot holds exp() of its own dt, so a
+  // hit returns the value a new computation would. (As with Attitude::rotation(), the cache
+  // makes one model object unsafe to share between threads.)
   double decay(int term, double dt) const {
-    if (dt != decay_dt_) {
-      for (std::size_t i = 0; i < static_cast<std::size_t>(kErrorTerms); ++i) {
-        decay_[i] = std::exp(-dt / errors_.terms[i].tau);
-      }
-      decay_dt_ = dt;
-    }
-    return decay_[static_cast<std::size_t>(term)];
+    if (!(dt == decay_[decay_last_].dt)) decay_last_ = decay_slot(dt);
+    return decay_[decay_last_].phi[static_cast<std::size_t>(term)];
   }
+
+  std::size_t decay_slot(double dt) const {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &dt, sizeof bits);
+    const auto i = static_cast<std::size_t>((bits * 0x9E3779B97F4A7C15ull) >> (64 - kDecayBits));
+    DecaySlot& slot = decay_[i];
+    if (!(slot.dt == dt)) {
+      for (std::size_t k = 0; k < static_cast<std::size_t>(kErrorTerms); ++k) {
+        slot.phi[k] = std::exp(-dt / errors_.terms[k].tau);
+      }
+      slot.dt = dt;
+    }
+    return i;
+  }
+
+  static constexpr int kDecayBits = 6;  // 64 slots: more than the intervals of a 0.3 s horizon
+  struct DecaySlot {
+    double dt = std::numeric_limits<double>::quiet_NaN();  // NaN == no dt: empty
+    std::array<double, 8> phi{};
+  };
 
   Eigen::Matrix3d Sa_;
   bool use_attitude_covariance_;
   SensorErrors errors_;
-  mutable double decay_dt_ = std::numeric_limits<double>::quiet_NaN();  // NaN != any dt
-  mutable std::array<double, 8> decay_{};
+  mutable std::array<DecaySlot, std::size_t{1} << kDecayBits> decay_{};
+  mutable std::size_t decay_last_ = 0;
   mutable std::array<Eigen::Matrix3d, 3> derivatives_{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
                                                       Eigen::Matrix3d::Zero()};
   mutable std::array<double, 3> derivative_angles_{std::numeric_limits<double>::quiet_NaN(), 0.0,

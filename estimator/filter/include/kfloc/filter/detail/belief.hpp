@@ -19,6 +19,17 @@ class Belief {
   using StateType = State<N>;
   using CovarianceType = Covariance<N>;
 
+ protected:
+  struct NoFactor {};
+  static auto initial_factor() {
+    if constexpr (KeepFactor) {
+      return CovarianceType(CovarianceType::Identity());
+    } else {
+      return NoFactor{};
+    }
+  }
+
+ public:
   // Sets the belief; refuses (returns false, unchanged) a non-finite x0 or a P0 that is not
   // symmetric positive definite.
   bool initialize(const StateType& x0, const CovarianceType& P0) {
@@ -36,6 +47,29 @@ class Belief {
     static_assert(KeepFactor, "this filter does not keep the factor of P");
     return L_;
   }
+  // What the steps change: x, P, the factor and the revision. An engine that rewinds saves
+  // this rather than the whole filter, whose options (and, in the UKF, the transforms'
+  // weights) are fixed at construction: a smaller snapshot is a cheaper one, and one is saved
+  // after every step.
+  struct Saved {
+    StateType x = StateType::Zero();
+    CovarianceType P = CovarianceType::Identity();
+    std::uint64_t revision = 0;
+    std::conditional_t<KeepFactor, CovarianceType, NoFactor> L = initial_factor();
+  };
+  void save(Saved& s) const {
+    s.x = x_;
+    s.P = P_;
+    s.revision = revision_;
+    s.L = L_;
+  }
+  void restore(const Saved& s) {
+    x_ = s.x;
+    P_ = s.P;
+    revision_ = s.revision;
+    L_ = s.L;
+  }
+
   // Incremented by every change of the belief. Innovations record it so that correct() refuses
   // one computed before the last change. (A copy keeps the number: do not apply an innovation
   // of one copy to another.)
@@ -51,12 +85,17 @@ class Belief {
   // commit() for a candidate the caller has already found finite: the check is paid once.
   bool commit_finite(const StateType& x, CovarianceType& P) {
     symmetrize<N>(P);
-    // The factorisation is the positive-definiteness test.
-    CovarianceType L;
-    if (!cholesky_lower<N>(P, L)) return false;
+    // The factorisation is the positive-definiteness test; a filter that does not keep the
+    // factor pays only for its pivots (the same test).
+    if constexpr (KeepFactor) {
+      CovarianceType L;
+      if (!cholesky_lower<N>(P, L)) return false;
+      L_ = L;
+    } else {
+      if (!positive_definite_finite<N>(P)) return false;
+    }
     x_ = Process::normalize(x);
     P_ = P;
-    if constexpr (KeepFactor) L_ = L;
     ++revision_;
     return true;
   }
@@ -64,17 +103,7 @@ class Belief {
   StateType x_ = StateType::Zero();
   CovarianceType P_ = CovarianceType::Identity();
   std::uint64_t revision_ = 0;
-  struct NoFactor {};
   std::conditional_t<KeepFactor, CovarianceType, NoFactor> L_ = initial_factor();
-
- private:
-  static auto initial_factor() {
-    if constexpr (KeepFactor) {
-      return CovarianceType(CovarianceType::Identity());
-    } else {
-      return NoFactor{};
-    }
-  }
 };
 
 }  // namespace kfloc::filter::detail

@@ -26,31 +26,40 @@ void symmetrize(Eigen::Matrix<double, N, N>& P) {
   }
 }
 
-// Lower Cholesky factor L of a symmetric P = L L' (reads the lower triangle of a FINITE P);
-// false, leaving L unspecified, when a pivot is not > 0, i.e. P is not positive definite. This
-// is the positive-definiteness test of every filter step, so it is written for speed: the loops
-// run over a compile-time N (unrolled), and it factorises P = L1 D L1' first (L1 unit lower),
-// which puts one division and no square root on the chain from pivot to pivot; the N square
-// roots of L = L1 sqrt(D) are independent and come last.
+// The pivots of P = L1 D L1' (L1 unit lower, D = diag(d)) of a symmetric FINITE P (its lower
+// triangle is read), L1 written below the diagonal of `L1`; false, leaving the rest unspecified,
+// at the first pivot that is not > 0, i.e. when P is not positive definite. This is the
+// positive-definiteness test of every filter step, so it is written for speed: the loops run
+// over a compile-time N (unrolled), and LDL' puts one division and no square root on the chain
+// from pivot to pivot.
 template <int N>
-bool cholesky_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& L) {
-  double d[N];
+bool ldl_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& L1, double (&d)[N]) {
   double w[N];  // w_k = L1(j, k) d_k for the current row j
   for (int j = 0; j < N; ++j) {
     double dj = P(j, j);
     for (int k = 0; k < j; ++k) {
-      w[k] = L(j, k) * d[k];
-      dj -= L(j, k) * w[k];
+      w[k] = L1(j, k) * d[k];
+      dj -= L1(j, k) * w[k];
     }
     if (!(dj > 0.0)) return false;
     d[j] = dj;
     const double inv = 1.0 / dj;
     for (int i = j + 1; i < N; ++i) {
       double s = P(i, j);
-      for (int k = 0; k < j; ++k) s -= L(i, k) * w[k];
-      L(i, j) = s * inv;
+      for (int k = 0; k < j; ++k) s -= L1(i, k) * w[k];
+      L1(i, j) = s * inv;
     }
   }
+  return true;
+}
+
+// Lower Cholesky factor L of a symmetric FINITE P = L L' (its lower triangle is read); false,
+// leaving L unspecified, when P is not positive definite (ldl_lower's test). The N square
+// roots of L = L1 sqrt(D) are independent of each other and come after the pivot chain.
+template <int N>
+bool cholesky_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& L) {
+  double d[N];
+  if (!ldl_lower<N>(P, L, d)) return false;
   for (int j = 0; j < N; ++j) {
     const double sj = std::sqrt(d[j]);
     L(j, j) = sj;
@@ -60,6 +69,15 @@ bool cholesky_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, 
     }
   }
   return true;
+}
+
+// Whether a symmetric FINITE P is positive definite: the test of cholesky_lower (the same
+// pivots, so the same verdict) without forming L, for a filter that does not keep the factor.
+template <int N>
+bool positive_definite_finite(const Eigen::Matrix<double, N, N>& P) {
+  Eigen::Matrix<double, N, N> L1;
+  double d[N];
+  return ldl_lower<N>(P, L1, d);
 }
 
 // True when P is finite and its Cholesky factorisation succeeds (P symmetric PD up to the
