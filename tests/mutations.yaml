@@ -149,8 +149,8 @@ mutants:
   - id: new-attitude-used-for-the-past
     suite: pipeline
     file: estimator/include/kfloc/estimator/underwater_fuser.hpp
-    find: "      if (initialized_) predict_to(m.utime);\n      input_.roll = m.z[AttitudeZ::roll];"
-    replace: "      input_.roll = m.z[AttitudeZ::roll];"
+    find: "      if (initialized_) predict_to(m.utime);\n      const double roll = m.z[AttitudeZ::roll]"
+    replace: "      const double roll = m.z[AttitudeZ::roll]"
     bug: the interval before an AHRS sample is predicted with the new attitude, not the held one
   - id: dvl-world-velocity-pipeline
     suite: pipeline
@@ -273,8 +273,8 @@ mutants:
   - id: rewind-to-the-wrong-snapshot
     suite: estimator
     file: estimator/include/kfloc/estimator/fusion_engine.hpp
-    find: '      fuser_.restore(at == 0 ? base_ : history_[slot(at - 1)].after);'
-    replace: '      fuser_.restore(at == 0 ? base_ : history_[slot(at)].after);'
+    find: '      fuser_.restore(at == 0 ? base() : history_[slot(at - 1)].after);'
+    replace: '      fuser_.restore(at == 0 ? base() : history_[slot(at)].after);'
     bug: a late measurement is re-fused from a state that already contains a later one
   - id: future-tolerance-ignored
     suite: estimator

@@ -9,8 +9,11 @@
 // the horizon. Older than the horizon a measurement is late: counted and dropped.
 //
 // The horizon (`lag`, in measurement time) is a history of the measurements fused in it,
-// each with the fuser's snapshot after it, in a buffer of fixed capacity allocated at
-// construction: fusing, rewinding and pruning allocate nothing.
+// each with the fuser's snapshot after it, in a ring of fixed capacity allocated at
+// construction: fusing, rewinding and pruning allocate nothing. The ring has one slot more
+// than the horizon holds: the slot before the oldest entry keeps the snapshot to rewind to
+// when a measurement is older than all of them (the base), so the oldest entry leaving the
+// horizon makes its snapshot the base without copying it.
 //
 // Time is input too (DataClock): a measurement time outside [0, kMaxUtime] is invalid, one
 // too far ahead of the engine's "now" is rejected as Future, and a jump of the data clock
@@ -55,8 +58,8 @@ class FusionEngine {
 
   FusionEngine(Fuser fuser, Options options)
       : fuser_(std::move(fuser)), options_(options), clock_(options.clock) {
-    history_.resize(std::max<std::size_t>(options_.capacity, 2));
-    fuser_.save(base_);
+    history_.resize(std::max<std::size_t>(options_.capacity, 2) + 1);
+    fuser_.save(base());
   }
 
   // Fuses a measurement now (or re-fuses the horizon from its place); returns the result of
@@ -76,7 +79,7 @@ class FusionEngine {
       case DataClock::Verdict::Accept:
         break;
     }
-    if (count_ == history_.size()) drop_oldest();  // full: the horizon shrinks
+    if (count_ == history_.size() - 1) drop_oldest();  // full: the horizon shrinks
     if (m.utime <= horizon_start_) return FuseResult::Late;
     if (contains(m)) return FuseResult::Duplicate;
     m.order = next_order_++;
@@ -89,7 +92,7 @@ class FusionEngine {
     if (!late) sink.on_time(m.utime);
     insert_at(at, m);
     if (late) {
-      fuser_.restore(at == 0 ? base_ : history_[slot(at - 1)].after);
+      fuser_.restore(at == 0 ? base() : history_[slot(at - 1)].after);
       ++rewinds_;
       refused_ += count_ - at - 1;
     }
@@ -125,8 +128,10 @@ class FusionEngine {
     Snapshot after;  // the fuser after m
   };
 
-  // The history is a ring: index i (0 = oldest) lives in history_[slot(i)].
+  // The history is a ring: index i (0 = oldest) lives in history_[slot(i)], and the base in
+  // the slot before index 0.
   std::size_t slot(std::size_t i) const { return (head_ + i) % history_.size(); }
+  Snapshot& base() { return history_[slot(history_.size() - 1)].after; }
 
   // Time order of fusion: (utime, sensor, id), arrival order breaking a tie of all three,
   // so that the result does not depend on the order of arrival.
@@ -174,11 +179,9 @@ class FusionEngine {
     ++count_;
   }
 
-  // The oldest entry leaves the horizon: its snapshot becomes the base to rewind to.
+  // The oldest entry leaves the horizon: its slot, with its snapshot, becomes the base.
   void drop_oldest() {
-    Entry& e = history_[slot(0)];
-    base_ = e.after;
-    horizon_start_ = e.m.utime;
+    horizon_start_ = history_[slot(0)].m.utime;
     head_ = slot(1);
     --count_;
   }
@@ -192,8 +195,8 @@ class FusionEngine {
   // After a confirmed jump of the data clock: nothing fused before counts.
   void restart() {
     fuser_.reset();
-    fuser_.save(base_);
     head_ = count_ = 0;
+    fuser_.save(base());
     horizon_start_ = kNever;
   }
 
@@ -201,9 +204,8 @@ class FusionEngine {
   Fuser fuser_;
   Options options_;
   DataClock clock_;
-  std::vector<Entry> history_;  // capacity fixed at construction
+  std::vector<Entry> history_;  // capacity fixed at construction (+ 1 for the base)
   std::size_t head_ = 0, count_ = 0;
-  Snapshot base_;               // the fuser before history index 0
   Utime horizon_start_ = kNever;  // measurements at or before it are late
   UpdateRecord record_, replayed_;
   std::int64_t next_order_ = 0, rewinds_ = 0, refused_ = 0;

@@ -20,6 +20,7 @@
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
 #include "kfloc/filter/measurement_noise.hpp"
+#include "kfloc/models/rotation_cache.hpp"
 #include "kfloc/models/trilateration.hpp"
 #include "kfloc/models/underwater_measurements.hpp"
 #include "kfloc/models/underwater_process.hpp"
@@ -103,9 +104,9 @@ class UnderwaterFuser {
   const Filter& filter() const { return filter_; }
 
   // Everything apply() changes, for the engine's rewinds: fixed size, copied without
-  // allocating.
+  // allocating; of the filter only its belief (x, P, ...), not its fixed options.
   struct Snapshot {
-    Filter filter;
+    typename Filter::Saved filter;
     models::Attitude input;
     bool have_attitude = false, initialized = false;
     Utime time = 0;
@@ -115,7 +116,7 @@ class UnderwaterFuser {
     std::array<Sample, Params::kMaxBeacons> latest_range;
   };
   void save(Snapshot& s) const {
-    s.filter = filter_;
+    filter_.save(s.filter);
     s.input = input_;
     s.have_attitude = have_attitude_;
     s.initialized = initialized_;
@@ -128,7 +129,7 @@ class UnderwaterFuser {
     s.latest_range = latest_range_;
   }
   void restore(const Snapshot& s) {
-    filter_ = s.filter;
+    filter_.restore(s.filter);
     input_ = s.input;
     have_attitude_ = s.have_attitude;
     initialized_ = s.initialized;
@@ -148,9 +149,9 @@ class UnderwaterFuser {
     out.utime = m.utime;
     if (m.kind == SensorKind::Attitude) {
       if (initialized_) predict_to(m.utime);
-      input_.roll = m.z[AttitudeZ::roll];
-      input_.pitch = m.z[AttitudeZ::pitch];
-      input_.yaw = m.z[AttitudeZ::yaw];
+      const double roll = m.z[AttitudeZ::roll], pitch = m.z[AttitudeZ::pitch],
+                   yaw = m.z[AttitudeZ::yaw];
+      input_.set(roll, pitch, yaw, rotations_.of(roll, pitch, yaw));
       have_attitude_ = true;
       out.result = FuseResult::Input;
       return;
@@ -211,21 +212,14 @@ class UnderwaterFuser {
   // fuser is not changed.
   bool estimate_at(Utime t, Estimate& out) const {
     if (!initialized_) return false;
+    if (t <= time_) {  // nothing to predict (the estimate after an update): no copy either
+      describe(t, filter_, out);
+      return true;
+    }
     Filter copy = filter_;
     Utime at = time_;
     if (!predict(copy, at, t, input_)) return false;
-    out.set_belief(t, copy);
-    out.position = copy.state().template head<3>();
-    out.position_covariance = copy.covariance().template topLeftCorner<3, 3>();
-    // The AHRS attitude the process model holds: an input, taken as known; with the
-    // attitude errors as states, the reading minus the estimated error, with its covariance.
-    out.attitude = Eigen::Vector3d(input_.roll, input_.pitch, input_.yaw);
-    out.attitude_covariance.setZero();
-    if constexpr (Process::kHasAttitudeErrors) {
-      out.attitude -= copy.state().template segment<3>(models::uw::kEr);
-      out.attitude_covariance =
-          copy.covariance().template block<3, 3>(models::uw::kEr, models::uw::kEr);
-    }
+    describe(t, copy, out);
     return true;
   }
 
@@ -238,6 +232,21 @@ class UnderwaterFuser {
   }
 
  private:
+  // The estimate of filter f at t.
+  void describe(Utime t, const Filter& f, Estimate& out) const {
+    out.set_belief(t, f);
+    out.position = f.state().template head<3>();
+    out.position_covariance = f.covariance().template topLeftCorner<3, 3>();
+    // The AHRS attitude the process model holds: an input, taken as known; with the
+    // attitude errors as states, the reading minus the estimated error, with its covariance.
+    out.attitude = Eigen::Vector3d(input_.roll, input_.pitch, input_.yaw);
+    out.attitude_covariance.setZero();
+    if constexpr (Process::kHasAttitudeErrors) {
+      out.attitude -= f.state().template segment<3>(models::uw::kEr);
+      out.attitude_covariance =
+          f.covariance().template block<3, 3>(models::uw::kEr, models::uw::kEr);
+    }
+  }
 
   const typename Params::Beacon* beacon_for(int sensor) const {
     for (const auto& b : params_.beacons) {
@@ -332,6 +341,7 @@ class UnderwaterFuser {
   filter::ChiSquareGate<3> dvl_gate_;
   filter::ChiSquareGate<1> scalar_gate_;
   models::Attitude input_;
+  models::RotationCache rotations_;  // of the AHRS samples, for the rewinds' second pass
   bool have_attitude_ = false;
   bool initialized_ = false;
   Utime time_ = 0;
