@@ -116,8 +116,11 @@ int main(int argc, char** argv) {
       return kfloc::kExitUsage;
     }
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      spdlog::info("{}: {}", names.empty() ? filters[i] : names[i],
-                   kfloc::estimator::to_string(nodes[i]->counters()));
+      const auto& core = nodes[i]->core();
+      spdlog::info("{}: {}; {} rewinds for late measurements, {} measurements fused again",
+                   names.empty() ? filters[i] : names[i],
+                   kfloc::estimator::to_string(nodes[i]->counters()), core.rewinds(),
+                   core.refused());
     }
     spdlog::info("replayed {} events from {} into {}", events, in_path, out_path);
     return 0;
