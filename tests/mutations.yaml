@@ -205,8 +205,8 @@ mutants:
   - id: no-positive-definiteness-check
     suite: filter
     file: estimator/filter/include/kfloc/filter/detail/belief.hpp
-    find: '    if (!cholesky_lower<N>(P, L)) return false;'
-    replace: '    (void)cholesky_lower<N>(P, L);'
+    find: '    if (!positive_definite(P)) return false;'
+    replace: '    (void)positive_definite(P);'
     bug: an indefinite P is kept; the next steps produce negative variances and NaN
   - id: ukf-wc0-equals-wm0
     suite: filter

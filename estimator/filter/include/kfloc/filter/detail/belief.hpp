@@ -85,19 +85,25 @@ class Belief {
   // commit() for a candidate the caller has already found finite: the check is paid once.
   bool commit_finite(const StateType& x, CovarianceType& P) {
     symmetrize<N>(P);
-    // The factorisation is the positive-definiteness test; a filter that does not keep the
-    // factor pays only for its pivots (the same test).
-    if constexpr (KeepFactor) {
-      CovarianceType L;
-      if (!cholesky_lower<N>(P, L)) return false;
-      L_ = L;
-    } else {
-      if (!positive_definite_finite<N>(P)) return false;
-    }
+    if (!positive_definite(P)) return false;
     x_ = Process::normalize(x);
     P_ = P;
     ++revision_;
     return true;
+  }
+
+  // The factorisation is the positive-definiteness test of a candidate P (symmetric, finite);
+  // the filter that keeps the factor takes it (the candidate is then committed), the other
+  // pays only for the pivots (the same test, without the square roots).
+  bool positive_definite(const CovarianceType& P) {
+    if constexpr (KeepFactor) {
+      CovarianceType L;
+      if (!cholesky_lower<N>(P, L)) return false;
+      L_ = L;
+      return true;
+    } else {
+      return positive_definite_finite<N>(P);
+    }
   }
 
   StateType x_ = StateType::Zero();
