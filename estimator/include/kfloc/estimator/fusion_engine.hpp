@@ -130,7 +130,12 @@ class FusionEngine {
 
   // The history is a ring: index i (0 = oldest) lives in history_[slot(i)], and the base in
   // the slot before index 0.
-  std::size_t slot(std::size_t i) const { return (head_ + i) % history_.size(); }
+  // (head_ and i are below the size: a subtraction instead of the division of a modulo, which
+  // the loops over the history pay for every entry.)
+  std::size_t slot(std::size_t i) const {
+    const std::size_t j = head_ + i;
+    return j < history_.size() ? j : j - history_.size();
+  }
   Snapshot& base() { return history_[slot(history_.size() - 1)].after; }
 
   // Time order of fusion: (utime, sensor, id), arrival order breaking a tie of all three,

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -112,6 +114,10 @@ class UnderwaterFuser {
     Utime time = 0;
     std::int64_t resets = 0;
     int consecutive_range_rejections = 0, consecutive_dvl_rejections = 0;
+    // The initialisation's samples (a third of the snapshot) change only while the filter is
+    // not initialised: a slot of the engine's history copies them only when its version is
+    // not the fuser's. A version number is never given to two different sets of samples.
+    std::uint64_t samples_version = std::numeric_limits<std::uint64_t>::max();  // none
     Sample latest_dvl, latest_depth;
     std::array<Sample, Params::kMaxBeacons> latest_range;
   };
@@ -124,9 +130,12 @@ class UnderwaterFuser {
     s.resets = resets_;
     s.consecutive_range_rejections = consecutive_range_rejections_;
     s.consecutive_dvl_rejections = consecutive_dvl_rejections_;
-    s.latest_dvl = latest_dvl_;
-    s.latest_depth = latest_depth_;
-    s.latest_range = latest_range_;
+    if (s.samples_version != samples_version_) {
+      s.samples_version = samples_version_;
+      s.latest_dvl = latest_dvl_;
+      s.latest_depth = latest_depth_;
+      s.latest_range = latest_range_;
+    }
   }
   void restore(const Snapshot& s) {
     filter_.restore(s.filter);
@@ -137,9 +146,12 @@ class UnderwaterFuser {
     resets_ = s.resets;
     consecutive_range_rejections_ = s.consecutive_range_rejections;
     consecutive_dvl_rejections_ = s.consecutive_dvl_rejections;
-    latest_dvl_ = s.latest_dvl;
-    latest_depth_ = s.latest_depth;
-    latest_range_ = s.latest_range;
+    if (samples_version_ != s.samples_version) {
+      samples_version_ = s.samples_version;
+      latest_dvl_ = s.latest_dvl;
+      latest_depth_ = s.latest_depth;
+      latest_range_ = s.latest_range;
+    }
   }
 
   void apply(const Measurement& m, UpdateRecord& out) {
@@ -280,6 +292,7 @@ class UnderwaterFuser {
   bool predict_to(Utime t) { return predict(filter_, time_, t, input_); }
 
   void remember(const Measurement& m) {
+    samples_version_ = ++samples_versions_;  // a new number: not restored by a rewind
     if (m.kind == SensorKind::Velocity) {
       latest_dvl_ = Sample{m.utime, true, {m.z[0], m.z[1], m.z[2]}};
     } else if (m.kind == SensorKind::Depth) {
@@ -350,6 +363,8 @@ class UnderwaterFuser {
   int consecutive_dvl_rejections_ = 0;
   Sample latest_dvl_, latest_depth_;
   std::array<Sample, Params::kMaxBeacons> latest_range_;
+  std::uint64_t samples_version_ = 0;   // of the samples above
+  std::uint64_t samples_versions_ = 0;  // versions given so far
 };
 
 }  // namespace kfloc::estimator
