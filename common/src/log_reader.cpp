@@ -1,5 +1,6 @@
 #include "kfloc/common/log_reader.hpp"
 
+#include <sys/mman.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -31,16 +32,32 @@ std::uint64_t be64(const std::uint8_t* p) {
 
 LogReader::LogReader(const std::string& path) : path_(path) {
   file_ = log_format::open_unbuffered(path, "rb");  // buffer_ is the only buffer
+  event_.channel.reserve(log_format::kMaxChannelLength);
   std::size_t block = kBlock;
   struct stat st {};
   if (::fstat(fileno(file_), &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= 0) {
-    block = std::clamp(static_cast<std::size_t>(st.st_size), kMinBlock, kBlock);
+    const auto size = static_cast<std::size_t>(st.st_size);
+    if (size > 0) {
+      // MAP_POPULATE: the page tables are set up in one call instead of a fault per page.
+      void* m = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fileno(file_), 0);
+      if (m != MAP_FAILED) {
+        ::madvise(m, size, MADV_SEQUENTIAL);
+        map_ = static_cast<const std::uint8_t*>(m);
+        map_size_ = size;
+        bytes_ = map_;
+        end_ = size;
+        eof_ = true;
+        return;
+      }
+    }
+    block = std::clamp(size, kMinBlock, kBlock);
   }
   buffer_.resize(block);  // grows in fill() for an event larger than it
-  event_.channel.reserve(log_format::kMaxChannelLength);
+  bytes_ = buffer_.data();
 }
 
 LogReader::~LogReader() {
+  if (map_ != nullptr) ::munmap(const_cast<std::uint8_t*>(map_), map_size_);
   if (file_ != nullptr) std::fclose(file_);
 }
 
@@ -50,8 +67,9 @@ void LogReader::fail(LogError::Kind kind, const std::string& what) const {
 
 bool LogReader::fill(std::size_t n) {
   if (end_ - begin_ >= n) return true;
+  if (map_ != nullptr) return false;  // the whole file is there: the end of it
   if (begin_ > 0) {  // the unread tail (less than one event) to the front
-    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    std::memmove(buffer_.data(), bytes_ + begin_, end_ - begin_);
     end_ -= begin_;
     begin_ = 0;
   }
@@ -65,6 +83,7 @@ bool LogReader::fill(std::size_t n) {
       return false;
     }
     buffer_.resize(std::max(n, 2 * buffer_.size()));
+    bytes_ = buffer_.data();
   }
   while (end_ < n && !eof_) {
     const std::size_t want = buffer_.size() - end_;
@@ -89,7 +108,7 @@ const LogEvent* LogReader::next() {
   const bool whole_header = fill(kHeaderSize);
   const std::size_t available = end_ - begin_;
   if (!whole_header && available == 0) return nullptr;  // the end of the log, between events
-  const std::uint8_t* h = buffer_.data() + begin_;
+  const std::uint8_t* h = bytes_ + begin_;
   const bool synced = available >= 4 && be32(h) == log_format::kSyncWord;
   if (!synced && events_ == 0) {
     fail(LogError::Kind::NotALog, "does not start with an LCM event: not an lcm-log file");
@@ -119,7 +138,7 @@ const LogEvent* LogReader::next() {
          "the log ends inside the event " + where() + " of " + std::to_string(total) +
              " bytes; the " + std::to_string(events_) + " events before it are complete");
   }
-  h = buffer_.data() + begin_;  // fill() may have moved the bytes
+  h = bytes_ + begin_;  // fill() may have moved the bytes
   event_.eventnum = static_cast<std::int64_t>(be64(h + 4));
   event_.timestamp = static_cast<std::int64_t>(be64(h + 12));
   event_.channel.assign(reinterpret_cast<const char*>(h + kHeaderSize),

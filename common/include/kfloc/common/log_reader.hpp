@@ -1,7 +1,11 @@
 #pragma once
-// Reads an lcm-log through one large buffer. Each event is a view into that buffer, valid
-// until the next call, so that reading allocates nothing per event (lcm::LogFile allocates
-// three blocks per event and reads through stdio's 4 KiB buffer).
+// Reads an lcm-log through one large buffer, or, for a regular file, from a read-only mapping
+// of the whole file (the kernel then copies nothing: read() copied every byte out of the page
+// cache). Each event is a view into the buffer or the mapping, valid until the next call, so
+// that reading allocates nothing per event (lcm::LogFile allocates three blocks per event and
+// reads through stdio's 4 KiB buffer). A mapped file is read as it was when it was opened: a
+// log that grows while it is replayed ends at that size (a pipe or a file that cannot be
+// mapped is read through the buffer).
 //
 // A bad log is reported, never skipped: lcm::LogFile resynchronises on the next sync word
 // after garbage and ends silently at a truncated or corrupt event, so a replay of a damaged
@@ -50,8 +54,11 @@ class LogReader {
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<std::uint8_t> buffer_;
-  std::size_t begin_ = 0, end_ = 0;  // unread bytes are buffer_[begin_, end_)
-  std::uint64_t offset_ = 0;         // file offset of buffer_[begin_]
+  const std::uint8_t* map_ = nullptr;  // the whole file, when mapped (then buffer_ is unused)
+  std::size_t map_size_ = 0;
+  const std::uint8_t* bytes_ = nullptr;  // map_ or buffer_.data()
+  std::size_t begin_ = 0, end_ = 0;  // unread bytes are bytes_[begin_, end_)
+  std::uint64_t offset_ = 0;         // file offset of bytes_[begin_]
   bool eof_ = false;
   std::int64_t events_ = 0;
   LogEvent event_;
