@@ -10,6 +10,10 @@ kfloc_add_test(filter kfloc_filter_alloc_test
 target_include_directories(kfloc_filter_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 # Indoor models: motion and LRF Jacobians, motion covariance, association, loss detection
 # and relocalisation.
+# The caches of a rewind's second pass (rotation, exp(-dt/tau), the saved belief): bit for bit.
+kfloc_add_test(filter kfloc_filter_step_caches_test
+  SOURCES step_caches_test.cpp
+  LIBS kfloc_filter)
 kfloc_add_test(filter kfloc_filter_indoor_test
   SOURCES indoor_models_test.cpp relocalisation_test.cpp
   LIBS kfloc_filter)

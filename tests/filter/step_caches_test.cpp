@@ -1,0 +1,100 @@
+// The caches that let a rewind's second pass skip work (RotationCache, the process model's
+// table of exp(-dt / tau), Belief::Saved) return exactly what a new computation would: the
+// replay's output must not change by a bit because of them.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "kfloc/filter/ekf.hpp"
+#include "kfloc/filter/ukf.hpp"
+#include "kfloc/models/rotation_cache.hpp"
+#include "kfloc/models/underwater_process.hpp"
+
+namespace kfloc {
+namespace {
+
+using models::UnderwaterSensorErrorProcess;
+
+template <class A, class B>
+bool same_bits(const A& a, const B& b) {
+  static_assert(sizeof(a) == sizeof(b), "compare like with like");
+  return std::memcmp(&a, &b, sizeof(a)) == 0;
+}
+
+models::SensorErrors errors() {
+  models::SensorErrors e;
+  for (int i = 0; i < 5; ++i) e.terms[static_cast<std::size_t>(i)] = {0.02 + 0.01 * i, 0.5 + 0.1 * i};
+  return e;
+}
+
+TEST(StepCaches, RotationCacheReturnsBodyToWorldBitForBitAfterItsSlotsWereReused) {
+  models::RotationCache cache;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  std::vector<std::array<double, 3>> angles(500);
+  for (auto& a : angles) a = {angle(rng), angle(rng), angle(rng)};
+  for (int pass = 0; pass < 3; ++pass) {  // 500 attitudes in 64 slots: hits and evictions
+    for (const auto& a : angles) {
+      const Eigen::Matrix3d R = cache.of(a[0], a[1], a[2]);
+      ASSERT_TRUE(same_bits(R, models::body_to_world(a[0], a[1], a[2])));
+    }
+  }
+  models::Attitude u;
+  u.set(0.1, -0.2, 0.3, cache.of(0.1, -0.2, 0.3));
+  EXPECT_TRUE(same_bits(u.rotation(), models::body_to_world(0.1, -0.2, 0.3)));
+  u.yaw = 0.4;  // a plain change of an angle is still noticed
+  EXPECT_TRUE(same_bits(u.rotation(), models::body_to_world(0.1, -0.2, 0.4)));
+}
+
+TEST(StepCaches, TheDecayTableGivesTheStepsOfAFreshModel) {
+  const UnderwaterSensorErrorProcess used(Eigen::Matrix3d::Identity() * 1e-4, false, errors());
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> us(1, 30000);
+  std::vector<double> dts(300);
+  for (double& dt : dts) dt = us(rng) * 1e-6;
+  filter::State<11> x = filter::State<11>::Constant(0.3);
+  models::Attitude u;
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass hits (or meets evicted slots)
+    for (const double dt : dts) {
+      const UnderwaterSensorErrorProcess fresh(Eigen::Matrix3d::Identity() * 1e-4, false,
+                                               errors());
+      ASSERT_TRUE(same_bits(used.f(x, u, dt), fresh.f(x, u, dt)));
+      ASSERT_TRUE(same_bits(used.F(x, u, dt), fresh.F(x, u, dt)));
+      ASSERT_TRUE(same_bits(used.Q(x, u, dt), fresh.Q(x, u, dt)));
+    }
+  }
+}
+
+template <class Filter>
+void saved_belief_round_trip(Filter f) {
+  const UnderwaterSensorErrorProcess process(Eigen::Matrix3d::Identity() * 1e-4, false,
+                                             errors());
+  filter::Covariance<11> P0 = filter::Covariance<11>::Identity() * 0.04;
+  ASSERT_TRUE(f.initialize(filter::State<11>::Constant(0.1), P0));
+  models::Attitude u;
+  u.yaw = 0.7;
+  ASSERT_EQ(f.predict(process, u, 0.01), filter::PredictStatus::Ok);
+  typename Filter::Saved s;
+  f.save(s);
+  Filter later = f;
+  ASSERT_EQ(later.predict(process, u, 0.02), filter::PredictStatus::Ok);
+  Filter copy = f;  // what the engine saved before: the whole filter
+  ASSERT_EQ(copy.predict(process, u, 0.02), filter::PredictStatus::Ok);
+  Filter restored = later;
+  restored.restore(s);
+  EXPECT_EQ(restored.revision(), f.revision());
+  EXPECT_TRUE(same_bits(restored.state(), f.state()));
+  EXPECT_TRUE(same_bits(restored.covariance(), f.covariance()));
+  ASSERT_EQ(restored.predict(process, u, 0.02), filter::PredictStatus::Ok);
+  EXPECT_TRUE(same_bits(restored.state(), copy.state()));
+  EXPECT_TRUE(same_bits(restored.covariance(), copy.covariance()));
+}
+
+TEST(StepCaches, ASavedBeliefRestoresTheFilterBitForBit) {
+  saved_belief_round_trip(filter::Ekf<UnderwaterSensorErrorProcess>());
+  saved_belief_round_trip(filter::Ukf<UnderwaterSensorErrorProcess>(filter::UnscentedParams{0.5, 2.0, 0.0}));
+}
+
+}  // namespace
+}  // namespace kfloc
