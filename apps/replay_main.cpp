@@ -2,7 +2,9 @@
 // engine as the live process, and writes the input events plus the estimates to a new log.
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <memory>
+#include <system_error>
 #include <vector>
 
 #include "kfloc/common/config.hpp"
@@ -67,6 +69,13 @@ int main(int argc, char** argv) {
     if ((!names.empty() && names.size() != filters.size()) ||
         (!sections.empty() && sections.size() != filters.size())) {
       spdlog::error("--name and --section must be given once per --filter, or not at all");
+      return kfloc::kExitUsage;
+    }
+    // Writing the output over the input would truncate the log that is being read (which
+    // LogReader maps: reading a truncated mapping is a crash, not an error).
+    std::error_code same_error;
+    if (std::filesystem::equivalent(in_path, out_path, same_error)) {
+      spdlog::error("--out {} is the input log", out_path);
       return kfloc::kExitUsage;
     }
     const auto scenario = kfloc::Config::load(config_path);
