@@ -6,7 +6,9 @@ committed golden underwater log (6 s, both filters in one replay):
 - --estimates-only leaves out the copied input events;
 - a log cut inside an event, or with a corrupt header, is replayed up to the damage (the
   output equals a replay of the good events alone), reported with the byte offset, and the
-  process exits 1; a file that is no lcm-log exits 2.
+  process exits 1; a file that is no lcm-log exits 2;
+- an --out that is the input log (the same file, or a link to it) exits 2 before anything is
+  written.
 """
 import collections
 import subprocess
@@ -116,3 +118,15 @@ def test_a_file_that_is_not_a_log_exits_2_and_an_empty_one_too(build_dir, tmp_pa
         result = replay(build_dir, inp, tmp_path / "out.lcmlog")
         assert result.returncode == 2, result.stderr
         assert "not an lcm-log file" in result.stderr, result.stderr
+
+
+def test_an_output_over_the_input_log_exits_2_and_keeps_the_input(build_dir, tmp_path):
+    log = tmp_path / "in.lcmlog"
+    log.write_bytes(GOLDEN_LOG.read_bytes())
+    link = tmp_path / "same.lcmlog"
+    link.symlink_to(log)
+    for out in (log, link):
+        r = replay(build_dir, log, out)
+        assert r.returncode == 2, r.stderr
+        assert "is the input log" in r.stderr
+        assert log.read_bytes() == GOLDEN_LOG.read_bytes()
