@@ -2,7 +2,9 @@
 // engine as the live process, and writes the input events plus the estimates to a new log.
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <memory>
+#include <system_error>
 #include <vector>
 
 #include "kfloc/common/config.hpp"
@@ -69,6 +71,13 @@ int main(int argc, char** argv) {
       spdlog::error("--name and --section must be given once per --filter, or not at all");
       return kfloc::kExitUsage;
     }
+    // Writing the output over the input would truncate the log that is being read (which
+    // LogReader maps: reading a truncated mapping is a crash, not an error).
+    std::error_code same_error;
+    if (std::filesystem::equivalent(in_path, out_path, same_error)) {
+      spdlog::error("--out {} is the input log", out_path);
+      return kfloc::kExitUsage;
+    }
     const auto scenario = kfloc::Config::load(config_path);
     kfloc::LogReader in(in_path);
     kfloc::LogWriter out(out_path);
@@ -116,8 +125,11 @@ int main(int argc, char** argv) {
       return kfloc::kExitUsage;
     }
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-      spdlog::info("{}: {}", names.empty() ? filters[i] : names[i],
-                   kfloc::estimator::to_string(nodes[i]->counters()));
+      const auto& core = nodes[i]->core();
+      spdlog::info("{}: {}; {} rewinds for late measurements, {} measurements fused again",
+                   names.empty() ? filters[i] : names[i],
+                   kfloc::estimator::to_string(nodes[i]->counters()), core.rewinds(),
+                   core.refused());
     }
     spdlog::info("replayed {} events from {} into {}", events, in_path, out_path);
     return 0;

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
 #include "kfloc/filter/measurement_noise.hpp"
+#include "kfloc/models/rotation_cache.hpp"
 #include "kfloc/models/trilateration.hpp"
 #include "kfloc/models/underwater_measurements.hpp"
 #include "kfloc/models/underwater_process.hpp"
@@ -113,20 +116,24 @@ class UnderwaterFuser {
   const Filter& filter() const { return filter_; }
 
   // Everything apply() changes, for the engine's rewinds: fixed size, copied without
-  // allocating.
+  // allocating; of the filter only its belief (x, P, ...), not its fixed options.
   struct Snapshot {
-    Filter filter;
+    typename Filter::Saved filter;
     models::Attitude input;
     bool have_attitude = false, initialized = false;
     Utime time = 0;
     std::int64_t resets = 0;
     int consecutive_range_rejections = 0, consecutive_dvl_rejections = 0;
     int consecutive_usbl_rejections = 0;
+    // The initialisation's samples (a third of the snapshot) change only while the filter is
+    // not initialised: a slot of the engine's history copies them only when its version is
+    // not the fuser's. A version number is never given to two different sets of samples.
+    std::uint64_t samples_version = std::numeric_limits<std::uint64_t>::max();  // none
     Sample latest_dvl, latest_depth, latest_usbl, previous_usbl;
     std::array<Sample, Params::kMaxBeacons> latest_range;
   };
   void save(Snapshot& s) const {
-    s.filter = filter_;
+    filter_.save(s.filter);
     s.input = input_;
     s.have_attitude = have_attitude_;
     s.initialized = initialized_;
@@ -135,14 +142,17 @@ class UnderwaterFuser {
     s.consecutive_range_rejections = consecutive_range_rejections_;
     s.consecutive_dvl_rejections = consecutive_dvl_rejections_;
     s.consecutive_usbl_rejections = consecutive_usbl_rejections_;
-    s.latest_dvl = latest_dvl_;
-    s.latest_depth = latest_depth_;
-    s.latest_usbl = latest_usbl_;
-    s.previous_usbl = previous_usbl_;
-    s.latest_range = latest_range_;
+    if (s.samples_version != samples_version_) {
+      s.samples_version = samples_version_;
+      s.latest_dvl = latest_dvl_;
+      s.latest_depth = latest_depth_;
+      s.latest_usbl = latest_usbl_;
+      s.previous_usbl = previous_usbl_;
+      s.latest_range = latest_range_;
+    }
   }
   void restore(const Snapshot& s) {
-    filter_ = s.filter;
+    filter_.restore(s.filter);
     input_ = s.input;
     have_attitude_ = s.have_attitude;
     initialized_ = s.initialized;
@@ -151,11 +161,14 @@ class UnderwaterFuser {
     consecutive_range_rejections_ = s.consecutive_range_rejections;
     consecutive_dvl_rejections_ = s.consecutive_dvl_rejections;
     consecutive_usbl_rejections_ = s.consecutive_usbl_rejections;
-    latest_dvl_ = s.latest_dvl;
-    latest_depth_ = s.latest_depth;
-    latest_usbl_ = s.latest_usbl;
-    previous_usbl_ = s.previous_usbl;
-    latest_range_ = s.latest_range;
+    if (samples_version_ != s.samples_version) {
+      samples_version_ = s.samples_version;
+      latest_dvl_ = s.latest_dvl;
+      latest_depth_ = s.latest_depth;
+      latest_usbl_ = s.latest_usbl;
+      previous_usbl_ = s.previous_usbl;
+      latest_range_ = s.latest_range;
+    }
   }
 
   void apply(const Measurement& m, UpdateRecord& out) {
@@ -165,9 +178,9 @@ class UnderwaterFuser {
     out.utime = m.utime;
     if (m.kind == SensorKind::Attitude) {
       if (initialized_) predict_to(m.utime);
-      input_.roll = m.z[AttitudeZ::roll];
-      input_.pitch = m.z[AttitudeZ::pitch];
-      input_.yaw = m.z[AttitudeZ::yaw];
+      const double roll = m.z[AttitudeZ::roll], pitch = m.z[AttitudeZ::pitch],
+                   yaw = m.z[AttitudeZ::yaw];
+      input_.set(roll, pitch, yaw, rotations_.of(roll, pitch, yaw));
       have_attitude_ = true;
       out.result = FuseResult::Input;
       return;
@@ -244,21 +257,14 @@ class UnderwaterFuser {
   // fuser is not changed.
   bool estimate_at(Utime t, Estimate& out) const {
     if (!initialized_) return false;
+    if (t <= time_) {  // nothing to predict (the estimate after an update): no copy either
+      describe(t, filter_, out);
+      return true;
+    }
     Filter copy = filter_;
     Utime at = time_;
     if (!predict(copy, at, t, input_)) return false;
-    out.set_belief(t, copy);
-    out.position = copy.state().template head<3>();
-    out.position_covariance = copy.covariance().template topLeftCorner<3, 3>();
-    // The AHRS attitude the process model holds: an input, taken as known; with the
-    // attitude errors as states, the reading minus the estimated error, with its covariance.
-    out.attitude = Eigen::Vector3d(input_.roll, input_.pitch, input_.yaw);
-    out.attitude_covariance.setZero();
-    if constexpr (Process::kHasAttitudeErrors) {
-      out.attitude -= copy.state().template segment<3>(models::uw::kEr);
-      out.attitude_covariance =
-          copy.covariance().template block<3, 3>(models::uw::kEr, models::uw::kEr);
-    }
+    describe(t, copy, out);
     return true;
   }
 
@@ -272,6 +278,21 @@ class UnderwaterFuser {
   }
 
  private:
+  // The estimate of filter f at t.
+  void describe(Utime t, const Filter& f, Estimate& out) const {
+    out.set_belief(t, f);
+    out.position = f.state().template head<3>();
+    out.position_covariance = f.covariance().template topLeftCorner<3, 3>();
+    // The AHRS attitude the process model holds: an input, taken as known; with the
+    // attitude errors as states, the reading minus the estimated error, with its covariance.
+    out.attitude = Eigen::Vector3d(input_.roll, input_.pitch, input_.yaw);
+    out.attitude_covariance.setZero();
+    if constexpr (Process::kHasAttitudeErrors) {
+      out.attitude -= f.state().template segment<3>(models::uw::kEr);
+      out.attitude_covariance =
+          f.covariance().template block<3, 3>(models::uw::kEr, models::uw::kEr);
+    }
+  }
 
   const typename Params::Beacon* beacon_for(int sensor) const {
     for (const auto& b : params_.beacons) {
@@ -305,6 +326,7 @@ class UnderwaterFuser {
   bool predict_to(Utime t) { return predict(filter_, time_, t, input_); }
 
   void remember(const Measurement& m) {
+    samples_version_ = ++samples_versions_;  // a new number: not restored by a rewind
     if (m.kind == SensorKind::Velocity) {
       latest_dvl_ = Sample{m.utime, true, {m.z[0], m.z[1], m.z[2]}};
     } else if (m.kind == SensorKind::Depth) {
@@ -424,6 +446,7 @@ class UnderwaterFuser {
   filter::ChiSquareGate<3> usbl_gate_;
   filter::ChiSquareGate<1> scalar_gate_;
   models::Attitude input_;
+  models::RotationCache rotations_;  // of the AHRS samples, for the rewinds' second pass
   bool have_attitude_ = false;
   bool initialized_ = false;
   Utime time_ = 0;
@@ -433,6 +456,8 @@ class UnderwaterFuser {
   int consecutive_usbl_rejections_ = 0;
   Sample latest_dvl_, latest_depth_, latest_usbl_, previous_usbl_;
   std::array<Sample, Params::kMaxBeacons> latest_range_;
+  std::uint64_t samples_version_ = 0;   // of the samples above
+  std::uint64_t samples_versions_ = 0;  // versions given so far
 };
 
 }  // namespace kfloc::estimator
