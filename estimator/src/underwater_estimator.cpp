@@ -71,7 +71,9 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   if constexpr (Process::kHasSensorErrors) {
     errors = read_sensor_errors(section.child("sensor_errors"), Process::kHasAttitudeErrors);
   }
-  params.process = Process(accel, false, errors);
+  // The turn term of Q (docs/models.md, "Process model"): 0 (off) unless configured.
+  const double turn_noise = process.get_nonnegative("turn_noise", 0.0);
+  params.process = Process(accel, false, errors, turn_noise);
   params.max_predict_step = process.get_positive("max_step", params.max_predict_step);
   params.max_predict_gap = process.get_positive("max_gap", params.max_predict_gap);
   if (params.max_predict_gap > 3600.0) process.fail("max_gap", "must be <= 3600 s");

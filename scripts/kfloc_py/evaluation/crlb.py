@@ -161,12 +161,14 @@ def joseph_update(P, H, R, identity=None):
 
 
 def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
-          P0: np.ndarray, t0: float | None = None, biases: list = ()) -> np.ndarray:
+          P0: np.ndarray, t0: float | None = None, biases: list = (),
+          turn_psd: float = 0.0) -> np.ndarray:
     """Bound covariance of the vehicle state [p, v_b] (6 x 6) at every evaluation time.
     `measurements`: Measurement tuples (or their first four fields, t, kind, R, beacon);
     `accel_psd`: Sa as a 3x3 matrix or a scalar sigma_a (Sa = sigma_a^2 I); `biases`:
     BiasState list, appended to the state with their stationary variance (P0 is the 6 x 6
-    prior of the vehicle). Measurements at an evaluation time count before it (estimates at
+    prior of the vehicle); `turn_psd`: k^2 of the estimator's turn term, Sa + k^2 (|w|^2 I -
+    w w') with w the truth's body rate at the start of each step (0: none). Measurements at an evaluation time count before it (estimates at
     a measurement's utime are published after its update).
 
     The recursion is sequential; what does not depend on P (the event order, truth at every
@@ -199,13 +201,17 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
     F = np.broadcast_to(np.eye(n), (len(d), n, n)).copy()
     F[:, :3, 3:6] = R_step * d
     Q = np.zeros((len(d), n, n))
+    prev = np.concatenate([[0], np.arange(len(times) - 1)])[step]   # the event before the step
+    if turn_psd > 0:
+        w = tr.angular_rate[prev]
+        q = q + turn_psd * (np.einsum("si,si->s", w, w)[:, None, None] * np.eye(3)
+                            - w[:, :, None] * w[:, None, :])
     RS = R_step @ q
     Q[:, :3, :3] = RS @ np.swapaxes(R_step, 1, 2) * (d ** 3 / 3)
     Q[:, :3, 3:6] = RS * (d ** 2 / 2)
     Q[:, 3:6, :3] = np.swapaxes(Q[:, :3, 3:6], 1, 2)
     Q[:, 3:6, 3:6] = q * d
     if biases:
-        prev = np.concatenate([[0], np.arange(len(times) - 1)])[step]   # the event before the step
         D = _rotation_derivatives(tr.attitude[prev])                   # (S, 3, 3, 3)
         v = tr.velocity_body[prev]
         for i, b in enumerate(biases):

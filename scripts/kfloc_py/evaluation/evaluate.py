@@ -134,11 +134,14 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
     if not meas:
         return None
+    turn_psd = 0.0
     if opts.crlb_accel_sigma is not None:
         Sa, source = np.eye(3) * opts.crlb_accel_sigma ** 2, "command line"
     else:
         section = sensor_design.estimator_section(scenario)
         Sa, source = sensor_design.estimator_process_noise(scenario), f"{section}.process.acceleration_noise"
+        if Sa is not None:
+            turn_psd = sensor_design.estimator_turn_noise(scenario) ** 2
     if Sa is None:
         Sa, source = np.eye(3) * 0.05 ** 2, "default (0.05 m/s^2/sqrt(Hz))"
     all_t = np.unique(np.concatenate([s.est.t[s.idx] for s in series]))
@@ -153,7 +156,7 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     P0 = np.diag([opts.crlb_p0_position ** 2] * 3 + [opts.crlb_p0_velocity ** 2] * 3)
     # The t_gap terms are states unless they were added to R as white noise instead.
     biases = crlb.bias_states(designs, set(meas_t), correlated=not opts.crlb_include_correlated)
-    P = crlb.bound(truth, meas, all_t, Sa, P0, t0=t0, biases=biases)
+    P = crlb.bound(truth, meas, all_t, Sa, P0, t0=t0, biases=biases, turn_psd=turn_psd)
     pos_var = np.trace(P[:, :3, :3], axis1=1, axis2=2)
     info = {"accel_psd": Sa.tolist(), "accel_psd_source": source,
             "p0_position": opts.crlb_p0_position, "p0_velocity": opts.crlb_p0_velocity,
@@ -161,6 +164,8 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
             "biases": [dataclasses.asdict(b) for b in biases],
             "sensors": sorted({n for n in meas_t if n in designs}),
             "rmse": float(np.sqrt(np.mean(pos_var)))}
+    if turn_psd > 0:
+        info["turn_psd"] = turn_psd   # (only then: the JSON of a model without it is unchanged)
     for s in series:
         k = np.searchsorted(all_t, s.est.t[s.idx])
         ok = (k < len(all_t))

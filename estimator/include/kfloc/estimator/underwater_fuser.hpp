@@ -151,6 +151,7 @@ class UnderwaterFuser {
       input_.roll = m.z[AttitudeZ::roll];
       input_.pitch = m.z[AttitudeZ::pitch];
       input_.yaw = m.z[AttitudeZ::yaw];
+      input_.rate = Eigen::Vector3d(m.z[AttitudeZ::p], m.z[AttitudeZ::q], m.z[AttitudeZ::r]);
       have_attitude_ = true;
       out.result = FuseResult::Input;
       return;

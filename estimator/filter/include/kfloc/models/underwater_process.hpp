@@ -10,6 +10,11 @@
 //   f(x) = [p + R v dt; v],   F = [I, R dt; 0, I]
 //   Q = [R Sa R' dt^3/3, R Sa dt^2/2; Sa R' dt^2/2, Sa dt]
 //       + (optional) [J Satt J' dt^2, 0; 0, 0],  J = d(R v)/d(roll,pitch,yaw)
+// With a turn noise k (m/s^(1/2)), Sa is Sa + k^2 [w]x [w]x' = Sa + k^2 (|w|^2 I - w w'), w the
+// AHRS's body rate: the body velocity of a vehicle that moves through the water along its
+// own axes and is carried by a current c (constant in the world) changes as
+// d(v_b)/dt = -w x (R' c), an acceleration that exists only while the vehicle turns, is
+// perpendicular to w and scales with |w| (docs/models.md, "Process model").
 // The last term carries the AHRS error (covariance Satt) through p <- p + R(att + e) v dt
 // to first order; it grows with speed. It treats the attitude error as independent between
 // steps, which understates a slowly varying AHRS bias; the default is therefore off.
@@ -87,6 +92,8 @@ struct Attitude {
   double yaw = 0.0;
   // Covariance of (roll, pitch, yaw) in rad^2; used only when the model inflates Q with it.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  // Body angular rate (p, q, r) in rad/s from the AHRS; used only by the turn term of Q.
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();
 
   // R_nb(roll, pitch, yaw), recomputed only when the angles changed since the last call: the
   // UKF evaluates f at 2N + 1 sigma points with the same input, and the trigonometry would
@@ -127,10 +134,22 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   // Gauss-Markov terms of the N = 11 or 14 state (ignored for N = 6).
   explicit UnderwaterProcessT(
       const Eigen::Matrix3d& accel_psd = Eigen::Matrix3d::Identity() * 0.01,
-      bool use_attitude_covariance = false, const SensorErrors& errors = SensorErrors{})
-      : Sa_(accel_psd), use_attitude_covariance_(use_attitude_covariance), errors_(errors) {}
+      bool use_attitude_covariance = false, const SensorErrors& errors = SensorErrors{},
+      double turn_noise = 0.0)
+      : Sa_(accel_psd),
+        use_attitude_covariance_(use_attitude_covariance),
+        errors_(errors),
+        turn_psd_(turn_noise * turn_noise) {}
 
   const Eigen::Matrix3d& accel_psd() const { return Sa_; }
+  // k^2 of the turn term (m^2/s): Sa grows by k^2 (|w|^2 I - w w') while the vehicle turns.
+  double turn_psd() const { return turn_psd_; }
+  // The acceleration spectral density of a step with the input's body rate w.
+  Eigen::Matrix3d accel_psd(const Input& u) const {
+    if (turn_psd_ == 0.0) return Sa_;
+    const Eigen::Vector3d& w = u.rate;
+    return Sa_ + turn_psd_ * (w.squaredNorm() * Eigen::Matrix3d::Identity() - w * w.transpose());
+  }
   bool uses_attitude_covariance() const { return use_attitude_covariance_; }
   const SensorErrors& sensor_errors() const { return errors_; }
 
@@ -186,11 +205,12 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   filter::Covariance<N> Q(const StateT& x, const Input& u, double dt) const {
     const Eigen::Matrix3d& R = u.rotation();
     const double dt2 = dt * dt;
+    const Eigen::Matrix3d Sa = accel_psd(u);
     filter::Covariance<N> q = filter::Covariance<N>::Zero();
-    q.template block<3, 3>(uw::kN, uw::kN) = R * Sa_ * R.transpose() * (dt2 * dt / 3.0);
-    q.template block<3, 3>(uw::kN, uw::kU) = R * Sa_ * (dt2 / 2.0);
-    q.template block<3, 3>(uw::kU, uw::kN) = Sa_ * R.transpose() * (dt2 / 2.0);
-    q.template block<3, 3>(uw::kU, uw::kU) = Sa_ * dt;
+    q.template block<3, 3>(uw::kN, uw::kN) = R * Sa * R.transpose() * (dt2 * dt / 3.0);
+    q.template block<3, 3>(uw::kN, uw::kU) = R * Sa * (dt2 / 2.0);
+    q.template block<3, 3>(uw::kU, uw::kN) = Sa * R.transpose() * (dt2 / 2.0);
+    q.template block<3, 3>(uw::kU, uw::kU) = Sa * dt;
     if (use_attitude_covariance_) {
       const Eigen::Matrix3d J =
           rotate_jacobian(u.roll, u.pitch, u.yaw, x.template segment<3>(uw::kU));
@@ -261,6 +281,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   Eigen::Matrix3d Sa_;
   bool use_attitude_covariance_;
   SensorErrors errors_;
+  double turn_psd_ = 0.0;
   mutable double decay_dt_ = std::numeric_limits<double>::quiet_NaN();  // NaN != any dt
   mutable std::array<double, 8> decay_{};
   mutable std::array<Eigen::Matrix3d, 3> derivatives_{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
