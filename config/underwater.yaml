@@ -55,9 +55,13 @@ estimator:
   max_consecutive_range_rejections: 40   # then the filter re-initialises
   process:
     # sqrt of the body-frame acceleration spectral density, m/s^(3/2) per axis
-    # (or a full 3x3 spectral density matrix in m^2/s^3). 0.008 from a sweep over
-    # 0.003..0.01 on seeds 1..6 (docs/results.md, Tuning).
-    acceleration_noise: [0.008, 0.008, 0.008]
+    # (or a full 3x3 spectral density matrix in m^2/s^3): a floor only. The simulated
+    # vehicle's body velocity changes only while it turns (the current seen from a turning
+    # body, d(v_b)/dt = -w x R'c), which `turn_noise` k models: Sa + k^2 (|w|^2 I - w w'),
+    # w the AHRS's body rate (docs/models.md, "Process model"). Both from a sweep on seeds
+    # 1..8 (docs/results.md, Tuning); before: 0.008 white, no turn term.
+    acceleration_noise: [0.0002, 0.0002, 0.0002]
+    turn_noise: 0.105      # m/s^(1/2)
     max_step: 0.05         # s: longer predictions are split
   ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
   # EKF covariance correction: joseph (robust under rounding, the default) or standard
