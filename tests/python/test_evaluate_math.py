@@ -195,6 +195,26 @@ def test_crlb_depth_only_variance_and_process_noise_growth():
     assert P[1, 3, 3] == pytest.approx(q ** 2 * 10.0, rel=1e-9)
 
 
+def test_crlb_turn_term_is_the_white_acceleration_of_sa_plus_k2_perpendicular_to_the_rate():
+    """The estimator's turn term (process.turn_noise k): with a constant body rate w the
+    bound equals the one with Sa + k^2 (|w|^2 I - w w') and no turn term; at w = 0 it adds
+    nothing."""
+    t = np.arange(0, 10.001, 0.01)
+    tr = _truth(t, np.zeros((len(t), 3)), np.zeros(len(t)))
+    P0 = np.zeros((6, 6))
+    sa, k = 1e-4, 0.1
+    still = crlb.bound(tr, [], np.array([10.0]), accel_psd=np.eye(3) * sa, P0=P0, t0=0.0, turn_psd=k ** 2)
+    plain = crlb.bound(tr, [], np.array([10.0]), accel_psd=np.eye(3) * sa, P0=P0, t0=0.0)
+    assert np.allclose(still, plain, rtol=1e-12, atol=0)
+    w = np.array([0.01, -0.02, 0.1])
+    tr.angular_rate[:] = w
+    got = crlb.bound(tr, [], np.array([10.0]), accel_psd=np.eye(3) * sa, P0=P0, t0=0.0, turn_psd=k ** 2)
+    Sa = np.eye(3) * sa + k ** 2 * (w @ w * np.eye(3) - np.outer(w, w))
+    want = crlb.bound(tr, [], np.array([10.0]), accel_psd=Sa, P0=P0, t0=0.0)
+    assert np.allclose(got, want, rtol=1e-10, atol=1e-15)
+    assert got[0, 3, 3] == pytest.approx(Sa[0, 0] * 10.0, rel=1e-9)
+
+
 def test_crlb_relative_sigma_adds_the_range_proportional_variance():
     """A static vehicle 80 m from one beacon: the designed range variance is
     sigma0^2 + (k r)^2 (the datasheet's 15 mm + 0.1 % of the slant range), so N ranges give
