@@ -137,6 +137,29 @@ TEST(UnderwaterProcess, AttitudeUncertaintyInflatesPositionNoiseWithSpeed) {
   EXPECT_TRUE(dQ.bottomRows<3>().isZero());
 }
 
+// The turn term: Q is the white-acceleration Q of Sa + k^2 (|w|^2 I - w w'), w the body rate
+// of the input; nothing at w = 0, and nothing along w (a yaw turn adds surge and sway noise).
+TEST(UnderwaterProcess, TurnNoiseAddsAccelerationPerpendicularToTheRate) {
+  const Eigen::Matrix3d Sa = Eigen::Matrix3d::Identity() * 1e-6;
+  const double k = 0.1;
+  const UnderwaterProcess plain(Sa);
+  const UnderwaterProcess turning(Sa, false, SensorErrors{}, k);
+  Attitude a;
+  a.yaw = 0.7;
+  a.pitch = 0.1;
+  const State<6> x = State<6>::Zero();
+  const double dt = 0.05;
+  EXPECT_TRUE(plain.Q(x, a, dt).isApprox(turning.Q(x, a, dt), 1e-14));  // not turning
+  a.rate = Eigen::Vector3d(0.0, 0.0, 0.1);                              // 0.1 rad/s yaw rate
+  Eigen::Matrix3d expected = Sa;
+  expected(0, 0) += k * k * 0.01;
+  expected(1, 1) += k * k * 0.01;
+  EXPECT_TRUE(turning.accel_psd(a).isApprox(expected, 1e-14));
+  EXPECT_TRUE(turning.Q(x, a, dt).isApprox(UnderwaterProcess(expected).Q(x, a, dt), 1e-14));
+  a.rate = Eigen::Vector3d(0.02, -0.03, 0.05);  // any rate: w is in the null space of the term
+  EXPECT_NEAR(a.rate.dot((turning.accel_psd(a) - Sa) * a.rate), 0.0, 1e-18);
+}
+
 TEST(UnderwaterMeasurements, JacobiansMatchNumeric) {
   Gaussian g(4);
   const Dvl dvl;
