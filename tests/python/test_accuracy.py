@@ -6,7 +6,9 @@ data at their designed rate, no more and no less.
 The bands come from the spread over 30 other seeds (201..230), measured with
     scripts/montecarlo config/underwater.yaml --runs 30 --duration 120 --seed0 201 --no-crlb
 (main at the commit that added this test): per run, RMSE 0.0437 m (sd 0.0037) and position
-ANEES 2.78 (sd 0.29), the same for both filters. The mean of K = 4 independent runs has sd
+ANEES 2.78 (sd 0.29), the same for both filters. Re-measured with the same command when the
+estimator's process noise became the turn term (2026-12-15): RMSE 0.0341 m (sd 0.0041),
+ANEES 3.07 (sd 0.43), both filters. The mean of K = 4 independent runs has sd
 sd / sqrt(K); the band is 4 of those either side, so a correct pipeline lands outside it with
 probability about 6e-5 (normal approximation). A bug of the size of a DVL that measures world
 velocity (RMSE +30 %, NEES x1.7 in the issue's Monte Carlo) lands far outside.
@@ -21,7 +23,7 @@ import pytest
 from kfloc_py.common import stats
 
 RUNS = 4
-REFERENCE = {"rmse": (0.0437, 0.0037), "anees": (2.78, 0.29)}
+REFERENCE = {"rmse": (0.0341, 0.0041), "anees": (3.07, 0.43)}
 SIGMAS = 4.0
 
 
