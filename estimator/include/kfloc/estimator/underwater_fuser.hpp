@@ -181,6 +181,7 @@ class UnderwaterFuser {
       const double roll = m.z[AttitudeZ::roll], pitch = m.z[AttitudeZ::pitch],
                    yaw = m.z[AttitudeZ::yaw];
       input_.set(roll, pitch, yaw, rotations_.of(roll, pitch, yaw));
+      input_.rate = Eigen::Vector3d(m.z[AttitudeZ::p], m.z[AttitudeZ::q], m.z[AttitudeZ::r]);
       have_attitude_ = true;
       out.result = FuseResult::Input;
       return;
