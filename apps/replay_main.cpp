@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   std::string config_path, in_path, out_path;
   std::vector<std::string> filters{"ekf"}, names, sections;
   bool estimates_only = false, no_innovations = false, follow_inputs = false;
+  bool measurement_order = false;
   app.add_option("--config", config_path, "scenario YAML file (its estimator sections)")
       ->required()->check(CLI::ExistingFile);
   app.add_option("--in", in_path, "input lcm-log")->required()->check(CLI::ExistingFile);
@@ -64,6 +65,11 @@ int main(int argc, char** argv) {
   app.add_flag("--follow-inputs", follow_inputs,
                "feed each estimator its inputs in the order the live one received them "
                "(its INPUTS_<NAME> in the log), to reproduce a live run bit for bit");
+  app.add_flag("--measurement-order", measurement_order,
+               "feed each estimator its inputs sorted by measurement time, each on time: no "
+               "late data, no rewinds; for sweeps (the estimates then hold all data up to "
+               "their time, unlike the live ones: docs/engine.md)")
+      ->excludes("--follow-inputs");
 
   return kfloc::run_process("kfloc-replay", app, common, argc, argv, [&]() -> int {
     if ((!names.empty() && names.size() != filters.size()) ||
@@ -103,10 +109,16 @@ int main(int argc, char** argv) {
 
     std::int64_t events = 0;
     try {
-      events = follow_inputs ? kfloc::estimator::replay_following_inputs(
-                                   in, publisher, nodes, !estimates_only,
-                                   [] { return kfloc::shutdown_requested(); })
-                             : replay_in_log_order(in, publisher, nodes, !estimates_only);
+      const auto stop = [] { return kfloc::shutdown_requested(); };
+      if (follow_inputs) {
+        events = kfloc::estimator::replay_following_inputs(in, publisher, nodes,
+                                                           !estimates_only, stop);
+      } else if (measurement_order) {
+        events = kfloc::estimator::replay_in_measurement_order(in, publisher, nodes,
+                                                               !estimates_only, stop);
+      } else {
+        events = replay_in_log_order(in, publisher, nodes, !estimates_only);
+      }
     } catch (const kfloc::LogError& e) {
       if (e.kind() == kfloc::LogError::Kind::Io) throw;  // reading or writing failed
       if (e.kind() == kfloc::LogError::Kind::NotALog) {

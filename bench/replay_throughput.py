@@ -37,6 +37,10 @@ OUTPUTS = {  # name: kfloc-replay flags
     "no-innovations": ["--no-innovations"],
     "estimates-only": ["--estimates-only"],
     "estimates-only+no-innovations": ["--estimates-only", "--no-innovations"],
+    # For sweeps: inputs in measurement order, no rewinds (docs/engine.md); other estimates.
+    "measurement-order": ["--measurement-order"],
+    "measurement-order+estimates-only+no-innovations": ["--measurement-order", "--estimates-only",
+                                                        "--no-innovations"],
 }
 SYNC = b"\xed\xa1\xda\x01"
 

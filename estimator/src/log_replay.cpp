@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <exception>
+#include <utility>
 
+#include "kfloc/common/clock.hpp"
 #include "kfloc/estimator/input_replay.hpp"
 
 namespace kfloc::estimator {
@@ -32,11 +34,12 @@ void LogOrderReplay::finish() {
   for (auto& node : nodes_) node->flush();
 }
 
-std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& nodes,
-                                     bool copy_inputs, bool (*stop)()) {
-  std::vector<LoggedEvent> log;
-  // A damaged log is replayed up to the damage, as in log order, and then reported.
-  std::exception_ptr damage;
+namespace {
+
+// The whole log in memory (copied to the output first with `copy_inputs`). A damaged log is
+// read up to the damage, which is returned to be reported after the replay, as in log order.
+std::exception_ptr read_whole_log(LogReader& in, LogPublisher& out, bool copy_inputs,
+                                  std::vector<LoggedEvent>& log) {
   try {
     while (const LogEvent* e = in.next()) {
       log.push_back({e->channel, e->timestamp, {e->data, e->data + e->size}});
@@ -45,8 +48,58 @@ std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& no
     }
   } catch (const LogError& e) {
     if (e.kind() == LogError::Kind::Io) throw;
-    damage = std::current_exception();
+    return std::current_exception();
   }
+  return nullptr;
+}
+
+// The measurement time of a kfloc sensor message: every type starts with `int64_t utime`
+// after LCM's 8-byte fingerprint (big-endian). Taken only within kMaxLatency of the event's
+// log time; otherwise (a corrupt or made-up time, or bytes too short) the log time stands,
+// so that the node judges such a message as the live one did.
+Utime measurement_order_key(const LoggedEvent& e) {
+  constexpr Utime kMaxLatency = 10'000'000;  // us
+  if (e.data.size() < 16) return e.timestamp;
+  std::uint64_t bits = 0;
+  for (std::size_t i = 8; i < 16; ++i) bits = (bits << 8) | e.data[i];
+  const auto utime = static_cast<Utime>(bits);
+  const bool plausible = utime <= saturating_add(e.timestamp, kMaxLatency) &&
+                        utime >= saturating_sub(e.timestamp, kMaxLatency);
+  return plausible ? utime : e.timestamp;
+}
+
+}  // namespace
+
+std::int64_t replay_in_measurement_order(LogReader& in, LogPublisher& out, Nodes& nodes,
+                                         bool copy_inputs, bool (*stop)()) {
+  std::vector<LoggedEvent> log;
+  const std::exception_ptr damage = read_whole_log(in, out, copy_inputs, log);
+  for (auto& node_ptr : nodes) {
+    EstimatorNode& node = *node_ptr;
+    const auto mine = node.channels();
+    std::vector<std::pair<Utime, std::size_t>> order;  // (key, event), stable by event
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      if (std::find(mine.begin(), mine.end(), log[i].channel) != mine.end()) {
+        order.emplace_back(measurement_order_key(log[i]), i);
+      }
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [key, index] : order) {
+      if (stop()) break;
+      const auto& e = log[index];
+      out.set_timestamp(key);
+      node.on_message(e.channel, e.data.data(), static_cast<int>(e.data.size()), key);
+    }
+    node.flush();
+  }
+  if (damage) std::rethrow_exception(damage);
+  return static_cast<std::int64_t>(log.size());
+}
+
+std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& nodes,
+                                     bool copy_inputs, bool (*stop)()) {
+  std::vector<LoggedEvent> log;
+  const std::exception_ptr damage = read_whole_log(in, out, copy_inputs, log);
   for (std::size_t i = 0; i < nodes.size() && !log.empty(); ++i) {
     EstimatorNode& node = *nodes[i];
     const auto order = follow_inputs(log, node);

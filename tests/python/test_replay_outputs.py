@@ -130,3 +130,30 @@ def test_an_output_over_the_input_log_exits_2_and_keeps_the_input(build_dir, tmp
         assert r.returncode == 2, r.stderr
         assert "is the input log" in r.stderr
         assert log.read_bytes() == GOLDEN_LOG.read_bytes()
+
+
+def test_measurement_order_never_rewinds_and_ends_in_the_log_orders_final_belief(build_dir, tmp_path):
+    """--measurement-order (for sweeps): every input on time, so no rewind; its estimates are
+    in time order and, once the last late range is fused, the belief equals the log-order
+    replay's (the engine's rewinds re-fuse in measurement order too)."""
+    import numpy as np
+    from kfloc import estimate_t
+
+    logged, ordered = tmp_path / "logged.lcmlog", tmp_path / "ordered.lcmlog"
+    args = [str(build_dir / "bin" / "kfloc-replay"), "--config", str(CONFIG), "--in", str(GOLDEN_LOG),
+            "--filter", "ekf", "--estimates-only", "--no-innovations", "--log-level", "info"]
+    a = subprocess.run(args + ["--out", str(logged)], capture_output=True, text=True, timeout=60)
+    b = subprocess.run(args + ["--out", str(ordered), "--measurement-order"], capture_output=True,
+                       text=True, timeout=60)
+    assert a.returncode == 0 and b.returncode == 0, (a.stderr, b.stderr)
+    assert " 0 rewinds for late measurements, 0 measurements fused again" in b.stderr, b.stderr
+    assert " 0 rewinds" not in a.stderr, a.stderr   # the log has late ranges
+    est = {name: [estimate_t.decode(d) for d in events_by_channel(path)["EST_EKF"]]
+           for name, path in (("logged", logged), ("ordered", ordered))}
+    times = [e.utime for e in est["ordered"]]
+    assert times == sorted(times) and len(times) > 50
+    last_logged, last_ordered = est["logged"][-1], est["ordered"][-1]
+    assert last_logged.utime == last_ordered.utime
+    np.testing.assert_allclose(last_ordered.state, last_logged.state, rtol=0, atol=1e-9)
+    assert subprocess.run(args + ["--out", str(tmp_path / "x.lcmlog"), "--measurement-order",
+                                  "--follow-inputs"], capture_output=True, timeout=60).returncode == 2

@@ -61,4 +61,14 @@ class LogOrderReplay {
 std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& nodes,
                                      bool copy_inputs, bool (*stop)());
 
+// For sweeps that evaluate the estimates, not the live behaviour: each node sees its inputs
+// sorted by their measurement time (stable: ties in log order), each arriving at that time,
+// so no measurement is late and the engine never rewinds. Its final belief is the one the
+// log-order replay reaches once every late measurement is fused; the estimates it publishes
+// along the way hold all data up to their time, where the live ones (and the log-order
+// replay's) lack what had not arrived yet. A message whose time is more than 10 s from its
+// log time keeps its log time. The whole log is held in memory; returns its event count.
+std::int64_t replay_in_measurement_order(LogReader& in, LogPublisher& out, Nodes& nodes,
+                                         bool copy_inputs, bool (*stop)());
+
 }  // namespace kfloc::estimator
