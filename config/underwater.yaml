@@ -57,7 +57,7 @@ estimator:
   model: underwater
   tuned_for: seed-table-3.6  # the sensor preset its noise models match (--section: docs/results.md)
   lag: 0.5                 # s: late measurements inside this horizon are fused in order
-                           # (the USBL's fixes arrive 0.3-0.35 s after their instant)
+                           # (the USBL's fixes arrive 0.28-0.34 s after their instant)
   gate_probability: 0.999  # chi-square gate per update
   max_consecutive_range_rejections: 40   # then the filter re-initialises
   process:
