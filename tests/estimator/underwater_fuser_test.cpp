@@ -205,12 +205,10 @@ TEST_P(UnderwaterFuserTest, UsblAloneRecoversFromLostTrackAfterRefusalsInARow) {
   for (auto& m : data.measurements) {
     if (m.kind == SensorKind::Usbl && m.utime >= 60000000) m.z[UsblZ::n] += 30.0;
   }
-  auto core = make_estimator(Config::parse(scenario_with_usbl(false), "test-scenario"), GetParam());
-  Scorer scorer(data);
-  for (const auto& m : data.measurements) core->push(m, scorer);
-  EXPECT_EQ(core->resets(), 1);
+  const RunResult r = run(GetParam(), data, scenario_with_usbl(false));
+  EXPECT_EQ(r.resets, 1);
   // The last estimate follows the shifted fixes: 30 m north of the truth, within 1 m.
-  const Eigen::Vector3d e = scorer.result.last.position - testing::truth_at(data, scorer.result.last.utime);
+  const Eigen::Vector3d e = r.last.position - testing::truth_at(data, r.last.utime);
   EXPECT_NEAR(e.x(), 30.0, 1.0) << GetParam();
   EXPECT_LT(e.tail<2>().norm(), 1.0) << GetParam();
 }

@@ -12,9 +12,13 @@ import yaml
 UNSET = object()   # the value of a removal
 
 
+def _is_dotted(key: str) -> bool:
+    return bool(key) and all(key.split("."))
+
+
 def unset(key: str) -> str:
     """The overrides' entry that removes `key` (argparse type of --unset)."""
-    if not key or any(not p for p in key.split(".")) or "=" in key:
+    if not _is_dotted(key) or "=" in key:
         raise ValueError(f"--unset {key!r}: expected a dotted KEY, e.g. estimator.sensors.usbl")
     return "-" + key
 
@@ -28,9 +32,10 @@ def parse_set(item: str):
     """'a.b.c=VALUE' -> (['a', 'b', 'c'], VALUE parsed as YAML: false, 0.1, [1, 2]);
     '-a.b.c' -> (['a', 'b', 'c'], UNSET)."""
     if item.startswith("-"):
-        return unset(item[1:])[1:].split("."), UNSET
+        unset(item[1:])   # the same check as on the command line
+        return item[1:].split("."), UNSET
     key, sep, value = item.partition("=")
-    if not sep or not key or any(not p for p in key.split(".")):
+    if not sep or not _is_dotted(key):
         raise ValueError(f"--set {item!r}: expected KEY=VALUE with a dotted KEY, e.g. sensors.outliers=false")
     try:
         parsed = yaml.safe_load(value)

@@ -82,8 +82,7 @@ class UnderwaterFuser {
       : prototype_(prototype),
         filter_(prototype),
         params_(std::move(params)),
-        dvl_gate_(params_.gate_probability),
-        usbl_gate_(params_.gate_probability),
+        gate3_(params_.gate_probability),
         scalar_gate_(params_.gate_probability) {
     latest_range_.fill(Sample{});
   }
@@ -200,15 +199,9 @@ class UnderwaterFuser {
     switch (m.kind) {
       case SensorKind::Velocity: {
         const filter::Vector<3> z(m.z[VelocityZ::u], m.z[VelocityZ::v], m.z[VelocityZ::w]);
-        fuse(dvl_, z, params_.dvl_noise.covariance_for(dvl_, filter_.state()), dvl_gate_, out);
-        if (out.result == FuseResult::RejectedGate) {
-          if (++consecutive_dvl_rejections_ > params_.max_consecutive_dvl_rejections) {
-            reset();
-            remember(m);  // re-initialise with this (agreeing) sample, not the stale one
-          }
-        } else if (out.result == FuseResult::Fused) {
-          consecutive_dvl_rejections_ = 0;
-        }
+        fuse(dvl_, z, params_.dvl_noise.covariance_for(dvl_, filter_.state()), gate3_, out);
+        // Re-initialise with this (agreeing) sample, not the stale one.
+        count_refusals(out, consecutive_dvl_rejections_, params_.max_consecutive_dvl_rejections, &m);
         break;
       }
       case SensorKind::Depth: {
@@ -226,11 +219,8 @@ class UnderwaterFuser {
         const filter::Vector<1> z(m.z[RangeZ::range]);
         fuse(beacon->model, z, beacon->noise.covariance_for(beacon->model, filter_.state()),
              scalar_gate_, out);
-        if (out.result == FuseResult::RejectedGate) {
-          if (++consecutive_range_rejections_ > params_.max_consecutive_range_rejections) reset();
-        } else if (out.result == FuseResult::Fused) {
-          consecutive_range_rejections_ = 0;
-        }
+        count_refusals(out, consecutive_range_rejections_,
+                       params_.max_consecutive_range_rejections, nullptr);
         break;
       }
       case SensorKind::Usbl: {
@@ -238,15 +228,8 @@ class UnderwaterFuser {
                                                       m.z[UsblZ::transceiver_e],
                                                       m.z[UsblZ::transceiver_d]));
         const filter::Vector<3> z(m.z[UsblZ::n], m.z[UsblZ::e], m.z[UsblZ::d]);
-        fuse(fix, z, fix.covariance(filter_.state(), params_.usbl_noise), usbl_gate_, out);
-        if (out.result == FuseResult::RejectedGate) {
-          if (++consecutive_usbl_rejections_ > params_.max_consecutive_usbl_rejections) {
-            reset();
-            remember(m);  // re-initialise from this fix
-          }
-        } else if (out.result == FuseResult::Fused) {
-          consecutive_usbl_rejections_ = 0;
-        }
+        fuse(fix, z, fix.covariance(filter_.state(), params_.usbl_noise), gate3_, out);
+        count_refusals(out, consecutive_usbl_rejections_, params_.max_consecutive_usbl_rejections, &m);
         break;
       }
       default:
@@ -279,6 +262,21 @@ class UnderwaterFuser {
   }
 
  private:
+  // One sensor's run of gate refusals: more than `limit` in a row and the filter, not the
+  // sensor, is wrong: it is reset, and re-initialises from `reinitialise_from` when given
+  // (else from whatever the initialisation gathers next). A fused sample ends the run.
+  void count_refusals(const UpdateRecord& out, int& run, int limit,
+                      const Measurement* reinitialise_from) {
+    if (out.result == FuseResult::RejectedGate) {
+      if (++run > limit) {
+        reset();
+        if (reinitialise_from != nullptr) remember(*reinitialise_from);
+      }
+    } else if (out.result == FuseResult::Fused) {
+      run = 0;
+    }
+  }
+
   // The estimate of filter f at t.
   void describe(Utime t, const Filter& f, Estimate& out) const {
     out.set_belief(t, f);
@@ -365,11 +363,13 @@ class UnderwaterFuser {
         return true;
       }
     }
-    if (!latest_usbl_.valid || now - latest_usbl_.utime > params_.init_window) return false;
+    if (!latest_usbl_.valid || !previous_usbl_.valid ||
+        now - latest_usbl_.utime > params_.init_window) {
+      return false;
+    }
+    Eigen::Vector3d previous;
     Eigen::Matrix3d previous_covariance;
     usbl_fix(latest_usbl_, position, covariance);
-    if (!previous_usbl_.valid) return false;
-    Eigen::Vector3d previous;
     usbl_fix(previous_usbl_, previous, previous_covariance);
     return usbl_fixes_agree(position, covariance, previous, previous_covariance,
                             to_seconds(latest_usbl_.utime - previous_usbl_.utime));
@@ -402,7 +402,7 @@ class UnderwaterFuser {
     const Eigen::Vector3d d = latest - previous - moved;
     const Eigen::Matrix3d S = latest_covariance + previous_covariance +
                               Eigen::Matrix3d::Identity() * (velocity_sigma * velocity_sigma * dt * dt);
-    return usbl_gate_.accepts(d.dot(S.ldlt().solve(d)));
+    return gate3_.accepts(d.dot(S.ldlt().solve(d)));
   }
 
   void try_initialize(Utime now) {
@@ -443,8 +443,7 @@ class UnderwaterFuser {
   Params params_;
   models::DvlT<N> dvl_;
   models::DepthT<N> depth_;
-  filter::ChiSquareGate<3> dvl_gate_;
-  filter::ChiSquareGate<3> usbl_gate_;
+  filter::ChiSquareGate<3> gate3_;  // the DVL's and the USBL's (same dof, same probability)
   filter::ChiSquareGate<1> scalar_gate_;
   models::Attitude input_;
   models::RotationCache rotations_;  // of the AHRS samples, for the rewinds' second pass

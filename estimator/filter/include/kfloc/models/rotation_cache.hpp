@@ -28,7 +28,7 @@ class RotationCache {
   }
 
  private:
-  static constexpr int kBits = 6;  // 64 slots: more than the AHRS samples of a 0.3 s horizon
+  static constexpr int kBits = 6;  // 64 slots: more than the 50 AHRS samples of the 0.5 s lag
 
   static std::size_t index(double roll, double pitch, double yaw) {
     std::uint64_t a = 0, b = 0, c = 0;

@@ -301,7 +301,9 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     return i;
   }
 
-  static constexpr int kDecayBits = 6;  // 64 slots: more than the intervals of a 0.3 s horizon
+  // 64 slots; the 0.5 s lag holds up to about 100 distinct intervals, and one whose slot
+  // was taken is computed again (the same value): the size trades memory for hits only.
+  static constexpr int kDecayBits = 6;
   struct DecaySlot {
     double dt = std::numeric_limits<double>::quiet_NaN();  // NaN == no dt: empty
     std::array<double, 8> phi{};
