@@ -3,6 +3,9 @@
 # message node (decoding, counting, publishing, status).
 add_subdirectory(filter)
 
+# One file per sensor kind (its row of the table of kinds: decoder, limits, keys); a new
+# file in src/kinds/ is built without being listed here.
+file(GLOB estimator_kinds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/kinds/*.cpp)
 add_library(kfloc_estimator
   src/message_decoder.cpp
   src/input_counters.cpp
@@ -16,7 +19,8 @@ add_library(kfloc_estimator
   src/section_choice.cpp
   src/underwater_estimator.cpp
   src/indoor_estimator.cpp
-  src/sensor_kind.cpp)
+  src/sensor_kind.cpp
+  ${estimator_kinds})
 add_library(kfloc::estimator ALIAS kfloc_estimator)
 target_include_directories(kfloc_estimator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -1,6 +1,9 @@
 # Sensor simulation, above the scenario layer: timing, truth buffer, noise elements and the
-# sensor models (kfloc_sensors, no LCM), and its LCM side: the sensor messages, the driver
-# node and the batch generator (kfloc_sensors_lcm).
+# sensor kinds (kfloc_sensors, no LCM transport), and its LCM side: the sensor messages'
+# channels, the driver node and the batch generator (kfloc_sensors_lcm).
+# One file per sensor kind (its row: clean model, message, own source), built without being
+# listed here. The kinds encode their messages (bytes); the transport is kfloc_sensors_lcm's.
+file(GLOB sensors_kinds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/kinds/*.cpp)
 add_library(kfloc_sensors
   src/random.cpp
   src/sample_clock.cpp
@@ -14,11 +17,13 @@ add_library(kfloc_sensors
   src/measurement_source.cpp
   src/wheel_odometry.cpp
   src/lrf.cpp
-  src/sensor_sampler.cpp)
+  src/sensor_sampler.cpp
+  ${sensors_kinds})
 add_library(kfloc::sensors ALIAS kfloc_sensors)
 target_include_directories(kfloc_sensors PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(kfloc_sensors PUBLIC kfloc_scenario PRIVATE kfloc_warnings)
+target_link_libraries(kfloc_sensors PUBLIC kfloc_scenario kfloc_common kfloc_lcmtypes
+  PRIVATE kfloc_warnings)
 
 add_library(kfloc_sensors_lcm
   src/messages.cpp

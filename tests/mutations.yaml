@@ -98,9 +98,9 @@ mutants:
   # --- drivers: each noise element, timing, latency ---------------------------------------
   - id: dvl-measures-world-velocity
     suite: sensors
-    file: sensors/src/sensor_models.cpp
-    find: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_body; }'
-    replace: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_world; }'
+    file: sensors/src/kinds/dvl.cpp
+    find: '  return s.velocity_body;'
+    replace: '  return s.velocity_world;'
     bug: the simulated DVL reports world-frame velocity, which no real DVL does
   - id: exact-sample-periods
     suite: sensors
@@ -154,9 +154,9 @@ mutants:
     bug: the interval before an AHRS sample is predicted with the new attitude, not the held one
   - id: dvl-world-velocity-pipeline
     suite: pipeline
-    file: sensors/src/sensor_models.cpp
-    find: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_body; }'
-    replace: 'Eigen::VectorXd clean_dvl(const scenario::TruthState& s) { return s.velocity_world; }'
+    file: sensors/src/kinds/dvl.cpp
+    find: '  return s.velocity_body;'
+    replace: '  return s.velocity_world;'
     bug: as dvl-measures-world-velocity, through batch generation and replay only
 
   # --- filter core: gating, the update, the guards --------------------------------------

@@ -54,6 +54,7 @@
 #include "kfloc/estimator/model_registry.hpp"
 #include "kfloc/estimator/noise_config.hpp"
 #include "kfloc/estimator/section_config.hpp"
+#include "kfloc/estimator/sensor_kind_info.hpp"
 
 namespace kfloc::estimator {
 namespace {
@@ -170,14 +171,13 @@ std::unique_ptr<EstimatorCore> make_indoor_estimator(const Config& scenario,
     read_initial(section.child("initial"), params);
   }
 
+  const std::vector<std::string> types = kind_names("indoor");
   std::vector<SensorSpec> specs;
   bool have_odometry = false, have_lrf = false;
   const Config sensors = section.child("sensors");
   for (const auto& name : sensors.keys()) {
     const Config s = sensors.child(name);
-    const std::string type = s.get_choice("type", {"odometry", "landmark"});
-    const SensorSpec spec = read_sensor_spec(
-        s, name, type == "odometry" ? SensorKind::Odometry : SensorKind::Landmark);
+    const SensorSpec spec = read_sensor_spec(s, name, kind_named(s.get_choice("type", types)));
     if (spec.kind == SensorKind::Odometry) {
       if (have_odometry) s.fail("type", "a second odometry sensor is not supported");
       have_odometry = true;

@@ -1,58 +1,48 @@
-#include "kfloc/estimator/sensor_spec.hpp"
+#include "kfloc/estimator/sensor_kind_info.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace kfloc::estimator {
 
+namespace {
+
+using RowFn = const SensorKindInfo& (*)();
+// Indexed by SensorKind: generated from the same list as the enum.
+constexpr RowFn kRows[] = {
+#define KFLOC_SENSOR_KIND_ROW_FN(kind, row) &kinds::row,
+    KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ROW_FN)
+#undef KFLOC_SENSOR_KIND_ROW_FN
+};
+static_assert(sizeof(kRows) / sizeof(kRows[0]) == kSensorKindCount);
+
+}  // namespace
+
+const SensorKindInfo& kind_info(SensorKind kind) {
+  return kRows[static_cast<std::size_t>(kind)]();
+}
+
 const char* to_string(SensorKind kind) {
-  switch (kind) {
-    case SensorKind::Attitude: return "attitude";
-    case SensorKind::Velocity: return "velocity";
-    case SensorKind::Depth: return "depth";
-    case SensorKind::Range: return "range";
-    case SensorKind::Usbl: return "usbl";
-    case SensorKind::Odometry: return "odometry";
-    case SensorKind::Landmark: return "landmark";
-  }
-  return "unknown";
+  return static_cast<std::size_t>(kind) < kSensorKindCount ? kind_info(kind).name : "unknown";
 }
 
-int dimension(SensorKind kind) {
-  switch (kind) {
-    case SensorKind::Attitude: return 6;
-    case SensorKind::Velocity: return 3;
-    case SensorKind::Depth: return 1;
-    case SensorKind::Range: return 1;
-    case SensorKind::Usbl: return 6;
-    case SensorKind::Odometry: return 4;
-    case SensorKind::Landmark: return 2;
+int dimension(SensorKind kind) { return kind_info(kind).dimension; }
+
+Limits default_limits(SensorKind kind) { return kind_info(kind).limits; }
+
+std::vector<std::string> kind_names(const std::string& model) {
+  std::vector<std::string> names;
+  for (const RowFn row : kRows) {
+    if (model == row().model) names.emplace_back(row().name);
   }
-  return 0;
+  return names;
 }
 
-// What no working sensor of the kind reports: far outside any vehicle's envelope, so only
-// corrupt values fall outside. Overridable per sensor with `limits: {min, max}`.
-Limits default_limits(SensorKind kind) {
-  constexpr double pi = M_PI;
-  const double eps = 1e-9;
-  switch (kind) {
-    case SensorKind::Attitude:  // roll, pitch, yaw (rad), body rates p, q, r (rad/s)
-      return {{-pi - eps, -pi / 2 - eps, -2 * pi, -35.0, -35.0, -35.0},
-              {pi + eps, pi / 2 + eps, 2 * pi, 35.0, 35.0, 35.0}};
-    case SensorKind::Velocity:  // u, v, w (m/s): DVLs track to about 9 m/s
-      return {{-10.0, -10.0, -10.0}, {10.0, 10.0, 10.0}};
-    case SensorKind::Depth:  // m, positive down; a little above the surface is noise
-      return {{-20.0}, {11000.0}};
-    case SensorKind::Range:  // m: acoustic ranges reach about 7 km
-      return {{0.0}, {10000.0}};
-    case SensorKind::Usbl:  // m: fix and transceiver, NED, inside 100 km (an acoustic link's reach)
-      return {{-1e5, -1e5, -1e5, -1e5, -1e5, -1e5}, {1e5, 1e5, 1e5, 1e5, 1e5, 1e5}};
-    case SensorKind::Odometry:  // velocity (m/s), yaw rate (rad/s), wheel travel (m)
-      return {{-10.0, -20.0, -10.0, -10.0}, {10.0, 20.0, 10.0, 10.0}};
-    case SensorKind::Landmark:  // range (m), bearing (rad)
-      return {{0.0, -2 * pi}, {500.0, 2 * pi}};
+SensorKind kind_named(const std::string& name) {
+  for (const RowFn row : kRows) {
+    if (name == row().name) return row().kind;
   }
-  return {};
+  throw std::invalid_argument("unknown sensor kind '" + name + "'");
 }
 
 SensorSpec read_sensor_spec(const Config& s, const std::string& name, SensorKind kind) {

@@ -2,32 +2,12 @@
 #include <memory>
 
 #include "kfloc/estimator/model_registry.hpp"
-#include "kfloc/estimator/noise_config.hpp"
 #include "kfloc/estimator/section_config.hpp"
+#include "kfloc/estimator/sensor_kind_info.hpp"
 #include "kfloc/estimator/underwater_fuser.hpp"
 
 namespace kfloc::estimator {
 namespace {
-
-SensorKind read_kind(const Config& sensor) {
-  const std::string type =
-      sensor.get_choice("type", {"attitude", "velocity", "depth", "range", "usbl"});
-  if (type == "attitude") return SensorKind::Attitude;
-  if (type == "velocity") return SensorKind::Velocity;
-  if (type == "depth") return SensorKind::Depth;
-  if (type == "usbl") return SensorKind::Usbl;
-  return SensorKind::Range;
-}
-
-Eigen::Vector3d beacon_position(const Config& scenario, int id, const Config& sensor) {
-  for (const auto& b : scenario.sequence("beacons")) {
-    if (b.get<int>("id") == id) {
-      const Eigen::VectorXd p = b.get_vector("position", 3);
-      return p;
-    }
-  }
-  sensor.fail("beacon", "names beacon " + std::to_string(id) + ", which `beacons` does not list");
-}
 
 // One Gauss-Markov term: {sigma, tau} (sigma a list of n values for a vector sensor).
 std::vector<models::GaussMarkov> read_gauss_markov(const Config& errors, const std::string& key,
@@ -101,48 +81,16 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
     section.fail("max_consecutive_usbl_rejections", "must be >= 1");
   }
 
+  // Each sensor's kind by its `type`; the kind's row reads its own keys.
+  const std::vector<std::string> types = kind_names("underwater");
   std::vector<SensorSpec> specs;
   const Config sensors = section.child("sensors");
   for (const auto& name : sensors.keys()) {
     const Config s = sensors.child(name);
-    SensorSpec spec = read_sensor_spec(s, name, read_kind(s));
-    const int index = static_cast<int>(specs.size());
-    switch (spec.kind) {
-      case SensorKind::Attitude:
-        break;
-      case SensorKind::Velocity:
-        params.dvl_noise = read_noise<3>(s.child("noise"));
-        break;
-      case SensorKind::Depth:
-        params.depth_noise = read_noise<1>(s.child("noise"));
-        break;
-      case SensorKind::Range: {
-        spec.id = s.get<int>("beacon");
-        if (params.beacons.size() >= UnderwaterParamsT<N>::kMaxBeacons) {
-          s.fail("beacon", "more than " + std::to_string(UnderwaterParamsT<N>::kMaxBeacons) +
-                               " beacons are not supported");
-        }
-        typename UnderwaterParamsT<N>::Beacon b;
-        b.sensor = index;
-        b.id = spec.id;
-        b.model = models::RangeToBeaconT<N>(beacon_position(scenario, spec.id, s));
-        b.noise = read_noise<1>(s.child("noise"));
-        params.beacons.push_back(b);
-        break;
-      }
-      case SensorKind::Usbl: {
-        // `covariance` over (slant range m, azimuth rad, elevation rad): sigmas or a 3x3
-        // matrix. R on the fix follows from the geometry, so there is no distance form.
-        const Config noise = s.child("noise");
-        const auto policy = read_noise<3>(noise);
-        if (policy.form() != filter::NoiseForm::Fixed) {
-          noise.fail("form", "must be fixed for a USBL (its R grows with range by geometry)");
-        }
-        params.usbl_noise = policy.base();
-        break;
-      }
-      default:
-        break;
+    const SensorKind kind = kind_named(s.get_choice("type", types));
+    SensorSpec spec = read_sensor_spec(s, name, kind);
+    if (const auto read_keys = kind_info(kind).read_underwater_keys) {
+      read_keys(s, scenario, static_cast<int>(specs.size()), spec, params);
     }
     specs.push_back(spec);
   }

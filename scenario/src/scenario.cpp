@@ -164,11 +164,17 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
     preset->ignore("description");
   }
 
-  std::vector<std::string> names{"odometry", "lrf"};
-  if (!s.indoor()) {
-    names = {"dvl", "ahrs", "depth"};
-    for (const auto& b : s.beacons) names.push_back("range" + std::to_string(b.id));
-    if (s.usbl.present) names.push_back("usbl");
+  // The vehicle's sensors in the order of the table of kinds: one of each of its kinds, one
+  // of a numbered kind per beacon, and the USBL when the scenario has its transceiver.
+  std::vector<std::string> names;
+  for (const SensorKindRow& row : kSensorKinds) {
+    if (row.indoor != s.indoor()) continue;
+    const std::string kind(row.name);
+    if (row.numbered) {
+      for (const auto& b : s.beacons) names.push_back(kind + std::to_string(b.id));
+    } else if (row.kind != SensorKind::usbl || s.usbl.present) {
+      names.push_back(kind);
+    }
   }
   std::optional<Config> preset_sensors;
   if (preset) preset_sensors = preset->child("sensors");
@@ -181,7 +187,7 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
     // The `range` section applies to every range; `range<k>` to one of them.
     const std::string kind = kind_name(p.kind);
     if (preset_sensors) apply_section(*preset_sensors, kind, p);
-    if (p.kind == SensorKind::range) {
+    if (kind_row(p.kind).numbered) {
       if (preset_sensors) apply_section(*preset_sensors, sensor_name, p);
       apply_section(sensors, kind, p);
     }

@@ -96,75 +96,45 @@ void read_bias(const Config& c, SensorParams& p) {
 
 }  // namespace
 
-std::string kind_name(SensorKind kind) {
-  switch (kind) {
-    case SensorKind::dvl: return "dvl";
-    case SensorKind::ahrs: return "ahrs";
-    case SensorKind::depth: return "depth";
-    case SensorKind::range: return "range";
-    case SensorKind::usbl: return "usbl";
-    case SensorKind::odometry: return "odometry";
-    case SensorKind::lrf: return "lrf";
-  }
-  return "?";
-}
+std::string kind_name(SensorKind kind) { return std::string(kind_row(kind).name); }
 
-bool is_indoor(SensorKind kind) { return kind == SensorKind::odometry || kind == SensorKind::lrf; }
+bool is_indoor(SensorKind kind) { return kind_row(kind).indoor; }
 
 SensorKind kind_of(const std::string& name) {
-  if (name == "dvl") return SensorKind::dvl;
-  if (name == "ahrs") return SensorKind::ahrs;
-  if (name == "depth") return SensorKind::depth;
-  if (name == "usbl") return SensorKind::usbl;
-  if (name == "odometry") return SensorKind::odometry;
-  if (name == "lrf") return SensorKind::lrf;
-  if (name.size() > 5 && name.compare(0, 5, "range") == 0 &&
-      name.find_first_not_of("0123456789", 5) == std::string::npos && name[5] != '0') {
-    return SensorKind::range;
+  std::string known;
+  for (const SensorKindRow& row : kSensorKinds) {
+    const std::string kind(row.name);
+    if (!row.numbered && name == kind) return row.kind;
+    // <kind><k>, k >= 1 without leading zeros
+    if (row.numbered && name.size() > kind.size() && name.compare(0, kind.size(), kind) == 0 &&
+        name.find_first_not_of("0123456789", kind.size()) == std::string::npos &&
+        name[kind.size()] != '0') {
+      return row.kind;
+    }
+    known += (known.empty() ? "" : ", ") + (row.numbered ? kind + "1, " + kind + "2, ..." : kind);
   }
-  throw std::invalid_argument("unknown sensor '" + name +
-                              "' (sensors: dvl, ahrs, depth, range1, range2, ..., usbl, odometry, lrf)");
+  throw std::invalid_argument("unknown sensor '" + name + "' (sensors: " + known + ")");
 }
 
-int channel_count(SensorKind kind) {
-  switch (kind) {
-    case SensorKind::dvl: return 3;
-    case SensorKind::ahrs: return 6;
-    case SensorKind::depth: return 1;
-    case SensorKind::range: return 1;
-    case SensorKind::usbl: return 3;
-    case SensorKind::odometry: return 2;
-    case SensorKind::lrf: return 2;
-  }
-  return 0;
-}
+int channel_count(SensorKind kind) { return kind_row(kind).channels; }
 
 std::vector<std::string> channel_names(SensorKind kind) {
-  switch (kind) {
-    case SensorKind::dvl: return {"u", "v", "w"};
-    case SensorKind::ahrs: return {"roll", "pitch", "yaw", "p", "q", "r"};
-    case SensorKind::depth: return {"depth"};
-    case SensorKind::range: return {"range"};
-    case SensorKind::usbl: return {"range", "azimuth", "elevation"};
-    case SensorKind::odometry: return {"left", "right"};
-    case SensorKind::lrf: return {"range", "bearing"};
-  }
-  return {};
+  const SensorKindRow& row = kind_row(kind);
+  return std::vector<std::string>(row.channel_names.begin(),
+                                  row.channel_names.begin() + row.channels);
 }
 
 std::vector<bool> angle_channels(SensorKind kind) {
-  std::vector<bool> angles(static_cast<size_t>(channel_count(kind)), false);
-  if (kind == SensorKind::ahrs) angles[0] = angles[1] = angles[2] = true;
-  if (kind == SensorKind::usbl) angles[1] = angles[2] = true;
-  if (kind == SensorKind::lrf) angles[1] = true;
-  return angles;
+  const SensorKindRow& row = kind_row(kind);
+  return std::vector<bool>(row.angles.begin(), row.angles.begin() + row.channels);
 }
 
 SensorParams default_params(const std::string& sensor_name) {
   SensorParams p;
   p.name = sensor_name;
   p.kind = kind_of(sensor_name);
-  if (p.kind == SensorKind::range) p.beacon_id = std::stoi(sensor_name.substr(5));
+  const SensorKindRow& row = kind_row(p.kind);
+  if (row.numbered) p.beacon_id = std::stoi(sensor_name.substr(row.name.size()));
   const int n = p.channels();
   p.noise_covariance = Eigen::MatrixXd::Zero(n, n);
   p.correlated.sigma = Eigen::VectorXd::Zero(n);
@@ -172,7 +142,7 @@ SensorParams default_params(const std::string& sensor_name) {
   p.bias.constant = Eigen::VectorXd::Zero(n);
   p.bias.gauss_markov_sigma = Eigen::VectorXd::Zero(n);
   p.resolution = Eigen::VectorXd::Zero(n);
-  p.time_of_flight = p.kind == SensorKind::range || p.kind == SensorKind::usbl;
+  p.time_of_flight = row.time_of_flight;
   return p;
 }
 
@@ -191,8 +161,12 @@ SensorParams read_sensor_params(const Config& c, SensorParams p) {
   p.jitter_sigma = c.get_nonnegative("jitter_sigma", p.jitter_sigma);
   p.latency = c.get_nonnegative("latency", p.latency);
   p.time_of_flight = c.get<bool>("time_of_flight", p.time_of_flight);
-  if (p.time_of_flight && p.kind != SensorKind::range && p.kind != SensorKind::usbl) {
-    c.fail("time_of_flight", "applies to acoustic ranges and the USBL only");
+  if (p.time_of_flight && !kind_row(p.kind).time_of_flight) {
+    std::string acoustic;
+    for (const SensorKindRow& row : kSensorKinds) {
+      if (row.time_of_flight) acoustic += (acoustic.empty() ? "" : ", ") + std::string(row.name);
+    }
+    c.fail("time_of_flight", "applies to the acoustic sensors only (" + acoustic + ")");
   }
   if (is_indoor(p.kind)) {
     read_indoor_keys(c, p);

@@ -1,14 +1,12 @@
 #include "kfloc/sensors/measurement_source.hpp"
 
 #include "kfloc/scenario/scenario.hpp"
-#include "kfloc/sensors/lrf.hpp"
 #include "kfloc/sensors/sensor_models.hpp"
-#include "kfloc/sensors/wheel_odometry.hpp"
 
 namespace kfloc::sensors {
 namespace {
 
-// The underwater sensors: a clean model and the generic noise pipeline.
+// The kinds without a source of their own: a clean model and the generic noise pipeline.
 class ChannelSource : public MeasurementSource {
  public:
   ChannelSource(const scenario::Scenario& scenario, const scenario::SensorParams& p)
@@ -31,11 +29,8 @@ class ChannelSource : public MeasurementSource {
 
 std::unique_ptr<MeasurementSource> make_measurement_source(const scenario::Scenario& scenario,
                                                            const scenario::SensorParams& p) {
-  switch (p.kind) {
-    case scenario::SensorKind::odometry: return std::make_unique<WheelOdometrySource>(p, scenario.seed);
-    case scenario::SensorKind::lrf: return std::make_unique<LrfSource>(p, scenario.world, scenario.seed);
-    default: return std::make_unique<ChannelSource>(scenario, p);
-  }
+  if (const auto make_source = kind_model(p.kind).make_source) return make_source(scenario, p);
+  return std::make_unique<ChannelSource>(scenario, p);
 }
 
 }  // namespace kfloc::sensors

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "kfloc/estimator/message_decoder.hpp"
+#include "kfloc/estimator/sensor_kind_info.hpp"
 #include "kfloc/lrf_scan_t.hpp"
 #include "kfloc/usbl_t.hpp"
 #include "kfloc/wheel_odometry_t.hpp"
@@ -188,4 +189,27 @@ TEST(MessageDecoder, AScanGivesOneMeasurementPerObservationAndTheBufferIsReused)
                  static_cast<int>(depth.bytes.size()), 3, out);
   EXPECT_EQ(out.outcome, Decoded::Malformed);
   EXPECT_TRUE(out.parts.empty());
+}
+
+// The table of kinds: each row is its own kind's (generated index = the row's kind), found
+// by its name, with a z that fits Measurement, and the models' kinds as their builders list
+// them.
+TEST(SensorKinds, EachRowIsItsKindsAndFitsAMeasurement) {
+  for (std::size_t i = 0; i < kSensorKindCount; ++i) {
+    const auto kind = static_cast<SensorKind>(i);
+    const SensorKindInfo& row = kind_info(kind);
+    EXPECT_EQ(row.kind, kind) << row.name;
+    EXPECT_EQ(kind_named(row.name), kind);
+    EXPECT_STREQ(to_string(kind), row.name);
+    EXPECT_GE(row.dimension, 1);
+    EXPECT_LE(row.dimension, Measurement::kMaxDim);
+    EXPECT_NE(row.decode, nullptr);
+    for (int k = 0; k < row.dimension; ++k) {
+      EXPECT_LT(row.limits.min[static_cast<std::size_t>(k)], row.limits.max[static_cast<std::size_t>(k)]);
+    }
+  }
+  EXPECT_EQ(kind_names("underwater"),
+            (std::vector<std::string>{"attitude", "velocity", "depth", "range", "usbl"}));
+  EXPECT_EQ(kind_names("indoor"), (std::vector<std::string>{"odometry", "landmark"}));
+  EXPECT_THROW(kind_named("sonar"), std::invalid_argument);
 }

@@ -102,7 +102,7 @@ TEST(SensorSampler, UsblPublishesThePositionItsSphericalMeasurementGives) {
   Scenario s = underwater_scenario();
   const Eigen::Vector3d transceiver = s.usbl.transceiver;
   const auto truth = truth_run(s, 2001);  // 20 s
-  const Eigen::VectorXd clean = clean_usbl(truth[500], transceiver);
+  const Eigen::VectorXd clean = clean_measurement(SensorKind::usbl, truth[500], transceiver);
   EXPECT_LT((transceiver + usbl_offset(clean[0], clean[1], clean[2]) - truth[500].position).norm(), 1e-12);
   EXPECT_NEAR(clean[0], (truth[500].position - transceiver).norm(), 1e-12);
 
@@ -288,4 +288,15 @@ TEST(BatchGenerator, SameSeedGivesByteIdenticalLogsAndAnotherSeedDiffers) {
   }
   EXPECT_EQ(count, ra.events);
   for (const auto& p : {a, b, c}) std::remove(p.c_str());
+}
+
+// The sensors layer's table of kinds: every kind of the scenario's list publishes a message
+// and is measured either by a clean model (and the noise channel) or by a source of its own.
+TEST(SensorKinds, EachKindHasAMessageAndEitherACleanModelOrASource) {
+  for (std::size_t i = 0; i < kSensorKindCount; ++i) {
+    const auto kind = static_cast<SensorKind>(i);
+    const SensorKindModel& model = kind_model(kind);
+    EXPECT_NE(model.encode, nullptr) << kind_name(kind);
+    EXPECT_NE(model.clean == nullptr, model.make_source == nullptr) << kind_name(kind);
+  }
 }

@@ -193,7 +193,7 @@ def clean_vs_truth_check(s, d, truth: Truth | None) -> list:
     kind = kinds.find_kind(name)
     if kind is None or kind.indoor:  # the indoor sensors have checks of their own (indoor_checks.py)
         return []
-    # The measurement model of the kind at the truth (sensors/src/sensor_models.cpp).
+    # The measurement model of the kind at the truth (sensors/src/kinds/<name>.cpp).
     if kind.truth_model is None:
         raise ValueError(f"{name}: no measurement model of kind {kind.name} for the clean-vs-truth check")
     if kind.anchor is not None and d.beacon_position is None:

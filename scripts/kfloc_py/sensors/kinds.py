@@ -1,8 +1,9 @@
 """The kinds of sensor kfloc simulates and every fact about a kind that the Python tools
 use, in one table: names, message, channels, and the kind's measurement model at the truth
 (for the generator check) and its Jacobian (for the Cramer-Rao bound), so that no other
-module branches on the kind. The C++ side has the same facts in scenario/src/sensor_params.cpp
-(kind_of, channel_names, angle_channels, is_indoor); the two must agree.
+module branches on the kind. The C++ side has the same facts in its table of kinds,
+scenario/include/kfloc/scenario/sensor_kinds.hpp (names, channels, angles, indoor); the two
+must agree.
 
 A sensor's name says its kind: `dvl`, `ahrs`, `depth`, `usbl`, `odometry`, `lrf`, and
 `range<k>` (k >= 1, the id of its beacon) for the acoustic ranges. It publishes its measurements on
@@ -33,7 +34,7 @@ class SensorKind:
     # The published value of one message as a flat list of n values; None for the LRF,
     # whose scan holds a varying number of observations (sensors/indoor_checks.py reads it).
     published_values: Callable | None
-    # The noise-free channels at the truth (sensors/src/sensor_models.cpp): f(truth states,
+    # The noise-free channels at the truth (sensors/src/kinds/<name>.cpp): f(truth states,
     # anchor, n) -> (N, n), the anchor the range's beacon or the USBL's transceiver; None for
     # the indoor kinds (sensors/indoor_checks.py has their models).
     truth_model: Callable | None = None
@@ -52,7 +53,7 @@ class SensorKind:
 
 def usbl_spherical(offset):
     """(slant range, azimuth, elevation) of NED offsets (..., 3) from the transceiver, the
-    USBL's channels (sensors/src/sensor_models.cpp: clean_usbl)."""
+    USBL's channels (sensors/src/kinds/usbl.cpp: its clean model)."""
     d = np.asarray(offset, dtype=float)
     return np.stack([np.linalg.norm(d, axis=-1), np.arctan2(d[..., 1], d[..., 0]),
                      np.arctan2(d[..., 2], np.linalg.norm(d[..., :2], axis=-1))], axis=-1)

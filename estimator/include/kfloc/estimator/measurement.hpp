@@ -7,30 +7,9 @@
 #include <cstdint>
 
 #include "kfloc/common/clock.hpp"
+#include "kfloc/estimator/sensor_kind.hpp"
 
 namespace kfloc::estimator {
-
-enum class SensorKind : std::uint8_t {
-  Attitude,   // AHRS attitude: an input to the underwater process model
-  Velocity,   // DVL body velocity
-  Depth,      // pressure depth
-  Range,      // acoustic range to beacon `id`
-  Usbl,       // USBL position fix, with the transceiver position it was measured from
-  Odometry,   // wheel odometry: the indoor motion input
-  Landmark,   // LRF range and bearing to landmark `id` (-1: to be associated)
-};
-
-const char* to_string(SensorKind kind);
-
-// What each component of Measurement::z holds, per kind: the decoders (message_decoder.cpp)
-// write them and the fusers read them by these names, so the layout is stated once.
-struct AttitudeZ { enum : std::size_t { roll, pitch, yaw, p, q, r }; };    // rad, rad/s
-struct VelocityZ { enum : std::size_t { u, v, w }; };                      // body, m/s
-struct DepthZ { enum : std::size_t { depth }; };                           // m, down
-struct RangeZ { enum : std::size_t { range }; };                           // m
-struct UsblZ { enum : std::size_t { n, e, d, transceiver_n, transceiver_e, transceiver_d }; };  // NED, m
-struct OdometryZ { enum : std::size_t { velocity, yaw_rate, delta_left, delta_right }; };
-struct LandmarkZ { enum : std::size_t { range, bearing }; };               // m, rad
 
 struct Measurement {
   static constexpr int kMaxDim = 6;

@@ -1,8 +1,8 @@
 #pragma once
-// A sensor message's bytes -> the measurements it carries, one decode function per sensor
-// kind (message_decoder.cpp holds the table). Decoding only: what is then accepted, counted
-// or fused is the node's business. Nothing here trusts the sender: bytes that do not decode
-// exactly as the kind's message type are Malformed.
+// A sensor message's bytes -> the measurements it carries, through the decode function of
+// the sensor's kind (its row of the table of kinds, src/kinds/<name>.cpp). Decoding only:
+// what is then accepted, counted or fused is the node's business. Nothing here trusts the
+// sender: bytes that do not decode exactly as the kind's message type are Malformed.
 
 #include <vector>
 

@@ -29,21 +29,20 @@
 
 namespace kfloc::estimator {
 
-// N: the state dimension of models::UnderwaterProcessT (6, or 11 with sensor errors).
-template <int N>
-struct UnderwaterParamsT {
+// What the underwater sensors' entries configure, each kind's keys read into it by its row
+// of the table of kinds (estimator/src/kinds/<name>.cpp). Independent of the state
+// dimension, so that the kinds read it without knowing the filter.
+struct UnderwaterSensorSettings {
   static constexpr int kMaxBeacons = 8;
-  models::UnderwaterProcessT<N> process;
   filter::MeasurementNoise<3> dvl_noise = filter::MeasurementNoise<3>::fixed(
       filter::Covariance<3>::Identity() * 0.01);
   filter::MeasurementNoise<1> depth_noise =
       filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.04);
-  double gate_probability = 0.999;
-  // Beacons by sensor index: model and noise of each range sensor.
+  // Beacons by sensor index: position and noise of each range sensor.
   struct Beacon {
     int sensor = -1;
     int id = 0;
-    models::RangeToBeaconT<N> model;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
     filter::MeasurementNoise<1> noise =
         filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.01);
   };
@@ -52,6 +51,13 @@ struct UnderwaterParamsT {
   // the geometry (models::UsblFixT::covariance).
   filter::Covariance<3> usbl_noise = filter::Covariance<3>(
       Eigen::Vector3d(0.01, 1e-4, 1e-4).asDiagonal());
+};
+
+// N: the state dimension of models::UnderwaterProcessT (6, or 11 with sensor errors).
+template <int N>
+struct UnderwaterParamsT : UnderwaterSensorSettings {
+  models::UnderwaterProcessT<N> process;
+  double gate_probability = 0.999;
   double max_predict_step = 0.05;   // s: longer predictions are split into steps
   double max_predict_gap = 60.0;    // s: a longer gap without data re-initialises instead
   Utime init_window = 1000000;      // us: ranges older than this are not used to initialise
@@ -216,9 +222,9 @@ class UnderwaterFuser {
           out.result = FuseResult::RejectedUnknownId;
           return;
         }
+        const models::RangeToBeaconT<N> model(beacon->position);
         const filter::Vector<1> z(m.z[RangeZ::range]);
-        fuse(beacon->model, z, beacon->noise.covariance_for(beacon->model, filter_.state()),
-             scalar_gate_, out);
+        fuse(model, z, beacon->noise.covariance_for(model, filter_.state()), scalar_gate_, out);
         count_refusals(out, consecutive_range_rejections_,
                        params_.max_consecutive_range_rejections, nullptr);
         break;
@@ -351,7 +357,7 @@ class UnderwaterFuser {
     for (std::size_t i = 0; i < params_.beacons.size() && i < latest_range_.size(); ++i) {
       const Sample& s = latest_range_[i];
       if (!s.valid || now - s.utime > params_.init_window) continue;
-      ranges.push_back({params_.beacons[i].model.beacon(), s.z[0],
+      ranges.push_back({params_.beacons[i].position, s.z[0],
                         std::sqrt(params_.beacons[i].noise.covariance(s.z[0])(0, 0))});
     }
     if (ranges.size() >= 3) {

@@ -11,17 +11,16 @@
 #include <vector>
 
 #include "kfloc/common/config.hpp"
+#include "kfloc/scenario/sensor_kinds.hpp"
 
 namespace kfloc::scenario {
 
-enum class SensorKind { dvl, ahrs, depth, range, usbl, odometry, lrf };
-
-// "dvl", "ahrs", "depth", "range", "usbl", "odometry", "lrf".
-std::string kind_name(SensorKind kind);
+// The kind's row of the table of kinds (sensor_kinds.hpp), as strings and vectors.
+std::string kind_name(SensorKind kind);  // "dvl", "ahrs", ...
 // True for the sensors of the indoor robot (odometry, lrf).
 bool is_indoor(SensorKind kind);
-// The kind of a sensor name: dvl, ahrs, depth, range<k> (k >= 1), usbl, odometry, lrf; throws
-// otherwise.
+// The kind of a sensor name: a kind's name, or a numbered kind's name and a number >= 1
+// (range<k>); throws otherwise.
 SensorKind kind_of(const std::string& sensor_name);
 // Channels per measurement; for the LRF per observation (range, bearing).
 int channel_count(SensorKind kind);

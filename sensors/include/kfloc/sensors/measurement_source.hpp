@@ -1,10 +1,9 @@
 #pragma once
 // What turns the truth at a sample instant into a measurement: the sensor model plus its
 // noise. SensorSampler owns the timing (jittered instants, truth propagated to them,
-// latency) and asks its source for the value; one source per kind of sensor:
-//   underwater sensors  clean model (sensor_models.hpp) + NoiseChannel
-//   odometry            WheelOdometrySource (wheel_odometry.hpp)
-//   lrf                 LrfSource (lrf.hpp)
+// latency) and asks its source for the value: the clean model of the kind (its row,
+// sensor_models.hpp) plus NoiseChannel, or the kind's own source (the odometry's
+// WheelOdometrySource, wheel_odometry.hpp; the LRF's LrfSource, lrf.hpp).
 
 #include <memory>
 #include <optional>

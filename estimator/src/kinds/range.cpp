@@ -1,0 +1,61 @@
+// An acoustic range to one beacon (`beacon: <id>`, its position from the scenario's
+// `beacons`). All beacons may share one channel: each range sensor decodes its own beacon's.
+#include <string>
+
+#include "kfloc/estimator/noise_config.hpp"
+#include "kfloc/estimator/sensor_kind_info.hpp"
+#include "kfloc/estimator/underwater_fuser.hpp"
+#include "kfloc/range_t.hpp"
+
+namespace kfloc::estimator::kinds {
+namespace {
+
+// A range of another beacon is not this sensor's.
+Decoded decode_range(const SensorSpec& spec, const void* data, int size, Measurement& m,
+                     DecodedMessage& out) {
+  range_t msg{};
+  if (!decode_exact(data, size, msg)) return Decoded::Malformed;
+  if (msg.beacon_id != spec.id) return Decoded::OtherSensor;
+  m.utime = msg.utime;
+  m.seq = msg.seq;
+  m.id = msg.beacon_id;
+  m.z[RangeZ::range] = msg.range;
+  out.parts.push_back(m);
+  return Decoded::Ok;
+}
+
+Eigen::Vector3d beacon_position(const Config& scenario, int id, const Config& sensor) {
+  for (const auto& b : scenario.sequence("beacons")) {
+    if (b.get<int>("id") == id) {
+      const Eigen::VectorXd p = b.get_vector("position", 3);
+      return p;
+    }
+  }
+  sensor.fail("beacon", "names beacon " + std::to_string(id) + ", which `beacons` does not list");
+}
+
+void read_keys(const Config& s, const Config& scenario, int index, SensorSpec& spec,
+               UnderwaterSensorSettings& out) {
+  spec.id = s.get<int>("beacon");
+  if (out.beacons.size() >= UnderwaterSensorSettings::kMaxBeacons) {
+    s.fail("beacon", "more than " + std::to_string(UnderwaterSensorSettings::kMaxBeacons) +
+                         " beacons are not supported");
+  }
+  UnderwaterSensorSettings::Beacon b;
+  b.sensor = index;
+  b.id = spec.id;
+  b.position = beacon_position(scenario, spec.id, s);
+  b.noise = read_noise<1>(s.child("noise"));
+  out.beacons.push_back(b);
+}
+
+}  // namespace
+
+const SensorKindInfo& range() {
+  // m: acoustic ranges reach about 7 km
+  static constexpr SensorKindInfo row{SensorKind::Range, "range", "underwater", 1,
+                                      {{0.0}, {10000.0}}, decode_range, read_keys};
+  return row;
+}
+
+}  // namespace kfloc::estimator::kinds
