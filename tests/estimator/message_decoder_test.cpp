@@ -204,8 +204,8 @@ TEST(SensorKinds, EachRowIsItsKindsAndFitsAMeasurement) {
     EXPECT_GE(row.dimension, 1);
     EXPECT_LE(row.dimension, Measurement::kMaxDim);
     EXPECT_NE(row.decode, nullptr);
-    for (int k = 0; k < row.dimension; ++k) {
-      EXPECT_LT(row.limits.min[static_cast<std::size_t>(k)], row.limits.max[static_cast<std::size_t>(k)]);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(row.dimension); ++k) {
+      EXPECT_LT(row.limits.min[k], row.limits.max[k]);
     }
   }
   EXPECT_EQ(kind_names("underwater"),

@@ -157,8 +157,9 @@ TEST(Scenario, ConfigErrorsNameFileKeyAndLine) {
             std::string::npos);
   EXPECT_NE(error_of("  ahrs: {dropout_probability: 1.5}\n").find("probability"),
             std::string::npos);
-  EXPECT_NE(error_of("  depth: {time_of_flight: true}\n").find("acoustic sensors only (range, usbl)"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("  depth: {time_of_flight: true}\n").find("acoustic sensors only (range, usbl)"),
+      std::string::npos);
   EXPECT_NE(error_of("  range1: {correlated: {t_gap: 3.0}}\n").find("share the correlated group"),
             std::string::npos);
   // Missing preset file and missing required keys.
