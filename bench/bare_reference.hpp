@@ -19,7 +19,27 @@ using filter::Jacobian;
 using filter::State;
 using filter::Vector;
 
-// x = f(x); P = F P F' + Q (or + G Qw G');  K = P H' S^-1;  x += K nu;  P -= K H P.
+// x = f(x); P = F P F' + Q (or + G Qw G').
+template <class Process>
+void bare_linearised_predict(const Process& process, const typename Process::Input& u, double dt,
+                             State<Process::N>& x, Covariance<Process::N>& P) {
+  constexpr int N = Process::N;
+  const Jacobian<N, N> F = process.F(x, u, dt);
+  Covariance<N> Pn;
+  Pn.noalias() = F * P * F.transpose();
+  if constexpr (filter::has_noise_input_v<Process>) {
+    constexpr int W = Process::W;
+    const Jacobian<N, W> G = process.G(x, u, dt);
+    Pn.noalias() += G * process.noise_covariance(x, u, dt) * G.transpose();
+    x = process.f(x, u, filter::Noise<W>::Zero(), dt);
+  } else {
+    Pn += process.Q(x, u, dt);
+    x = process.f(x, u, dt);
+  }
+  P = Pn;
+}
+
+// The prediction above;  K = P H' S^-1;  x += K nu;  P -= K H P.
 template <class Process>
 struct BareEkf {
   static constexpr int N = Process::N;
@@ -27,19 +47,7 @@ struct BareEkf {
   Covariance<N> P;
 
   void predict(const Process& process, const typename Process::Input& u, double dt) {
-    const Jacobian<N, N> F = process.F(x, u, dt);
-    Covariance<N> Pn;
-    Pn.noalias() = F * P * F.transpose();
-    if constexpr (filter::has_noise_input_v<Process>) {
-      constexpr int W = Process::W;
-      const Jacobian<N, W> G = process.G(x, u, dt);
-      Pn.noalias() += G * process.noise_covariance(x, u, dt) * G.transpose();
-      x = process.f(x, u, filter::Noise<W>::Zero(), dt);
-    } else {
-      Pn += process.Q(x, u, dt);
-      x = process.f(x, u, dt);
-    }
-    P = Pn;
+    bare_linearised_predict(process, u, dt, x, P);
   }
 
   template <class Meas>
@@ -55,7 +63,7 @@ struct BareEkf {
 };
 
 // Scaled unscented transform with the filters' weights; the augmented loop for models with
-// non-additive noise, as Ukf does.
+// non-additive noise, and the prediction through F for models linear in the state, as Ukf does.
 template <class Process>
 struct BareUkf {
   static constexpr int N = Process::N;
@@ -78,6 +86,11 @@ struct BareUkf {
   }
 
   void predict(const Process& process, const typename Process::Input& u, double dt) {
+    if constexpr (filter::is_linear_in_state_v<Process> && W == 0) {
+      // As Ukf: the transform of a linear f is exact, so both predict through F.
+      bare_linearised_predict(process, u, dt, x, P);
+      return;
+    }
     constexpr int K = 2 * NA + 1;
     filter::SigmaPoints<NA> chi;
     Eigen::Matrix<double, N, K> Y;

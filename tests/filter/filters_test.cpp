@@ -169,6 +169,66 @@ TEST(LinearExactness, AugmentedUkfAndEkfWithNonAdditiveNoiseEqualKalmanFilter) {
   EXPECT_LT(max_difference_to_kf(ekf, LinearCvNoiseInput{}, input_q), 1e-9);
 }
 
+// The UKF predicts a model that is linear in the state (the deployed 11-state underwater
+// model) through F, because the unscented transform of a linear map is exact. The same model
+// with that declaration hidden takes the sigma points: both must give the same belief to
+// rounding, step after step, for several scalings, with ranges, DVL and the turn term.
+struct UnderwaterThroughSigmaPoints : models::UnderwaterSensorErrorProcess {
+  using models::UnderwaterSensorErrorProcess::UnderwaterSensorErrorProcess;
+  static constexpr bool kLinearInState = false;  // hides the model's own declaration
+};
+
+TEST(LinearExactness, UkfPredictionThroughFEqualsItsSigmaPoints) {
+  using namespace models;
+  static_assert(is_linear_in_state_v<UnderwaterSensorErrorProcess>);
+  static_assert(!is_linear_in_state_v<UnderwaterThroughSigmaPoints>);
+  static_assert(!is_linear_in_state_v<UnderwaterProcessT<14>>, "R(y - e) v multiplies states");
+  static_assert(!is_linear_in_state_v<LinearCv>, "undeclared: sigma points");
+  SensorErrors errors;
+  for (auto& t : errors.terms) t = {0.02, 0.5};
+  const Eigen::Matrix3d Sa = Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal();
+  const UnderwaterSensorErrorProcess linear(Sa, false, errors, 0.1);
+  const UnderwaterThroughSigmaPoints sigma(Sa, false, errors, 0.1);
+  const std::array<RangeToBeaconT<11>, 2> beacons = {RangeToBeaconT<11>({0, 0, 0}),
+                                                     RangeToBeaconT<11>({100, 20, 5})};
+  const DvlT<11> dvl;
+  for (const UnscentedParams p : {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 0.0},
+                                  UnscentedParams{0.1, 2.0, 1.0}}) {
+    Ukf<UnderwaterSensorErrorProcess> a(p);
+    Ukf<UnderwaterThroughSigmaPoints> b(p);
+    State<11> x = State<11>::Zero();
+    x.head<6>() << 30, 40, 10, 1.0, 0.1, 0.0;
+    ASSERT_TRUE(a.initialize(x, Covariance<11>::Identity()));
+    ASSERT_TRUE(b.initialize(x, Covariance<11>::Identity()));
+    Gaussian g(4);
+    Attitude att;
+    double worst_x = 0.0, worst_P = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      att.yaw = 0.3 * std::sin(k * 1e-2);
+      att.rate = Eigen::Vector3d(0.0, 0.0, 0.3e-2 * std::cos(k * 1e-2));
+      ASSERT_EQ(a.predict(linear, att, 0.01), PredictStatus::Ok);
+      ASSERT_EQ(b.predict(sigma, att, 0.01), PredictStatus::Ok);
+      worst_x = std::max(worst_x, (a.state() - b.state()).cwiseAbs().maxCoeff());
+      worst_P = std::max(worst_P, ((a.covariance() - b.covariance()).cwiseAbs().maxCoeff()) /
+                                      b.covariance().cwiseAbs().maxCoeff());
+      const auto& beacon = beacons[static_cast<std::size_t>(k % 2)];
+      const Vector<1> z = beacon.h(a.state()) + Vector<1>(0.1 * g.normal());
+      ASSERT_EQ(a.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+      ASSERT_EQ(b.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+      if (k % 20 == 0) {
+        const Vector<3> v = dvl.h(a.state()) + Vector<3>(0.01, -0.01, 0.0);
+        ASSERT_EQ(a.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+        ASSERT_EQ(b.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+      }
+    }
+    // Rounding, not a different estimate: the positions are tens of metres.
+    EXPECT_LT(worst_x, 1e-9) << "alpha " << p.alpha;
+    EXPECT_LT(worst_P, 1e-9) << "alpha " << p.alpha;
+    EXPECT_GT(worst_x, 0.0) << "the two paths are different arithmetic; identical bits would "
+                               "mean the test compares a path with itself";
+  }
+}
+
 template <class F>
 class BothFilters : public ::testing::Test {};
 using FilterTypes = ::testing::Types<Ekf<LinearCv>, Ukf<LinearCv>>;

@@ -28,6 +28,7 @@
 
 #include "kfloc/filter/detail/belief.hpp"
 #include "kfloc/filter/detail/checks.hpp"
+#include "kfloc/filter/detail/linear_prediction.hpp"
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
 #include "kfloc/filter/traits.hpp"
@@ -60,16 +61,15 @@ class Ekf : public detail::Belief<Process, false> {
     if (!std::isfinite(dt) || dt < 0.0) return PredictStatus::RejectedInvalid;
     StateType x;
     CovarianceType P;
-    propagate_covariance(process, u, dt, P);
     if constexpr (has_noise_input_v<Process>) {
       constexpr int W = Process::W;
+      detail::propagate_covariance(process, x_, P_, u, dt, P);
       x = process.f(x_, u, Noise<W>::Zero(), dt);
       const Jacobian<N, W> G = process.G(x_, u, dt);
       const Covariance<W> Qw = process.noise_covariance(x_, u, dt);
       P.noalias() += G * Qw * G.transpose();
     } else {
-      x = process.f(x_, u, dt);
-      P += process.Q(x_, u, dt);
+      detail::additive_prediction(process, x_, P_, u, dt, x, P);
     }
     if (!detail::all_finite(x) || !detail::all_finite(P)) return PredictStatus::RejectedInvalid;
     return this->commit_finite(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
@@ -130,21 +130,6 @@ class Ekf : public detail::Belief<Process, false> {
   }
 
  private:
-  // P <- F P F': the model's own propagation when it has one (it knows the structure of F,
-  // e.g. the identity blocks of a constant-velocity model), else the dense product, as
-  // coefficient-wise loops (lazyProduct) so that Eigen does not take its large-matrix path
-  // (packing, blocking) for N x N products above its size threshold.
-  void propagate_covariance(const Process& process, const typename Process::Input& u, double dt,
-                            CovarianceType& P) const {
-    if constexpr (has_covariance_propagation_v<Process>) {
-      process.propagate_covariance(x_, P_, u, dt, P);
-    } else {
-      const Jacobian<N, N> F = process.F(x_, u, dt);
-      const Jacobian<N, N> FP = F.lazyProduct(P_);
-      P.noalias() = FP.lazyProduct(F.transpose());
-    }
-  }
-
   CovarianceUpdate update_;
 };
 

@@ -5,6 +5,9 @@
 //   has_distance_v<Meas>   Meas has double distance(const State&) const (adaptive noise)
 //   has_covariance_propagation_v<P>   P has propagate_covariance(x, P, u, dt, out),
 //                                     out = F P F' from the structure of F (the EKF uses it)
+//   is_linear_in_state_v<P>   P declares static constexpr bool kLinearInState = true: f is
+//                             linear in x (F may depend on the input), so the UKF predicts
+//                             through F exactly (detail/linear_prediction.hpp)
 #include <type_traits>
 #include <utility>
 
@@ -44,6 +47,14 @@ struct has_covariance_propagation<
            0.0, std::declval<Covariance<P::N>&>()))>> : std::true_type {};
 template <class P>
 inline constexpr bool has_covariance_propagation_v = has_covariance_propagation<P>::value;
+
+template <class P, class = void>
+struct is_linear_in_state : std::false_type {};
+template <class P>
+struct is_linear_in_state<P, std::void_t<decltype(P::kLinearInState)>>
+    : std::bool_constant<P::kLinearInState> {};
+template <class P>
+inline constexpr bool is_linear_in_state_v = is_linear_in_state<P>::value;
 
 // The distance a distance-adaptive noise policy uses: the model's distance(x), or 0.
 template <class Meas>

@@ -9,6 +9,8 @@
 //   predict, additive noise (n = N):
 //     chi = sigma_points(x, P);  Y_k = f(chi_k, u, dt)
 //     x <- mean_Wm(Y);  P <- sum_k Wc_k r_k r_k' + Q,  r_k = residual(Y_k, x)
+//   predict, f linear in the state (is_linear_in_state_v, e.g. the underwater model without
+//   attitude-error states): x <- f(x);  P <- F P F' + Q, what the transform gives exactly
 //   predict, non-additive noise (augmented, n = N + W; the thesis' UKF localisation loop):
 //     chi = sigma_points([x; 0], blkdiag(P, Qw));  Y_k = f(chi_k^x, u, chi_k^w, dt)
 //     x <- mean_Wm(Y);  P <- sum_k Wc_k r_k r_k'
@@ -27,6 +29,7 @@
 
 #include "kfloc/filter/detail/belief.hpp"
 #include "kfloc/filter/detail/checks.hpp"
+#include "kfloc/filter/detail/linear_prediction.hpp"
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
 #include "kfloc/filter/traits.hpp"
@@ -59,6 +62,13 @@ class Ukf : public detail::Belief<Process, true> {
 
   PredictStatus predict(const Process& process, const typename Process::Input& u, double dt) {
     if (!std::isfinite(dt) || dt < 0.0) return PredictStatus::RejectedInvalid;
+    if constexpr (is_linear_in_state_v<Process> && !has_noise_input_v<Process>) {
+      // Exact for a linear f: the transform's mean and covariance are f(x) and F P F' + Q.
+      StateType x;
+      CovarianceType P;
+      detail::additive_prediction(process, x_, P_, u, dt, x, P);
+      return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+    }
     constexpr int K = 2 * NA + 1;
     SigmaPoints<NA> chi;
     Eigen::Matrix<double, N, K> Y;

@@ -137,6 +137,10 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   static constexpr int N = N_;
   static constexpr bool kHasSensorErrors = N_ >= uw::kSensorErrorStateDim;
   static constexpr bool kHasAttitudeErrors = N_ == uw::kAttitudeErrorStateDim;
+  // f is linear in x (the rotation comes from the input) except with the attitude errors,
+  // whose first-order R(y - e) v multiplies states: the UKF predicts the others exactly
+  // through F (filter/detail/linear_prediction.hpp).
+  static constexpr bool kLinearInState = !kHasAttitudeErrors;
   static constexpr int kErrorTerms = uw::error_terms(N_);
   using Input = Attitude;
   using StateT = filter::State<N>;
