@@ -67,7 +67,8 @@ std::int64_t replay_following_inputs(LogReader& in, LogPublisher& out, Nodes& no
 // log-order replay reaches once every late measurement is fused; the estimates it publishes
 // along the way hold all data up to their time, where the live ones (and the log-order
 // replay's) lack what had not arrived yet. A message whose time is more than 10 s from its
-// log time keeps its log time. The whole log is held in memory; returns its event count.
+// log time keeps its log time. The nodes' input events are held in memory (in one arena);
+// returns the log's event count.
 std::int64_t replay_in_measurement_order(LogReader& in, LogPublisher& out, Nodes& nodes,
                                          bool copy_inputs, bool (*stop)());
 
