@@ -13,10 +13,10 @@ using namespace kfloc::sensors;
 int main(int argc, char** argv) {
   CLI::App app{"Writes an lcm-log of a simulated scenario (SIM_SCENARIO, SIM_TRUTH, SENSOR_*, "
                "SIM_NOISE_*) as fast as the CPU allows; the same seed gives the same bytes"};
-  ProcessOptions process;  // --lcm-url is accepted for uniformity and not used
+  ProcessOptions process;
   scenario::ScenarioOptions scenario_options;
   std::string out;
-  add_process_options(app, process);
+  add_process_options(app, process, /*uses_lcm=*/false);  // it writes a file
   scenario::add_scenario_options(app, scenario_options, /*with_duration=*/true);
   app.add_option("--out", out, "lcm-log file to write")->required();
 

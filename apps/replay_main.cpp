@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
       "offset; the output holds the replay of the events before the damage) or a run-time "
       "failure; 2 bad usage or configuration, or an input that is not an lcm-log.");
   kfloc::ProcessOptions common;
-  kfloc::add_process_options(app, common);
+  kfloc::add_process_options(app, common, /*uses_lcm=*/false);  // files in, a file out
   std::string config_path, in_path, out_path;
   std::vector<std::string> filters{"ekf"}, names, sections;
   bool estimates_only = false, no_innovations = false, follow_inputs = false;

@@ -8,10 +8,13 @@
 
 namespace kfloc {
 
-void add_process_options(CLI::App& app, ProcessOptions& options) {
+void add_process_options(CLI::App& app, ProcessOptions& options, bool uses_lcm) {
   app.set_version_flag("--version", std::string("kfloc ") + KFLOC_VERSION);
-  app.add_option("--lcm-url", options.lcm_url,
-                 "LCM provider URL (default: $LCM_DEFAULT_URL, else LCM's udpm default with a 4 MiB receive buffer)");
+  if (uses_lcm) {
+    app.add_option("--lcm-url", options.lcm_url,
+                   "LCM provider URL (default: $LCM_DEFAULT_URL, else LCM's udpm default with a "
+                   "4 MiB receive buffer)");
+  }
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 }

@@ -22,8 +22,9 @@ struct ProcessOptions {
   std::string log_level = "info";
 };
 
-// Adds --lcm-url and --log-level to `app`.
-void add_process_options(CLI::App& app, ProcessOptions& options);
+// Adds --log-level to `app`, and --lcm-url to a process that talks LCM (`uses_lcm`; the
+// log tools read and write files only, and offer no option they would ignore).
+void add_process_options(CLI::App& app, ProcessOptions& options, bool uses_lcm = true);
 
 // Parses the command line, sets up logging as `name` and the shutdown handlers, then
 // runs `body`. Returns the process exit code: body's, 0 for --help, kExitUsage for bad
