@@ -68,17 +68,14 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
     params.init_position_sigma_floor =
         init->get_nonnegative("position_sigma_floor", params.init_position_sigma_floor);
   }
-  params.max_consecutive_range_rejections =
-      section.get<int>("max_consecutive_range_rejections", params.max_consecutive_range_rejections);
-  params.max_consecutive_dvl_rejections =
-      section.get<int>("max_consecutive_dvl_rejections", params.max_consecutive_dvl_rejections);
-  if (params.max_consecutive_dvl_rejections < 1) {
-    section.fail("max_consecutive_dvl_rejections", "must be >= 1");
-  }
-  params.max_consecutive_usbl_rejections =
-      section.get<int>("max_consecutive_usbl_rejections", params.max_consecutive_usbl_rejections);
-  if (params.max_consecutive_usbl_rejections < 1) {
-    section.fail("max_consecutive_usbl_rejections", "must be >= 1");
+  // Each kind's limit on refusals in a row: a key of the section, not of the sensor entry, so
+  // that a scenario without the sensor keeps it.
+  for (std::size_t k = 0; k < kSensorKindCount; ++k) {
+    const RejectionLimit& limit = kind_info(static_cast<SensorKind>(k)).rejection_limit;
+    if (limit.key == nullptr) continue;
+    int& value = params.max_consecutive_rejections[k];
+    value = section.get<int>(limit.key, limit.default_limit);
+    if (value < 1) section.fail(limit.key, "must be >= 1");
   }
 
   // Each sensor's kind by its `type`; the kind's row reads its own keys.
@@ -89,6 +86,7 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
     const Config s = sensors.child(name);
     const SensorKind kind = kind_named(s.get_choice("type", types));
     SensorSpec spec = read_sensor_spec(s, name, kind);
+    params.sensors.emplace_back().kind = kind;
     if (const auto read_keys = kind_info(kind).read_underwater_keys) {
       read_keys(s, scenario, static_cast<int>(specs.size()), spec, params);
     }

@@ -5,8 +5,10 @@
 #include <string>
 
 #include "kfloc/estimator/estimator_core.hpp"
+#include "kfloc/estimator/sensor_kind_info.hpp"
 #include "kfloc/estimator/underwater_fuser.hpp"
 #include "kfloc/filter/ekf.hpp"
+#include "kfloc/filter/ukf.hpp"
 #include "kfloc/models/underwater_process.hpp"
 #include "synthetic_underwater.hpp"
 
@@ -252,6 +254,79 @@ TEST(UnderwaterFuserConfig, UsblNoiseIsSphericalWithoutADistanceForm) {
     FAIL() << "a distance form was accepted for the USBL";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("usbl.noise.form"), std::string::npos) << e.what();
+  }
+}
+
+// The table of updates the list of kinds generates: every underwater kind but the AHRS (the
+// process model's input) is an update of the fuser, in its own file, for every filter the
+// estimator builds; the indoor kinds are not. A kind listed as `fuser` by mistake would have
+// its measurements refused as invalid.
+template <class Fuser>
+void expect_underwater_kinds_update(const char* filter) {
+  for (std::size_t i = 0; i < kSensorKindCount; ++i) {
+    const auto kind = static_cast<SensorKind>(i);
+    const bool underwater = std::string(kind_info(kind).model) == "underwater";
+    EXPECT_EQ(Fuser::updates(kind), underwater && kind != SensorKind::Attitude)
+        << to_string(kind) << " with " << filter;
+  }
+}
+TEST(UnderwaterFuserKinds, EveryUnderwaterMeasurementKindIsAnUpdateOfEveryFilter) {
+  using filter::Ekf;
+  using filter::Ukf;
+  using models::UnderwaterProcessT;
+  expect_underwater_kinds_update<UnderwaterFuser<Ekf<UnderwaterProcessT<6>>>>("EKF 6");
+  expect_underwater_kinds_update<UnderwaterFuser<Ukf<UnderwaterProcessT<6>>>>("UKF 6");
+  expect_underwater_kinds_update<UnderwaterFuser<Ekf<UnderwaterProcessT<11>>>>("EKF 11");
+  expect_underwater_kinds_update<UnderwaterFuser<Ukf<UnderwaterProcessT<11>>>>("UKF 11");
+  expect_underwater_kinds_update<UnderwaterFuser<Ekf<UnderwaterProcessT<14>>>>("EKF 14");
+  expect_underwater_kinds_update<UnderwaterFuser<Ukf<UnderwaterProcessT<14>>>>("UKF 14");
+}
+
+// A measurement is fused with its own sensor's entry: one whose kind is not its sensor's
+// (a range given the depth sensor's index) is refused as of an unknown sensor, and the
+// estimate does not move.
+TEST_P(UnderwaterFuserTest, AMeasurementIsNotFusedWithAnotherKindsSensor) {
+  const auto data = testing::make_dataset(30.0, 27);
+  struct Last final : RecordSink {
+    void on_record(const UpdateRecord& r, const Estimate* post) override {
+      record = r;
+      if (post != nullptr) estimate = *post;
+    }
+    UpdateRecord record;
+    Estimate estimate;
+  } sink;
+  auto core = make_estimator(Config::parse(testing::kScenario, "test-scenario"), GetParam());
+  Measurement last_range;
+  for (const auto& m : data.measurements) {
+    core->push(m, sink);
+    if (m.kind == SensorKind::Range) last_range = m;
+  }
+  ASSERT_EQ(core->resets(), 0);
+  const Estimate before = sink.estimate;
+  Measurement wrong = last_range;
+  wrong.utime += 1000;
+  wrong.seq += 1;
+  wrong.sensor = testing::kDepth;
+  wrong.z[RangeZ::range] += 50.0;
+  core->push(wrong, sink);
+  EXPECT_EQ(sink.record.result, FuseResult::RejectedUnknownId)
+      << static_cast<int>(sink.record.result);
+  EXPECT_EQ(sink.estimate.utime, before.utime);
+  EXPECT_EQ(sink.estimate.position, before.position);
+}
+
+// Each kind's limit on refusals in a row is a key of the section, at least 1.
+TEST(UnderwaterFuserConfig, RefusalLimitsAreSectionKeysOfAtLeastOne) {
+  for (const char* key : {"max_consecutive_range_rejections", "max_consecutive_dvl_rejections",
+                          "max_consecutive_usbl_rejections"}) {
+    std::string s = scenario_with_usbl(true);
+    s.replace(s.find("  lag: 0.3\n"), 11, "  lag: 0.3\n  " + std::string(key) + ": 0\n");
+    try {
+      make_estimator(Config::parse(s, "test-scenario"), "ekf");
+      ADD_FAILURE() << key << " = 0 was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
   }
 }
 

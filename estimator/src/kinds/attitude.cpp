@@ -31,7 +31,7 @@ const SensorKindInfo& attitude() {
       SensorKind::Attitude, "attitude", "underwater", 6,
       {{-kPi - kEps, -kPi / 2 - kEps, -2 * kPi, -35.0, -35.0, -35.0},
        {kPi + kEps, kPi / 2 + kEps, 2 * kPi, 35.0, 35.0, 35.0}},
-      decode_ahrs, nullptr};
+      decode_ahrs, nullptr, {}};
   return row;
 }
 

@@ -1,5 +1,5 @@
-// The pressure depth (m, positive down); its noise policy is the underwater fuser's
-// `depth_noise`.
+// The pressure depth (m, positive down), fused with its noise policy through the scalar
+// gate.
 #include "kfloc/depth_t.hpp"
 #include "kfloc/estimator/noise_config.hpp"
 #include "kfloc/estimator/sensor_kind_info.hpp"
@@ -17,16 +17,26 @@ Decoded decode_depth(const SensorSpec&, const void* data, int size, Measurement&
   return Decoded::Ok;
 }
 
-void read_keys(const Config& s, const Config&, int, SensorSpec&, UnderwaterSensorSettings& out) {
-  out.depth_noise = read_noise<1>(s.child("noise"));
+void read_keys(const Config& s, const Config&, int index, SensorSpec&,
+               UnderwaterSensorSettings& out) {
+  out.sensors[static_cast<std::size_t>(index)].noise = read_noise<1>(s.child("noise"));
 }
 
 }  // namespace
 
+template <class Filter>
+void depth_update(UnderwaterFuser<Filter>& fuser, const UnderwaterSensor& sensor,
+                  const Measurement& m, UpdateRecord& out) {
+  const models::DepthT<Filter::ProcessModel::N> depth;
+  const filter::Vector<1> z(m.z[DepthZ::depth]);
+  fuser.fuse(depth, z, sensor.noise_of<1>().covariance_for(depth, fuser.filter().state()), out);
+}
+KFLOC_UNDERWATER_UPDATE_INSTANCES(depth)
+
 const SensorKindInfo& depth() {
   // m, positive down; a little above the surface is noise
   static constexpr SensorKindInfo row{SensorKind::Depth, "depth", "underwater", 1,
-                                      {{-20.0}, {11000.0}}, decode_depth, read_keys};
+                                      {{-20.0}, {11000.0}}, decode_depth, read_keys, {}};
   return row;
 }
 

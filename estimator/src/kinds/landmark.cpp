@@ -47,7 +47,7 @@ constexpr double kPi = M_PI;
 const SensorKindInfo& landmark() {
   // range (m), bearing (rad)
   static constexpr SensorKindInfo row{SensorKind::Landmark, "landmark", "indoor", 2,
-                                      {{0.0, -2 * kPi}, {500.0, 2 * kPi}}, decode_lrf, nullptr};
+                                      {{0.0, -2 * kPi}, {500.0, 2 * kPi}}, decode_lrf, nullptr, {}};
   return row;
 }
 

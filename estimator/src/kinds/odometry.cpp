@@ -27,7 +27,7 @@ const SensorKindInfo& odometry() {
   // velocity (m/s), yaw rate (rad/s), wheel travel (m)
   static constexpr SensorKindInfo row{SensorKind::Odometry, "odometry", "indoor", 4,
                                       {{-10.0, -20.0, -10.0, -10.0}, {10.0, 20.0, 10.0, 10.0}},
-                                      decode_odometry, nullptr};
+                                      decode_odometry, nullptr, {}};
   return row;
 }
 

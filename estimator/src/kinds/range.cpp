@@ -37,24 +37,34 @@ Eigen::Vector3d beacon_position(const Config& scenario, int id, const Config& se
 void read_keys(const Config& s, const Config& scenario, int index, SensorSpec& spec,
                UnderwaterSensorSettings& out) {
   spec.id = s.get<int>("beacon");
-  if (out.beacons.size() >= UnderwaterSensorSettings::kMaxBeacons) {
+  if (out.count(SensorKind::Range) > UnderwaterSensorSettings::kMaxBeacons) {
     s.fail("beacon", "more than " + std::to_string(UnderwaterSensorSettings::kMaxBeacons) +
                          " beacons are not supported");
   }
-  UnderwaterSensorSettings::Beacon b;
-  b.sensor = index;
-  b.id = spec.id;
-  b.position = beacon_position(scenario, spec.id, s);
-  b.noise = read_noise<1>(s.child("noise"));
-  out.beacons.push_back(b);
+  UnderwaterSensor& beacon = out.sensors[static_cast<std::size_t>(index)];
+  beacon.id = spec.id;
+  beacon.anchor = beacon_position(scenario, spec.id, s);
+  beacon.noise = read_noise<1>(s.child("noise"));
 }
 
 }  // namespace
 
+template <class Filter>
+void range_update(UnderwaterFuser<Filter>& fuser, const UnderwaterSensor& beacon,
+                  const Measurement& m, UpdateRecord& out) {
+  const models::RangeToBeaconT<Filter::ProcessModel::N> model(beacon.anchor);
+  const filter::Vector<1> z(m.z[RangeZ::range]);
+  fuser.fuse(model, z, beacon.noise_of<1>().covariance_for(model, fuser.filter().state()), out);
+  fuser.count_refusals(out, m, false);
+}
+KFLOC_UNDERWATER_UPDATE_INSTANCES(range)
+
 const SensorKindInfo& range() {
   // m: acoustic ranges reach about 7 km
   static constexpr SensorKindInfo row{SensorKind::Range, "range", "underwater", 1,
-                                      {{0.0}, {10000.0}}, decode_range, read_keys};
+                                      {{0.0}, {10000.0}}, decode_range, read_keys,
+                                      // A filter that refuses every range has lost track.
+                                      {"max_consecutive_range_rejections", 40}};
   return row;
 }
 

@@ -1,5 +1,5 @@
-// The DVL's body velocity: decoded only with bottom lock; its noise policy is the
-// underwater fuser's `dvl_noise`.
+// The DVL's body velocity: decoded only with bottom lock, fused with its noise policy (which
+// may grow with speed) through the 3-dof gate.
 #include "kfloc/dvl_t.hpp"
 #include "kfloc/estimator/noise_config.hpp"
 #include "kfloc/estimator/sensor_kind_info.hpp"
@@ -18,17 +18,35 @@ Decoded decode_dvl(const SensorSpec&, const void* data, int size, Measurement& m
   return Decoded::Ok;
 }
 
-void read_keys(const Config& s, const Config&, int, SensorSpec&, UnderwaterSensorSettings& out) {
-  out.dvl_noise = read_noise<3>(s.child("noise"));
+void read_keys(const Config& s, const Config&, int index, SensorSpec&,
+               UnderwaterSensorSettings& out) {
+  out.sensors[static_cast<std::size_t>(index)].noise = read_noise<3>(s.child("noise"));
 }
 
 }  // namespace
 
+template <class Filter>
+void velocity_update(UnderwaterFuser<Filter>& fuser, const UnderwaterSensor& sensor,
+                     const Measurement& m, UpdateRecord& out) {
+  const models::DvlT<Filter::ProcessModel::N> dvl;
+  const filter::Vector<3> z(m.z[VelocityZ::u], m.z[VelocityZ::v], m.z[VelocityZ::w]);
+  fuser.fuse(dvl, z, sensor.noise_of<3>().covariance_for(dvl, fuser.filter().state()), out);
+  // Re-initialise with this (agreeing) sample, not the stale one.
+  fuser.count_refusals(out, m, true);
+}
+KFLOC_UNDERWATER_UPDATE_INSTANCES(velocity)
+
 const SensorKindInfo& velocity() {
   // u, v, w (m/s): DVLs track to about 9 m/s
+  // A velocity that the DVL contradicts five times in a row is wrong, not the DVL (at 5 Hz
+  // and 0.5 % outliers, five in a row by chance is a 3e-12 event): the filter is reset and
+  // re-initialises with the DVL's latest sample. The case it exists for: an outlier as the
+  // first DVL sample after initialisation, which the broad initial velocity prior cannot
+  // reject, pins the velocity, and every good sample after it is gated out.
   static constexpr SensorKindInfo row{SensorKind::Velocity, "velocity", "underwater", 3,
                                       {{-10.0, -10.0, -10.0}, {10.0, 10.0, 10.0}},
-                                      decode_dvl, read_keys};
+                                      decode_dvl, read_keys,
+                                      {"max_consecutive_dvl_rejections", 5}};
   return row;
 }
 

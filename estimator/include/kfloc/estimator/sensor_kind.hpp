@@ -1,40 +1,46 @@
 #pragma once
 // The estimator's sensor kinds: the one list of them, and the layout of each kind's
 // Measurement::z. Everything else about a kind (its name, dimension, limits, decoder and
-// configuration keys) is its row, defined with its decoder in estimator/src/kinds/<name>.cpp
-// and looked up with kind_info() (sensor_kind_info.hpp). Adding a kind: its line in the list,
-// its z layout below, and its file in src/kinds/ (docs/adding-a-sensor.md).
+// configuration keys) is its row, defined with its decoder and its update in
+// estimator/src/kinds/<name>.cpp and looked up with kind_info() (sensor_kind_info.hpp). Adding
+// a kind: its line in the list, its z layout below, and its file in src/kinds/
+// (docs/adding-a-sensor.md).
 
 #include <cstddef>
 #include <cstdint>
 
 namespace kfloc::estimator {
 
-// X(Enumerator, row): the kind, and the function kinds::<row>() (src/kinds/<row>.cpp) that
-// gives its row. The enum, the count and the table are generated from this one list, so
-// they cannot disagree; a kind without its row file fails to link.
-#define KFLOC_ESTIMATOR_SENSOR_KINDS(X)                                             \
-  X(Attitude, attitude) /* AHRS attitude: an input to the underwater process model */ \
-  X(Velocity, velocity) /* DVL body velocity */                                       \
-  X(Depth, depth)       /* pressure depth */                                          \
-  X(Range, range)       /* acoustic range to beacon `id` */                           \
-  X(Usbl, usbl)         /* USBL position fix, with the transceiver it was measured from */ \
-  X(Odometry, odometry) /* wheel odometry: the indoor motion input */                 \
-  X(Landmark, landmark) /* LRF range and bearing to landmark `id` (-1: to be associated) */
+// X(Enumerator, row, update): the kind; the function kinds::<row>() (src/kinds/<row>.cpp)
+// that gives its row; and where its measurement update is: `kind_file` for an aiding
+// measurement of the underwater model, whose update kinds::<row>_update is in the same file
+// (underwater_fuser.hpp), or `fuser` for what a fuser does itself (the AHRS attitude, the
+// underwater process model's input; the indoor robot's two kinds, indoor_fuser.hpp). The
+// enum, the count and the tables are generated from this one list, so they cannot disagree;
+// a kind without its row or update fails to link.
+#define KFLOC_ESTIMATOR_SENSOR_KINDS(X)                                                     \
+  X(Attitude, attitude, fuser)     /* AHRS attitude: an input to the underwater model */    \
+  X(Velocity, velocity, kind_file) /* DVL body velocity */                                  \
+  X(Depth, depth, kind_file)       /* pressure depth */                                     \
+  X(Range, range, kind_file)       /* acoustic range to beacon `id` */                      \
+  X(Usbl, usbl, kind_file)         /* USBL position fix, and the transceiver it is from */  \
+  X(Odometry, odometry, fuser)     /* wheel odometry: the indoor motion input */            \
+  X(Landmark, landmark, fuser)     /* LRF range and bearing to landmark `id` (-1: to find) */
 
 enum class SensorKind : std::uint8_t {
-#define KFLOC_SENSOR_KIND_ENUMERATOR(kind, row) kind,
+#define KFLOC_SENSOR_KIND_ENUMERATOR(kind, row, update) kind,
   KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ENUMERATOR)
 #undef KFLOC_SENSOR_KIND_ENUMERATOR
 };
 
-#define KFLOC_SENSOR_KIND_ONE(kind, row) +1
-inline constexpr std::size_t kSensorKindCount = 0 KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ONE);
+#define KFLOC_SENSOR_KIND_ONE(kind, row, update) +1
+inline constexpr std::size_t kSensorKindCount =
+    0 KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ONE);
 #undef KFLOC_SENSOR_KIND_ONE
 
 struct SensorKindInfo;
 namespace kinds {
-#define KFLOC_SENSOR_KIND_ROW(kind, row) const SensorKindInfo& row();
+#define KFLOC_SENSOR_KIND_ROW(kind, row, update) const SensorKindInfo& row();
 KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ROW)
 #undef KFLOC_SENSOR_KIND_ROW
 }  // namespace kinds
@@ -48,7 +54,9 @@ struct AttitudeZ { enum : std::size_t { roll, pitch, yaw, p, q, r }; };    // ra
 struct VelocityZ { enum : std::size_t { u, v, w }; };                      // body, m/s
 struct DepthZ { enum : std::size_t { depth }; };                           // m, down
 struct RangeZ { enum : std::size_t { range }; };                           // m
-struct UsblZ { enum : std::size_t { n, e, d, transceiver_n, transceiver_e, transceiver_d }; };  // NED, m
+struct UsblZ {  // NED, m
+  enum : std::size_t { n, e, d, transceiver_n, transceiver_e, transceiver_d };
+};
 struct OdometryZ { enum : std::size_t { velocity, yaw_rate, delta_left, delta_right }; };
 struct LandmarkZ { enum : std::size_t { range, bearing }; };               // m, rad
 

@@ -1,7 +1,8 @@
 #pragma once
 // A sensor kind's row of the estimator's table of kinds: everything the estimator knows about
-// the kind apart from its fusion (which is its vehicle model's fuser's). Each row is defined
-// with its decoder in estimator/src/kinds/<name>.cpp; the list of kinds is sensor_kind.hpp.
+// the kind apart from its update. Each row is defined with its decoder, and an underwater
+// kind's update (underwater_fuser.hpp), in estimator/src/kinds/<name>.cpp; the list of kinds
+// is sensor_kind.hpp.
 
 #include <string>
 #include <vector>
@@ -19,9 +20,17 @@ struct UnderwaterSensorSettings;  // underwater_fuser.hpp
 using DecodeFn = Decoded (*)(const SensorSpec& spec, const void* data, int size, Measurement& m,
                              DecodedMessage& out);
 // Reads the kind's own keys of the sensor entry `sensor` (index `index` in the estimator's
-// sensors; the beacons and the like from `scenario`) into the spec and the fuser's settings.
+// sensors; the beacons and the like from `scenario`) into the spec and its entry
+// settings.sensors[index], whose kind is set.
 using UnderwaterKeysFn = void (*)(const Config& sensor, const Config& scenario, int index,
                                   SensorSpec& spec, UnderwaterSensorSettings& settings);
+
+// A kind's limit on gate refusals in a row (UnderwaterParamsT::max_consecutive_rejections):
+// the estimator section's key that sets it, and its default; no key: not limited.
+struct RejectionLimit {
+  const char* key = nullptr;
+  int default_limit = 0;
+};
 
 struct SensorKindInfo {
   SensorKind kind;
@@ -33,6 +42,7 @@ struct SensorKindInfo {
   // The kind's keys for the underwater model; nullptr: none, or read by the model's own
   // builder (the indoor model's two kinds, which it does not share).
   UnderwaterKeysFn read_underwater_keys;
+  RejectionLimit rejection_limit;
 };
 
 const SensorKindInfo& kind_info(SensorKind kind);

@@ -1,27 +1,35 @@
 #pragma once
 // The underwater vehicle as the fusion engine sees it (state and equations: docs/models.md).
 // AHRS attitude is the process model's input (held between AHRS samples); DVL, depth,
-// ranges and USBL fixes are measurement updates, each with its noise policy and chi-square
-// gate. Initialisation: trilateration from the latest range of at least three beacons (within
-// `init_window`) and the latest depth, or else the latest USBL fix; velocity from the latest
-// DVL sample; sensor-error states (N = 11) start at zero with their stationary variance.
-// A filter that keeps rejecting every range (it lost track) or fails numerically is reset
-// and initialised again; resets() counts it.
+// ranges and USBL fixes are measurement updates, each kind's in its own file
+// (src/kinds/<name>.cpp: its noise policy, its chi-square gate, its run of refusals), called
+// through the table the list of kinds generates. Initialisation: trilateration from the
+// latest range of at least three beacons (within `init_window`) and the latest depth, or
+// else the latest USBL fix; velocity from the latest DVL sample; sensor-error states
+// (N = 11) start at zero with their stationary variance. A filter that keeps rejecting a
+// kind's measurements (it lost track) or fails numerically is reset and initialised again;
+// resets() counts it.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <variant>
 #include <vector>
 
 #include "kfloc/estimator/fuse_innovation.hpp"
 #include "kfloc/estimator/fusion_records.hpp"
+#include "kfloc/estimator/measurement.hpp"
+#include "kfloc/filter/ekf.hpp"
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
 #include "kfloc/filter/measurement_noise.hpp"
+#include "kfloc/filter/ukf.hpp"
 #include "kfloc/models/rotation_cache.hpp"
 #include "kfloc/models/trilateration.hpp"
 #include "kfloc/models/underwater_measurements.hpp"
@@ -29,28 +37,40 @@
 
 namespace kfloc::estimator {
 
-// What the underwater sensors' entries configure, each kind's keys read into it by its row
-// of the table of kinds (estimator/src/kinds/<name>.cpp). Independent of the state
-// dimension, so that the kinds read it without knowing the filter.
+// One sensor entry of the underwater estimator as its kind's update uses it, read from the
+// entry by the kind's row (read_underwater_keys, src/kinds/<name>.cpp).
+struct UnderwaterSensor {
+  SensorKind kind = SensorKind::Attitude;
+  int id = 0;                                        // a beacon's id
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // what it measures from: a beacon's position
+  // Its noise policy over z (the USBL's over slant range, azimuth and elevation, from which
+  // R on the fix follows by the geometry); none for the AHRS, the process model's input.
+  std::variant<std::monostate, filter::MeasurementNoise<1>, filter::MeasurementNoise<3>> noise;
+
+  template <int M>
+  const filter::MeasurementNoise<M>& noise_of() const {
+    return std::get<filter::MeasurementNoise<M>>(noise);
+  }
+};
+
+// The underwater estimator's sensor entries by index (the order of the section's `sensors`).
+// Independent of the state dimension, so that the kinds' rows read them without knowing the
+// filter.
 struct UnderwaterSensorSettings {
   static constexpr int kMaxBeacons = 8;
-  filter::MeasurementNoise<3> dvl_noise = filter::MeasurementNoise<3>::fixed(
-      filter::Covariance<3>::Identity() * 0.01);
-  filter::MeasurementNoise<1> depth_noise =
-      filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.04);
-  // Beacons by sensor index: position and noise of each range sensor.
-  struct Beacon {
-    int sensor = -1;
-    int id = 0;
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();
-    filter::MeasurementNoise<1> noise =
-        filter::MeasurementNoise<1>::fixed(filter::Covariance<1>::Identity() * 0.01);
-  };
-  std::vector<Beacon> beacons;
-  // USBL: Sigma over (slant range m, azimuth rad, elevation rad); R on the fix follows from
-  // the geometry (models::UsblFixT::covariance).
-  filter::Covariance<3> usbl_noise = filter::Covariance<3>(
-      Eigen::Vector3d(0.01, 1e-4, 1e-4).asDiagonal());
+  std::vector<UnderwaterSensor> sensors;
+
+  int count(SensorKind kind) const {
+    const auto of_kind = [kind](const UnderwaterSensor& s) { return s.kind == kind; };
+    return static_cast<int>(std::count_if(sensors.begin(), sensors.end(), of_kind));
+  }
+  // The index of the first entry of `kind`, or -1.
+  int first(SensorKind kind) const {
+    for (std::size_t i = 0; i < sensors.size(); ++i) {
+      if (sensors[i].kind == kind) return static_cast<int>(i);
+    }
+    return -1;
+  }
 };
 
 // N: the state dimension of models::UnderwaterProcessT (6, or 11 with sensor errors).
@@ -63,19 +83,46 @@ struct UnderwaterParamsT : UnderwaterSensorSettings {
   Utime init_window = 1000000;      // us: ranges older than this are not used to initialise
   double init_velocity_sigma = 0.5; // m/s, when no DVL sample is at hand
   double init_position_sigma_floor = 0.2;  // m, added to the trilateration covariance
-  int max_consecutive_range_rejections = 40;  // then the filter is reset
-  // A velocity that the DVL contradicts this many times in a row is wrong, not the DVL (at
-  // 5 Hz and 0.5 % outliers, five in a row by chance is a 3e-12 event): the filter is reset
-  // and re-initialises with the DVL's latest sample. The case it exists for: an outlier as
-  // the first DVL sample after initialisation, which the broad initial velocity prior
-  // cannot reject, pins the velocity, and every good sample after it is gated out.
-  int max_consecutive_dvl_rejections = 5;
-  // The same for USBL fixes (1 Hz, 1-2 % outliers): a filter that refuses this many in a row
-  // has lost track (without beacons nothing else would bring it back); it is reset and
-  // re-initialises from the fix.
-  int max_consecutive_usbl_rejections = 5;
+  // Per kind: a filter that refuses this many of the kind's measurements in a row has lost
+  // track and is reset (0: never). Each kind's row gives its default and its key
+  // (SensorKindInfo::rejection_limit).
+  std::array<int, kSensorKindCount> max_consecutive_rejections{};
 };
 using UnderwaterParams = UnderwaterParamsT<models::uw::kStateDim>;
+
+template <class Filter>
+class UnderwaterFuser;
+
+// The update of each kind whose list entry says `kind_file` (sensor_kind.hpp), defined in the
+// kind's file src/kinds/<row>.cpp for every filter of KFLOC_UNDERWATER_FILTERS: called with
+// the filter predicted to the measurement's time and the measurement's sensor entry.
+namespace kinds {
+#define KFLOC_UNDERWATER_UPDATE_kind_file(row)                                                 \
+  template <class Filter>                                                                      \
+  void row##_update(UnderwaterFuser<Filter>& fuser, const UnderwaterSensor& sensor,            \
+                    const Measurement& m, UpdateRecord& out);
+#define KFLOC_UNDERWATER_UPDATE_fuser(row)
+#define KFLOC_UNDERWATER_UPDATE_DECLARATION(kind, row, update) KFLOC_UNDERWATER_UPDATE_##update(row)
+KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_UPDATE_DECLARATION)
+#undef KFLOC_UNDERWATER_UPDATE_DECLARATION
+#undef KFLOC_UNDERWATER_UPDATE_fuser
+#undef KFLOC_UNDERWATER_UPDATE_kind_file
+}  // namespace kinds
+
+// The filters the underwater estimator builds (underwater_estimator.cpp: EKF or UKF of the
+// three state dimensions); each kind's file compiles its update for these with
+// KFLOC_UNDERWATER_UPDATE_INSTANCES(row).
+#define KFLOC_UNDERWATER_UPDATE_INSTANCE(row, filter_type, n)                                  \
+  template void row##_update<filter::filter_type<models::UnderwaterProcessT<n>>>(             \
+      UnderwaterFuser<filter::filter_type<models::UnderwaterProcessT<n>>>&,                    \
+      const UnderwaterSensor&, const Measurement&, UpdateRecord&);
+#define KFLOC_UNDERWATER_UPDATE_INSTANCES(row)                                                 \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ekf, models::uw::kStateDim)                            \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ukf, models::uw::kStateDim)                            \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ekf, models::uw::kSensorErrorStateDim)                 \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ukf, models::uw::kSensorErrorStateDim)                 \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ekf, models::uw::kAttitudeErrorStateDim)               \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ukf, models::uw::kAttitudeErrorStateDim)
 
 template <class Filter>
 class UnderwaterFuser {
@@ -88,8 +135,20 @@ class UnderwaterFuser {
       : prototype_(prototype),
         filter_(prototype),
         params_(std::move(params)),
-        gate3_(params_.gate_probability),
-        scalar_gate_(params_.gate_probability) {
+        gates_(params_.gate_probability, params_.gate_probability, params_.gate_probability,
+               params_.gate_probability, params_.gate_probability, params_.gate_probability),
+        dvl_sensor_(params_.first(SensorKind::Velocity)),
+        depth_sensor_(params_.first(SensorKind::Depth)),
+        usbl_sensor_(params_.first(SensorKind::Usbl)) {
+    for (std::size_t i = 0; i < params_.sensors.size(); ++i) {
+      if (params_.sensors[i].kind == SensorKind::Range) {
+        beacon_sensors_.push_back(static_cast<int>(i));
+      }
+    }
+    if (beacon_sensors_.size() > latest_range_.size()) {
+      throw std::invalid_argument("more than " + std::to_string(Params::kMaxBeacons) +
+                                  " beacons are not supported");
+    }
     latest_range_.fill(Sample{});
   }
 
@@ -115,6 +174,11 @@ class UnderwaterFuser {
     return names;
   }
 
+  // Whether measurements of `kind` are updates of this fuser (kinds::<row>_update).
+  static bool updates(SensorKind kind) {
+    return kUpdates[static_cast<std::size_t>(kind)] != nullptr;
+  }
+
   bool initialized() const { return initialized_; }
   Utime time() const { return time_; }
   std::int64_t resets() const { return resets_; }
@@ -128,8 +192,7 @@ class UnderwaterFuser {
     bool have_attitude = false, initialized = false;
     Utime time = 0;
     std::int64_t resets = 0;
-    int consecutive_range_rejections = 0, consecutive_dvl_rejections = 0;
-    int consecutive_usbl_rejections = 0;
+    std::array<int, kSensorKindCount> rejection_runs{};
     // The initialisation's samples (a third of the snapshot) change only while the filter is
     // not initialised: a slot of the engine's history copies them only when its version is
     // not the fuser's. A version number is never given to two different sets of samples.
@@ -144,9 +207,7 @@ class UnderwaterFuser {
     s.initialized = initialized_;
     s.time = time_;
     s.resets = resets_;
-    s.consecutive_range_rejections = consecutive_range_rejections_;
-    s.consecutive_dvl_rejections = consecutive_dvl_rejections_;
-    s.consecutive_usbl_rejections = consecutive_usbl_rejections_;
+    s.rejection_runs = rejection_runs_;
     if (s.samples_version != samples_version_) {
       s.samples_version = samples_version_;
       s.latest_dvl = latest_dvl_;
@@ -163,9 +224,7 @@ class UnderwaterFuser {
     initialized_ = s.initialized;
     time_ = s.time;
     resets_ = s.resets;
-    consecutive_range_rejections_ = s.consecutive_range_rejections;
-    consecutive_dvl_rejections_ = s.consecutive_dvl_rejections;
-    consecutive_usbl_rejections_ = s.consecutive_usbl_rejections;
+    rejection_runs_ = s.rejection_runs;
     if (samples_version_ != s.samples_version) {
       samples_version_ = s.samples_version;
       latest_dvl_ = s.latest_dvl;
@@ -202,44 +261,44 @@ class UnderwaterFuser {
       reset();
       return;
     }
-    switch (m.kind) {
-      case SensorKind::Velocity: {
-        const filter::Vector<3> z(m.z[VelocityZ::u], m.z[VelocityZ::v], m.z[VelocityZ::w]);
-        fuse(dvl_, z, params_.dvl_noise.covariance_for(dvl_, filter_.state()), gate3_, out);
-        // Re-initialise with this (agreeing) sample, not the stale one.
-        count_refusals(out, consecutive_dvl_rejections_, params_.max_consecutive_dvl_rejections, &m);
-        break;
+    // Each kind's update is in its file (src/kinds/<name>.cpp); a measurement of a sensor this
+    // estimator does not have, or of a kind it does not fuse, changes nothing.
+    if (m.sensor < 0 || static_cast<std::size_t>(m.sensor) >= params_.sensors.size() ||
+        params_.sensors[static_cast<std::size_t>(m.sensor)].kind != m.kind) {
+      out.result = FuseResult::RejectedUnknownId;
+      return;
+    }
+    const UpdateFn update = kUpdates[static_cast<std::size_t>(m.kind)];
+    if (update == nullptr) {
+      out.result = FuseResult::RejectedInvalid;
+      return;
+    }
+    update(*this, params_.sensors[static_cast<std::size_t>(m.sensor)], m, out);
+  }
+
+  // For the kinds' updates: fuses z of `model` with noise R through the gate of its
+  // dimension into the filter.
+  template <class Meas>
+  void fuse(const Meas& model, const filter::Vector<Meas::M>& z,
+            const filter::Covariance<Meas::M>& R, UpdateRecord& out) {
+    fuse_innovation(filter_, filter_.innovate(model, z, R, gate<Meas::M>()), out);
+  }
+
+  // For the kinds' updates: one kind's run of gate refusals. More than the kind's
+  // max_consecutive_rejections in a row and the filter, not the sensor, is wrong: it is reset,
+  // and with `reinitialise_from_it` re-initialises from `m` (an agreeing sample, not a stale
+  // one), else from whatever the initialisation gathers next. A fused sample ends the run.
+  void count_refusals(const UpdateRecord& out, const Measurement& m, bool reinitialise_from_it) {
+    const auto kind = static_cast<std::size_t>(m.kind);
+    int& run = rejection_runs_[kind];
+    const int limit = params_.max_consecutive_rejections[kind];
+    if (out.result == FuseResult::RejectedGate) {
+      if (limit > 0 && ++run > limit) {
+        reset();
+        if (reinitialise_from_it) remember(m);
       }
-      case SensorKind::Depth: {
-        const filter::Vector<1> z(m.z[DepthZ::depth]);
-        fuse(depth_, z, params_.depth_noise.covariance_for(depth_, filter_.state()), scalar_gate_,
-             out);
-        break;
-      }
-      case SensorKind::Range: {
-        const auto* beacon = beacon_for(m.sensor);
-        if (beacon == nullptr) {
-          out.result = FuseResult::RejectedUnknownId;
-          return;
-        }
-        const models::RangeToBeaconT<N> model(beacon->position);
-        const filter::Vector<1> z(m.z[RangeZ::range]);
-        fuse(model, z, beacon->noise.covariance_for(model, filter_.state()), scalar_gate_, out);
-        count_refusals(out, consecutive_range_rejections_,
-                       params_.max_consecutive_range_rejections, nullptr);
-        break;
-      }
-      case SensorKind::Usbl: {
-        const models::UsblFixT<N> fix(Eigen::Vector3d(m.z[UsblZ::transceiver_n],
-                                                      m.z[UsblZ::transceiver_e],
-                                                      m.z[UsblZ::transceiver_d]));
-        const filter::Vector<3> z(m.z[UsblZ::n], m.z[UsblZ::e], m.z[UsblZ::d]);
-        fuse(fix, z, fix.covariance(filter_.state(), params_.usbl_noise), gate3_, out);
-        count_refusals(out, consecutive_usbl_rejections_, params_.max_consecutive_usbl_rejections, &m);
-        break;
-      }
-      default:
-        out.result = FuseResult::RejectedInvalid;
+    } else if (out.result == FuseResult::Fused) {
+      run = 0;
     }
   }
 
@@ -262,25 +321,27 @@ class UnderwaterFuser {
     if (initialized_) ++resets_;
     initialized_ = false;
     filter_ = prototype_;
-    consecutive_range_rejections_ = 0;
-    consecutive_dvl_rejections_ = 0;
-    consecutive_usbl_rejections_ = 0;
+    rejection_runs_.fill(0);
   }
 
  private:
-  // One sensor's run of gate refusals: more than `limit` in a row and the filter, not the
-  // sensor, is wrong: it is reset, and re-initialises from `reinitialise_from` when given
-  // (else from whatever the initialisation gathers next). A fused sample ends the run.
-  void count_refusals(const UpdateRecord& out, int& run, int limit,
-                      const Measurement* reinitialise_from) {
-    if (out.result == FuseResult::RejectedGate) {
-      if (++run > limit) {
-        reset();
-        if (reinitialise_from != nullptr) remember(*reinitialise_from);
-      }
-    } else if (out.result == FuseResult::Fused) {
-      run = 0;
-    }
+  using UpdateFn = void (*)(UnderwaterFuser&, const UnderwaterSensor&, const Measurement&,
+                           UpdateRecord&);
+  // Indexed by SensorKind, from the list: kinds::<row>_update, or nullptr for what the fuser
+  // does itself (the attitude input) or does not take (the indoor kinds).
+#define KFLOC_UNDERWATER_UPDATE_kind_file(row) &kinds::row##_update<Filter>,
+#define KFLOC_UNDERWATER_UPDATE_fuser(row) nullptr,
+#define KFLOC_UNDERWATER_UPDATE_ENTRY(kind, row, update) KFLOC_UNDERWATER_UPDATE_##update(row)
+  static constexpr UpdateFn kUpdates[] = {
+      KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_UPDATE_ENTRY)};
+#undef KFLOC_UNDERWATER_UPDATE_ENTRY
+#undef KFLOC_UNDERWATER_UPDATE_fuser
+#undef KFLOC_UNDERWATER_UPDATE_kind_file
+  static_assert(std::size(kUpdates) == kSensorKindCount);
+
+  template <int M>
+  const filter::ChiSquareGate<M>& gate() const {
+    return std::get<M - 1>(gates_);
   }
 
   // The estimate of filter f at t.
@@ -299,17 +360,12 @@ class UnderwaterFuser {
     }
   }
 
-  const typename Params::Beacon* beacon_for(int sensor) const {
-    for (const auto& b : params_.beacons) {
-      if (b.sensor == sensor) return &b;
-    }
-    return nullptr;
+  const UnderwaterSensor& sensor(int index) const {
+    return params_.sensors[static_cast<std::size_t>(index)];
   }
-
-  template <class Meas, int M>
-  void fuse(const Meas& meas, const filter::Vector<M>& z, const filter::Covariance<M>& R,
-            const filter::ChiSquareGate<M>& gate, UpdateRecord& out) {
-    fuse_innovation(filter_, filter_.innovate(meas, z, R, gate), out);
+  // Read only when a DVL sample is at hand, so only with a DVL.
+  const filter::MeasurementNoise<3>& dvl_noise() const {
+    return sensor(dvl_sensor_).template noise_of<3>();
   }
 
   // Predicts `f` from time `from` to `to` with attitude `input` held, in steps of at most
@@ -337,8 +393,8 @@ class UnderwaterFuser {
     } else if (m.kind == SensorKind::Depth) {
       latest_depth_ = Sample{m.utime, true, {m.z[0], 0.0, 0.0}};
     } else if (m.kind == SensorKind::Range) {
-      for (std::size_t i = 0; i < params_.beacons.size() && i < latest_range_.size(); ++i) {
-        if (params_.beacons[i].sensor == m.sensor) latest_range_[i] = Sample{m.utime, true, {m.z[0]}};
+      for (std::size_t i = 0; i < beacon_sensors_.size(); ++i) {
+        if (beacon_sensors_[i] == m.sensor) latest_range_[i] = Sample{m.utime, true, {m.z[0]}};
       }
     } else if (m.kind == SensorKind::Usbl) {
       previous_usbl_ = latest_usbl_;
@@ -354,15 +410,17 @@ class UnderwaterFuser {
   bool initial_position(Utime now, Eigen::Vector3d& position, Eigen::Matrix3d& covariance) const {
     // Runs until the first fix only: the vector here is the one allocation outside set-up.
     std::vector<models::BeaconRange> ranges;
-    for (std::size_t i = 0; i < params_.beacons.size() && i < latest_range_.size(); ++i) {
+    for (std::size_t i = 0; i < beacon_sensors_.size(); ++i) {
       const Sample& s = latest_range_[i];
       if (!s.valid || now - s.utime > params_.init_window) continue;
-      ranges.push_back({params_.beacons[i].position, s.z[0],
-                        std::sqrt(params_.beacons[i].noise.covariance(s.z[0])(0, 0))});
+      const UnderwaterSensor& beacon = sensor(beacon_sensors_[i]);
+      ranges.push_back({beacon.anchor, s.z[0],
+                        std::sqrt(beacon.noise_of<1>().covariance(s.z[0])(0, 0))});
     }
     if (ranges.size() >= 3) {
-      const auto fix = models::trilaterate(ranges, latest_depth_.z[0],
-                                           std::sqrt(params_.depth_noise.base()(0, 0)));
+      const double depth_sigma =
+          std::sqrt(sensor(depth_sensor_).template noise_of<1>().base()(0, 0));
+      const auto fix = models::trilaterate(ranges, latest_depth_.z[0], depth_sigma);
       if (fix.ok()) {
         position = fix.position;
         covariance = fix.covariance;
@@ -387,7 +445,7 @@ class UnderwaterFuser {
     filter::State<N> at = filter::State<N>::Zero();
     at.template head<3>() = Eigen::Vector3d(u.z[0], u.z[1], u.z[2]);
     position = at.template head<3>();
-    covariance = fix.covariance(at, params_.usbl_noise);
+    covariance = fix.covariance(at, sensor(usbl_sensor_).template noise_of<3>().base());
   }
 
   // One fix cannot be told from an outlier (a 1-2 % wrong detection is metres off), so the
@@ -403,12 +461,12 @@ class UnderwaterFuser {
     if (latest_dvl_.valid && latest_usbl_.utime - latest_dvl_.utime <= params_.init_window) {
       const Eigen::Vector3d v(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
       moved = input_.rotation() * v * dt;
-      velocity_sigma = std::sqrt(params_.dvl_noise.covariance(v.norm()).diagonal().maxCoeff());
+      velocity_sigma = std::sqrt(dvl_noise().covariance(v.norm()).diagonal().maxCoeff());
     }
     const Eigen::Vector3d d = latest - previous - moved;
     const Eigen::Matrix3d S = latest_covariance + previous_covariance +
                               Eigen::Matrix3d::Identity() * (velocity_sigma * velocity_sigma * dt * dt);
-    return gate3_.accepts(d.dot(S.ldlt().solve(d)));
+    return gate<3>().accepts(d.dot(S.ldlt().solve(d)));
   }
 
   void try_initialize(Utime now) {
@@ -432,7 +490,7 @@ class UnderwaterFuser {
       x0.template segment<3>(models::uw::kU) =
           Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
       // At the measured speed: a speed-dependent DVL noise is larger than its base.
-      P0.template block<3, 3>(models::uw::kU, models::uw::kU) = params_.dvl_noise.covariance(
+      P0.template block<3, 3>(models::uw::kU, models::uw::kU) = dvl_noise().covariance(
           Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]).norm());
     } else {
       P0.template block<3, 3>(models::uw::kU, models::uw::kU) =
@@ -447,19 +505,22 @@ class UnderwaterFuser {
   Filter prototype_;
   Filter filter_;
   Params params_;
-  models::DvlT<N> dvl_;
-  models::DepthT<N> depth_;
-  filter::ChiSquareGate<3> gate3_;  // the DVL's and the USBL's (same dof, same probability)
-  filter::ChiSquareGate<1> scalar_gate_;
+  // A chi-square gate per measurement dimension, all at the section's probability.
+  std::tuple<filter::ChiSquareGate<1>, filter::ChiSquareGate<2>, filter::ChiSquareGate<3>,
+             filter::ChiSquareGate<4>, filter::ChiSquareGate<5>, filter::ChiSquareGate<6>>
+      gates_;
+  static_assert(std::tuple_size_v<decltype(gates_)> == Measurement::kMaxDim);
+  // The sensors the initialisation reads (indices into params_.sensors; -1: none): the first
+  // DVL, depth and USBL, and every beacon in the section's order.
+  int dvl_sensor_, depth_sensor_, usbl_sensor_;
+  std::vector<int> beacon_sensors_;
   models::Attitude input_;
   models::RotationCache rotations_;  // of the AHRS samples, for the rewinds' second pass
   bool have_attitude_ = false;
   bool initialized_ = false;
   Utime time_ = 0;
   std::int64_t resets_ = 0;
-  int consecutive_range_rejections_ = 0;
-  int consecutive_dvl_rejections_ = 0;
-  int consecutive_usbl_rejections_ = 0;
+  std::array<int, kSensorKindCount> rejection_runs_{};  // by kind: gate refusals in a row
   Sample latest_dvl_, latest_depth_, latest_usbl_, previous_usbl_;
   std::array<Sample, Params::kMaxBeacons> latest_range_;
   std::uint64_t samples_version_ = 0;   // of the samples above
