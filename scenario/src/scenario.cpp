@@ -105,8 +105,8 @@ const Beacon& Scenario::beacon(int id) const {
 
 Eigen::Vector3d Scenario::anchor_position(const SensorParams& sensor) const {
   if (sensor.kind == SensorKind::range) return beacon(sensor.beacon_id).position;
-  if (sensor.kind == SensorKind::usbl) return usbl.transceiver;
-  return Eigen::Vector3d::Zero();
+  const auto& station = stations[static_cast<std::size_t>(sensor.kind)];
+  return station ? *station : Eigen::Vector3d::Zero();
 }
 
 Scenario load_scenario(const std::string& path) {
@@ -134,10 +134,14 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
     s.sound_speed = root.get_positive("sound_speed", s.sound_speed);
     s.mission = read_mission(root.child("mission"));
     s.beacons = read_beacons(root);
-    if (const auto usbl = root.optional_child("usbl")) {
-      s.usbl.present = true;
-      s.usbl.transceiver = usbl->get_vector("transceiver", 3);
-      if (!s.usbl.transceiver.allFinite()) usbl->fail("transceiver", "must be finite");
+  }
+  for (const SensorKindRow& row : kSensorKinds) {
+    if (row.indoor != s.indoor() || row.station.section.empty()) continue;
+    if (const auto station = root.optional_child(std::string(row.station.section))) {
+      const std::string key(row.station.position);
+      const Eigen::VectorXd position = station->get_vector(key, 3);
+      if (!position.allFinite()) station->fail(key, "must be finite");
+      s.stations[static_cast<std::size_t>(row.kind)] = Eigen::Vector3d(position);
     }
   }
 
@@ -165,21 +169,27 @@ Scenario parse_scenario(const std::string& text, const std::string& origin,
   }
 
   // The vehicle's sensors in the order of the table of kinds: one of each of its kinds, one
-  // of a numbered kind per beacon, and the USBL when the scenario has its transceiver.
+  // of a numbered kind per beacon, and one measured from a station when the scenario places
+  // the station (the USBL's transceiver).
   std::vector<std::string> names;
   for (const SensorKindRow& row : kSensorKinds) {
     if (row.indoor != s.indoor()) continue;
     const std::string kind(row.name);
     if (row.numbered) {
       for (const auto& b : s.beacons) names.push_back(kind + std::to_string(b.id));
-    } else if (row.kind != SensorKind::usbl || s.usbl.present) {
+    } else if (row.station.section.empty() || s.stations[static_cast<std::size_t>(row.kind)]) {
       names.push_back(kind);
     }
   }
   std::optional<Config> preset_sensors;
   if (preset) preset_sensors = preset->child("sensors");
-  // A preset describes the USBL for the scenarios that have a ship with one.
-  if (preset_sensors && !s.usbl.present) preset_sensors->ignore("usbl");
+  // A preset describes a sensor with a station (the USBL) for the scenarios that place one.
+  for (const SensorKindRow& row : kSensorKinds) {
+    if (preset_sensors && !row.station.section.empty() &&
+        !s.stations[static_cast<std::size_t>(row.kind)]) {
+      preset_sensors->ignore(std::string(row.name));
+    }
+  }
   for (const auto& sensor_name : names) {
     SensorParams p = default_params(sensor_name);
     p.odometry.wheel_radius = s.robot.wheel_radius;  // the odometry's nominal geometry
@@ -238,7 +248,12 @@ std::string resolved_yaml(const Scenario& s) {
       beacons.push_back(beacon);
     }
     doc["beacons"] = beacons;
-    if (s.usbl.present) doc["usbl"]["transceiver"] = yaml_list(s.usbl.transceiver);
+  }
+  for (const SensorKindRow& row : kSensorKinds) {
+    if (const auto& station = s.stations[static_cast<std::size_t>(row.kind)]) {
+      const std::string section(row.station.section), key(row.station.position);
+      doc[section][key] = yaml_list(*station);
+    }
   }
   doc["sensors"]["preset"] = "none";
   doc["sensors"]["resolved_from"] = s.preset;

@@ -100,7 +100,7 @@ TEST(SensorSampler, MeasurementsAtJitteredInstantsWithTimeOfFlightLatency) {
 // the transceiver (noise-free, the true position).
 TEST(SensorSampler, UsblPublishesThePositionItsSphericalMeasurementGives) {
   Scenario s = underwater_scenario();
-  const Eigen::Vector3d transceiver = s.usbl.transceiver;
+  const Eigen::Vector3d transceiver = s.anchor_position(s.sensor("usbl"));
   const auto truth = truth_run(s, 2001);  // 20 s
   const Eigen::VectorXd clean = clean_measurement(SensorKind::usbl, truth[500], transceiver);
   EXPECT_LT((transceiver + usbl_offset(clean[0], clean[1], clean[2]) - truth[500].position).norm(), 1e-12);

@@ -9,7 +9,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,13 +28,6 @@ struct Beacon {
   Eigen::Vector3d position;   // world NED, m
 };
 
-// A ship on station with a USBL transceiver (underwater, optional `usbl:` section): its
-// sensor is `usbl`, the vehicle's position fix measured from the transceiver head.
-struct UsblStation {
-  bool present = false;
-  Eigen::Vector3d transceiver = Eigen::Vector3d::Zero();  // world NED, m
-};
-
 struct Scenario {
   std::string vehicle = "underwater";  // "underwater" or "indoor" (truth_t.vehicle)
   std::string name;
@@ -43,7 +38,9 @@ struct Scenario {
   double sound_speed = 1500.0;     // m/s
   MissionSpec mission;        // underwater
   std::vector<Beacon> beacons;     // underwater
-  UsblStation usbl;                // underwater
+  // By kind: the station a kind measures from (SensorKindRow::station, e.g. the USBL's
+  // transceiver), where the scenario places one; a kind without it has no sensor.
+  std::array<std::optional<Eigen::Vector3d>, kSensorKindCount> stations;
   FloorPlan world;            // indoor
   RouteSpec route;            // indoor
   RobotSpec robot;            // indoor
@@ -62,8 +59,8 @@ struct Scenario {
   // Throws std::invalid_argument listing the known sensors when `name` is not one.
   const SensorParams& sensor(const std::string& name) const;
   const Beacon& beacon(int id) const;
-  // The fixed point a sensor measures from: a range's beacon, the USBL's transceiver (zero
-  // for the other sensors).
+  // The fixed point a sensor measures from: a range's beacon, its kind's station (the USBL's
+  // transceiver); zero for the other sensors.
   Eigen::Vector3d anchor_position(const SensorParams& sensor) const;
 };
 

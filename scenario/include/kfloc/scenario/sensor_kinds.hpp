@@ -28,6 +28,13 @@ inline constexpr std::size_t kSensorKindCount =
 
 inline constexpr std::size_t kMaxChannels = 6;
 
+// A station a kind measures from, placed by the scenario: its section and the key of its
+// position in it (`usbl: {transceiver: [n, e, d]}`, world NED, m).
+struct Station {
+  std::string_view section;  // empty: the kind has no station
+  std::string_view position;
+};
+
 struct SensorKindRow {
   SensorKind kind;
   std::string_view name;  // the sensor's name (with `numbered`: its prefix)
@@ -41,19 +48,22 @@ struct SensorKindRow {
   // default).
   bool time_of_flight;
   bool indoor;  // a sensor of the indoor robot (its own keys: indoor_sensor_params.hpp)
+  // Measured from a station: the sensor exists only in a scenario that places it.
+  Station station;
 };
 
 // In the order of the list above.
 inline constexpr std::array<SensorKindRow, kSensorKindCount> kSensorKinds{{
-    {SensorKind::dvl, "dvl", 3, {"u", "v", "w"}, {}, false, false, false},
+    {SensorKind::dvl, "dvl", 3, {"u", "v", "w"}, {}, false, false, false, {}},
     {SensorKind::ahrs, "ahrs", 6, {"roll", "pitch", "yaw", "p", "q", "r"},
-     {true, true, true}, false, false, false},
-    {SensorKind::depth, "depth", 1, {"depth"}, {}, false, false, false},
-    {SensorKind::range, "range", 1, {"range"}, {}, true, true, false},
+     {true, true, true}, false, false, false, {}},
+    {SensorKind::depth, "depth", 1, {"depth"}, {}, false, false, false, {}},
+    {SensorKind::range, "range", 1, {"range"}, {}, true, true, false, {}},
+    // A ship on station with a USBL transceiver: the vehicle's fix measured from its head.
     {SensorKind::usbl, "usbl", 3, {"range", "azimuth", "elevation"}, {false, true, true},
-     false, true, false},
-    {SensorKind::odometry, "odometry", 2, {"left", "right"}, {}, false, false, true},
-    {SensorKind::lrf, "lrf", 2, {"range", "bearing"}, {false, true}, false, false, true},
+     false, true, false, {"usbl", "transceiver"}},
+    {SensorKind::odometry, "odometry", 2, {"left", "right"}, {}, false, false, true, {}},
+    {SensorKind::lrf, "lrf", 2, {"range", "bearing"}, {false, true}, false, false, true, {}},
 }};
 
 constexpr const SensorKindRow& kind_row(SensorKind kind) {
