@@ -12,6 +12,7 @@ add_library(kfloc_sensors
   src/correlated_noise.cpp
   src/outliers.cpp
   src/bias.cpp
+  src/unit_errors.cpp
   src/sensor_models.cpp
   src/noise_channel.cpp
   src/measurement_source.cpp

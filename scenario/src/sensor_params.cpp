@@ -89,6 +89,7 @@ void read_outliers(const Config& c, SensorParams& p) {
 void read_bias(const Config& c, SensorParams& p) {
   auto& b = p.bias;
   b.constant = per_channel(c, "constant", p.channels(), b.constant, false);
+  b.constant_sigma = per_channel(c, "constant_sigma", p.channels(), b.constant_sigma, true);
   b.gauss_markov_sigma = per_channel(c, "gauss_markov_sigma", p.channels(),
                                      b.gauss_markov_sigma, true);
   b.gauss_markov_tau = c.get_positive("gauss_markov_tau", b.gauss_markov_tau);
@@ -140,6 +141,7 @@ SensorParams default_params(const std::string& sensor_name) {
   p.correlated.sigma = Eigen::VectorXd::Zero(n);
   p.correlated.group = kind_name(p.kind);
   p.bias.constant = Eigen::VectorXd::Zero(n);
+  p.bias.constant_sigma = Eigen::VectorXd::Zero(n);
   p.bias.gauss_markov_sigma = Eigen::VectorXd::Zero(n);
   p.resolution = Eigen::VectorXd::Zero(n);
   p.time_of_flight = row.time_of_flight;
@@ -182,6 +184,12 @@ SensorParams read_sensor_params(const Config& c, SensorParams p) {
   if (!(p.scale_factor > -1.0 && p.scale_factor < 1.0)) {
     c.fail("scale_factor", "must be in (-1, 1) (a fraction: 0.003 = 0.3 %)");
   }
+  p.scale_factor_sigma = c.get_nonnegative("scale_factor_sigma", p.scale_factor_sigma);
+  // A draw beyond (-1, 1) would flip or null the measurement: keep 6 sigma inside.
+  if (!(std::abs(p.scale_factor) + 6.0 * p.scale_factor_sigma < 1.0)) {
+    c.fail("scale_factor_sigma",
+           "must be finite and keep scale_factor +- 6 scale_factor_sigma inside (-1, 1)");
+  }
   p.resolution = per_channel(c, "resolution", p.channels(), p.resolution, true);
   p.dropout_probability = probability(c, "dropout_probability", p.dropout_probability);
   if (p.period > 0.0) validate(p, c.where("jitter_sigma"));
@@ -223,9 +231,11 @@ YAML::Node to_yaml(const SensorParams& p) {
   n["outliers"]["low"] = yaml_number(p.outliers.low);
   n["outliers"]["high"] = yaml_number(p.outliers.high);
   n["bias"]["constant"] = yaml_list(p.bias.constant);
+  n["bias"]["constant_sigma"] = yaml_list(p.bias.constant_sigma);
   n["bias"]["gauss_markov_sigma"] = yaml_list(p.bias.gauss_markov_sigma);
   n["bias"]["gauss_markov_tau"] = yaml_number(p.bias.gauss_markov_tau);
   n["scale_factor"] = yaml_number(p.scale_factor);
+  n["scale_factor_sigma"] = yaml_number(p.scale_factor_sigma);
   n["resolution"] = yaml_list(p.resolution);
   n["dropout_probability"] = yaml_number(p.dropout_probability);
   return n;

@@ -1,5 +1,9 @@
 #include "kfloc/sensors/measurement_source.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <sstream>
+
 #include "kfloc/scenario/scenario.hpp"
 #include "kfloc/sensors/sensor_models.hpp"
 
@@ -10,7 +14,9 @@ namespace {
 class ChannelSource : public MeasurementSource {
  public:
   ChannelSource(const scenario::Scenario& scenario, const scenario::SensorParams& p)
-      : kind_(p.kind), anchor_(scenario.anchor_position(p)), noise_(p, scenario.seed) {}
+      : kind_(p.kind), anchor_(scenario.anchor_position(p)), noise_(p, scenario.seed) {
+    if (draws_unit_errors(p)) log_unit(p, scenario.seed);
+  }
 
   void measure(double t, const std::optional<scenario::TruthState>& state, Measurement& m) override {
     m.clean = state ? clean_measurement(kind_, *state, anchor_)
@@ -23,6 +29,23 @@ class ChannelSource : public MeasurementSource {
   scenario::SensorKind kind_;
   Eigen::Vector3d anchor_;  // a range's beacon, the USBL's transceiver
   NoiseChannel noise_;
+
+  // The drawn unit is in no message (SIM_NOISE's bias holds the constant, not the scale
+  // factor): say it once, so a run can be checked against what it drew.
+  void log_unit(const scenario::SensorParams& p, std::uint64_t seed) const {
+    const UnitErrors& u = noise_.unit();
+    spdlog::info("{}: seed {} drew its unit: constant bias {} (mean {}, sigma {}), scale "
+                 "factor {:.6g} (mean {:g}, sigma {:g})",
+                 p.name, seed, list(u.bias), list(p.bias.constant), list(p.bias.constant_sigma),
+                 u.scale_factor, p.scale_factor, p.scale_factor_sigma);
+  }
+  static std::string list(const Eigen::VectorXd& v) {
+    std::ostringstream s;
+    s.precision(6);
+    for (Eigen::Index i = 0; i < v.size(); ++i) s << (i == 0 ? "[" : ", ") << v[i];
+    s << "]";
+    return s.str();
+  }
 };
 
 }  // namespace

@@ -16,12 +16,13 @@ std::uint64_t correlated_seed(const scenario::SensorParams& p, std::uint64_t see
 
 NoiseChannel::NoiseChannel(const scenario::SensorParams& p, std::uint64_t seed)
     : params_(p),
+      unit_(draw_unit_errors(p, seed)),
       angles_(scenario::angle_channels(p.kind)),
       gaussian_(p.noise_covariance),
       gaussian_rng_(derive_seed(seed, stream(p, "gaussian"))),
       correlated_(p.correlated.sigma, p.correlated.t_gap, correlated_seed(p, seed)),
       outliers_(p.outliers, p.channels(), derive_seed(seed, stream(p, "outliers"))),
-      bias_(p.bias.constant, p.bias.gauss_markov_sigma, p.bias.gauss_markov_tau,
+      bias_(unit_.bias, p.bias.gauss_markov_sigma, p.bias.gauss_markov_tau,
             derive_seed(seed, stream(p, "bias"))),
       dropout_(p.dropout_probability, derive_seed(seed, stream(p, "dropout"))) {}
 
@@ -37,7 +38,7 @@ NoiseDraw NoiseChannel::apply(double t, const Eigen::VectorXd& clean) {
   d.outlier = outliers_.draw(offset);
   d.dropped = dropout_.drop();
 
-  d.measured = (1.0 + params_.scale_factor) * clean + d.bias + d.gaussian + d.correlated + offset;
+  d.measured = (1.0 + unit_.scale_factor) * clean + d.bias + d.gaussian + d.correlated + offset;
   d.error.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const bool angle = angles_[static_cast<size_t>(i)];

@@ -73,6 +73,42 @@ def test_wrong_timing_outliers_and_t_gap_fail(tmp_path):
         assert p in failed, (p, failed)
 
 
+def _unit_design():
+    """The DVL designed as a fleet (bias.constant_sigma, scale_factor_sigma): each run's unit
+    is one draw, which the verifier tests against the designed distribution."""
+    designed = synthetic.default_sensors()
+    designed["dvl"]["bias"] = {"constant": [0.0, 0.0, 0.0], "constant_sigma": [0.002, 0.002, 0.002]}
+    designed["dvl"]["scale_factor"] = 0.0
+    designed["dvl"]["scale_factor_sigma"] = 0.003
+    return designed
+
+
+def test_a_drawn_unit_is_checked_against_its_distribution(tmp_path):
+    # This run's unit: 0.9, -1.6 and 0.3 sigma from the designed mean, scale 1.5 sigma.
+    real = synthetic.default_sensors()
+    real["dvl"]["bias"] = {"constant": [0.0018, -0.0032, 0.0006]}
+    real["dvl"]["scale_factor"] = 0.0045
+    path = _write(tmp_path / "unit.lcmlog", sensors=real, designed=_unit_design())
+    assert verify.main([str(path), "--json", str(tmp_path / "v.json")]) == 0
+    doc, failed = _failed(tmp_path / "v.json")
+    assert doc["passed"] and not failed
+    checks = {(c["sensor"], c["parameter"]): c for c in doc["checks"]}
+    assert checks[("dvl", "bias v draw")]["measured"] == pytest.approx(-0.0032)
+    assert checks[("dvl", "bias u constant over the run")]["passed"] is True
+    assert checks[("dvl", "scale factor draw")]["measured"] == pytest.approx(0.0045, abs=3e-4)
+
+
+def test_a_unit_outside_its_distribution_fails(tmp_path):
+    # 10 sigma out on v and on the scale factor: not a unit of this fleet.
+    real = synthetic.default_sensors()
+    real["dvl"]["bias"] = {"constant": [0.0, 0.02, 0.0]}
+    real["dvl"]["scale_factor"] = 0.03
+    path = _write(tmp_path / "far.lcmlog", sensors=real, designed=_unit_design())
+    assert verify.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    _, failed = _failed(tmp_path / "v.json")
+    assert failed == {("dvl", "bias v draw"), ("dvl", "scale factor draw")}, failed
+
+
 def test_log_without_scenario_is_an_input_error(tmp_path):
     log = lcm.EventLog(str(tmp_path / "bare.lcmlog"), "w", overwrite=True)
     log.close()

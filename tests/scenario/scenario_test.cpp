@@ -89,6 +89,58 @@ TEST(Scenario, ResolvedYamlIsCompleteAndLoadsToTheSameScenario) {
   EXPECT_EQ(doc["sensors"]["dvl"]["noise"]["covariance"][0].size(), 3u);
 }
 
+// bias.constant_sigma and scale_factor_sigma: the spread of a fleet's units, drawn per run
+// by the sensor simulation (kfloc/sensors/unit_errors.hpp); read, validated and written back
+// like their neighbours.
+TEST(Scenario, UnitDrawSigmasAreReadValidatedAndWrittenBack) {
+  const Scenario none = parse_scenario(kMinimal, "t.yaml", presets());
+  EXPECT_TRUE(none.sensor("dvl").bias.constant_sigma.isZero());
+  EXPECT_EQ(none.sensor("dvl").bias.constant_sigma.size(), 3);
+  EXPECT_EQ(none.sensor("dvl").scale_factor_sigma, 0.0);
+
+  const Scenario s = parse_scenario(std::string(kMinimal) + R"(  dvl:
+    bias: {constant: [0.0, 0.0, 0.001], constant_sigma: [0.002, 0.002, 0.0015]}
+    scale_factor_sigma: 0.003
+  depth: {bias: {constant_sigma: 0.01}}
+)", "u.yaml", presets());
+  const SensorParams& dvl = s.sensor("dvl");
+  EXPECT_EQ(dvl.bias.constant_sigma, Eigen::Vector3d(0.002, 0.002, 0.0015));
+  EXPECT_DOUBLE_EQ(dvl.bias.constant[2], 0.001);
+  EXPECT_DOUBLE_EQ(dvl.scale_factor_sigma, 0.003);
+  EXPECT_DOUBLE_EQ(dvl.scale_factor, 0.0);
+  EXPECT_DOUBLE_EQ(s.sensor("depth").bias.constant_sigma[0], 0.01);  // a scalar: every channel
+
+  const std::string resolved = resolved_yaml(s);
+  const YAML::Node doc = YAML::Load(resolved);
+  EXPECT_EQ(doc["sensors"]["dvl"]["bias"]["constant_sigma"].size(), 3u);
+  EXPECT_DOUBLE_EQ(doc["sensors"]["dvl"]["bias"]["constant_sigma"][2].as<double>(), 0.0015);
+  EXPECT_DOUBLE_EQ(doc["sensors"]["dvl"]["scale_factor_sigma"].as<double>(), 0.003);
+  const Scenario again = parse_scenario(resolved, "r.yaml", "/nonexistent");
+  EXPECT_EQ(again.sensor("dvl").bias.constant_sigma, dvl.bias.constant_sigma);
+  EXPECT_EQ(again.sensor("dvl").scale_factor_sigma, dvl.scale_factor_sigma);
+
+  // Errors name file, key and line, like the neighbouring keys'.
+  EXPECT_NE(error_of("  dvl: {bias: {constant_sigma: [0.002, -0.002, 0.001]}}\n")
+                .find("test.yaml:11: key 'sensors.dvl.bias.constant_sigma'"),
+            std::string::npos);
+  EXPECT_NE(error_of("  dvl: {bias: {constant_sigma: [0.002, -0.002, 0.001]}}\n").find(">= 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("  dvl: {bias: {constant_sigma: [0.002, .nan, 0.001]}}\n").find("finite"),
+            std::string::npos);
+  EXPECT_NE(error_of("  dvl: {bias: {constant_sigma: [0.002, 0.001]}}\n")
+                .find("sensors.dvl.bias.constant_sigma"),
+            std::string::npos);
+  EXPECT_NE(error_of("  dvl: {scale_factor_sigma: -0.001}\n")
+                .find("test.yaml:11: key 'sensors.dvl.scale_factor_sigma'"),
+            std::string::npos);
+  EXPECT_NE(error_of("  dvl: {scale_factor_sigma: .inf}\n").find("finite"), std::string::npos);
+  EXPECT_NE(error_of("  dvl: {scale_factor_sigma: 0.2}\n").find("inside (-1, 1)"),
+            std::string::npos);
+  EXPECT_NE(error_of("  dvl: {bias: {constant_sigmas: 0.1}}\n")
+                .find("unknown key 'sensors.dvl.bias.constant_sigmas'"),
+            std::string::npos);
+}
+
 TEST(Scenario, OverridesApplyPerKindAndPerBeacon) {
   const Scenario s = parse_scenario(std::string(kMinimal) + R"(  range: {noise: {sigma: 0.3}}
   range2: {dropout_probability: 0.1, noise: {covariance: [[0.25]]}}

@@ -12,6 +12,7 @@
 #include "kfloc/sensors/outliers.hpp"
 #include "kfloc/sensors/quantize.hpp"
 #include "kfloc/sensors/random.hpp"
+#include "kfloc/sensors/unit_errors.hpp"
 #include "stats.hpp"
 
 using namespace kfloc::scenario;
@@ -294,5 +295,103 @@ TEST(NoiseChannel, SwitchingOneElementOffLeavesTheOthersDrawsUnchanged) {
   const Eigen::VectorXd clean = Eigen::VectorXd::Constant(1, 10.0);
   for (int k = 0; k < 1000; ++k) {
     EXPECT_EQ(a.apply(0.02 * k, clean).gaussian[0], b.apply(0.02 * k, clean).gaussian[0]);
+  }
+}
+
+// The unit's constant bias and scale factor, drawn once per run (unit_errors.hpp).
+namespace {
+SensorParams drawn_dvl() {
+  SensorParams p = default_params("dvl");
+  p.period = 0.2;
+  p.bias.constant = Eigen::Vector3d(0.001, 0.0, -0.002);
+  p.bias.constant_sigma = Eigen::Vector3d(0.002, 0.004, 0.0);  // w not drawn
+  p.scale_factor = 0.001;
+  p.scale_factor_sigma = 0.003;
+  return p;
+}
+}  // namespace
+
+TEST(UnitErrors, OverSeedsTheDrawsHaveTheConfiguredMeanAndSpread) {
+  // K = 4000 fixed seeds (1..K): the sample mean must be within kZ = 5 standard errors,
+  // 5 sigma / sqrt(K) = 0.079 sigma, of the configured mean, and the sample variance within
+  // 5 sigma^2 sqrt(2 / (K - 1)) = 0.11 sigma^2 of sigma^2 (stats.hpp).
+  const SensorParams p = drawn_dvl();
+  const std::size_t k = 4000;
+  std::vector<double> u, v, w, s;
+  for (std::size_t seed = 1; seed <= k; ++seed) {
+    const UnitErrors e = draw_unit_errors(p, seed);
+    u.push_back(e.bias[0]);
+    v.push_back(e.bias[1]);
+    w.push_back(e.bias[2]);
+    s.push_back(e.scale_factor);
+  }
+  EXPECT_NEAR(mean(u), 0.001, mean_tolerance(0.002, k));
+  EXPECT_NEAR(variance(u), 0.002 * 0.002, variance_tolerance(0.002 * 0.002, k));
+  EXPECT_NEAR(mean(v), 0.0, mean_tolerance(0.004, k));
+  EXPECT_NEAR(variance(v), 0.004 * 0.004, variance_tolerance(0.004 * 0.004, k));
+  EXPECT_NEAR(mean(s), 0.001, mean_tolerance(0.003, k));
+  EXPECT_NEAR(variance(s), 0.003 * 0.003, variance_tolerance(0.003 * 0.003, k));
+  for (double x : w) EXPECT_EQ(x, -0.002);  // sigma 0: the constant, exactly
+  // The channels and the scale factor are independent draws.
+  Eigen::MatrixXd samples(k, 3);
+  for (std::size_t i = 0; i < k; ++i) samples.row(i) << u[i], v[i], s[i];
+  const Eigen::MatrixXd c = covariance(samples);
+  EXPECT_NEAR(c(0, 1), 0.0, kZ * 0.002 * 0.004 / std::sqrt(double(k)));
+  EXPECT_NEAR(c(0, 2), 0.0, kZ * 0.002 * 0.003 / std::sqrt(double(k)));
+}
+
+TEST(UnitErrors, OneSeedGivesOneUnitAndEverySampleCarriesIt) {
+  const SensorParams p = drawn_dvl();
+  const UnitErrors a = draw_unit_errors(p, 17), b = draw_unit_errors(p, 17);
+  EXPECT_EQ(a.bias, b.bias);
+  EXPECT_EQ(a.scale_factor, b.scale_factor);
+  const UnitErrors other = draw_unit_errors(p, 18);
+  EXPECT_NE(a.bias[0], other.bias[0]);
+  EXPECT_NE(a.scale_factor, other.scale_factor);
+  // Another sensor of the same kind is another unit.
+  SensorParams second = p;
+  second.name = "dvl2";
+  EXPECT_NE(draw_unit_errors(second, 17).bias[0], a.bias[0]);
+
+  // The noise channel applies the drawn unit to every sample, for the whole run.
+  NoiseChannel channel(p, 17), again(p, 17);
+  EXPECT_EQ(channel.unit().bias, a.bias);
+  const Eigen::Vector3d clean(1.0, 0.1, -0.05);
+  for (int i = 1; i <= 50; ++i) {
+    const NoiseDraw d = channel.apply(0.2 * i, clean);
+    EXPECT_EQ(d.bias, a.bias);
+    EXPECT_TRUE(d.error.isApprox((a.scale_factor * clean + a.bias).eval(), 1e-12));
+    EXPECT_EQ(d.measured, again.apply(0.2 * i, clean).measured);
+  }
+}
+
+TEST(UnitErrors, SigmaZeroKeepsTheConstantsAndEveryOtherDrawExactly) {
+  SensorParams fixed = drawn_dvl();
+  fixed.bias.constant_sigma.setZero();
+  fixed.scale_factor_sigma = 0.0;
+  const UnitErrors e = draw_unit_errors(fixed, 5);
+  EXPECT_EQ(e.bias, fixed.bias.constant);
+  EXPECT_EQ(e.scale_factor, fixed.scale_factor);
+  EXPECT_FALSE(draws_unit_errors(fixed));
+  EXPECT_TRUE(draws_unit_errors(drawn_dvl()));
+
+  // With noise on, the white, correlated and bias streams are the same with and without
+  // the draw: the unit has its own stream.
+  SensorParams noisy = fixed;
+  noisy.noise_covariance = Eigen::Matrix3d::Identity() * 1e-4;
+  noisy.correlated.sigma = Eigen::Vector3d::Constant(0.01);
+  noisy.bias.gauss_markov_sigma = Eigen::Vector3d::Constant(0.001);
+  SensorParams drawn = noisy;
+  drawn.bias.constant_sigma = Eigen::Vector3d::Constant(0.002);
+  drawn.scale_factor_sigma = 0.003;
+  NoiseChannel a(noisy, 9), b(drawn, 9);
+  const Eigen::Vector3d clean(1.0, 0.1, -0.05);
+  for (int i = 1; i <= 100; ++i) {
+    const NoiseDraw da = a.apply(0.2 * i, clean), db = b.apply(0.2 * i, clean);
+    EXPECT_EQ(da.gaussian, db.gaussian);
+    EXPECT_EQ(da.correlated, db.correlated);
+    // the same Gauss-Markov part (to rounding: each is the total minus its own constant)
+    EXPECT_LT(((da.bias - fixed.bias.constant) - (db.bias - b.unit().bias)).cwiseAbs().maxCoeff(),
+              1e-15);
   }
 }

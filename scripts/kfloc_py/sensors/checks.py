@@ -343,6 +343,10 @@ def quantization_checks(s, d) -> list:
 
 
 def bias_checks(s, d) -> list:
+    """The bias part of SIM_NOISE. Without a Gauss-Markov part it is one constant for the
+    whole run: the configured one, or, with bias.constant_sigma > 0, this run's unit's draw
+    from N(constant, constant_sigma^2) (scenario/.../sensor_params.hpp), which is tested
+    against that distribution (one draw per run: a z test, n = 1)."""
     ok = s.has_noise
     if not ok.any():
         return []
@@ -351,14 +355,25 @@ def bias_checks(s, d) -> list:
     labels = _labels(s.name, s.dim)
     for i in range(s.dim):
         const = float(d.bias_constant[i]) if i < len(d.bias_constant) else 0.0
+        spread = float(d.bias_constant_sigma[i]) if d.bias_constant_sigma is not None and i < len(d.bias_constant_sigma) else 0.0
         gm = float(d.bias_gm_sigma[i]) if i < len(d.bias_gm_sigma) else 0.0
-        if gm == 0:
+        if gm == 0 and spread == 0:
             dev = float(np.max(np.abs(b[:, i] - const)))
             out.append(Check(s.name, f"bias {labels[i]}", float(np.mean(b[:, i])), const, len(b), "bound",
                              (const - 1e-9, const + 1e-9), "", f"constant; max |dev| {dev:.2e}"))
+        elif gm == 0:
+            drawn = float(b[0, i])
+            dev = float(np.max(np.abs(b[:, i] - drawn)))
+            out.append(Check(s.name, f"bias {labels[i]} constant over the run", dev, 0.0, len(b), "bound",
+                             (0.0, 1e-9), "", f"max |bias - first| (this unit's draw {drawn:.6g})"))
+            out.append(Check(s.name, f"bias {labels[i]} draw", drawn, const, 1, "normal",
+                             lambda a, c=const, sd=spread: stats.mean_interval(c, sd, 1, a), "",
+                             f"this run's unit, N({const:g}, {spread:g}^2)"))
         else:
-            out.append(Check.info(s.name, f"bias {labels[i]}", float(np.mean(b[:, i])), const, len(b), "",
-                                  f"Gauss-Markov sd {np.std(b[:, i]):.4g} vs {gm:.4g} (tau {d.bias_gm_tau:g} s)"))
+            note = f"Gauss-Markov sd {np.std(b[:, i]):.4g} vs {gm:.4g} (tau {d.bias_gm_tau:g} s)"
+            if spread > 0:
+                note += f"; constant drawn with sd {spread:g}"
+            out.append(Check.info(s.name, f"bias {labels[i]}", float(np.mean(b[:, i])), const, len(b), "", note))
     return out
 
 
@@ -366,9 +381,12 @@ def scale_factor_checks(s, d) -> list:
     """What remains of the error after the white, correlated and bias parts is the
     scale-factor term s * clean (measured = (1 + s) clean + ...) plus quantization:
     one slope through the origin over all channels (a channel at constant speed alone
-    cannot separate a slope from an offset)."""
+    cannot separate a slope from an offset). With scale_factor_sigma > 0 the slope is this
+    run's unit's draw from N(scale_factor, scale_factor_sigma^2), tested against that
+    distribution widened by the slope's standard error."""
     good = s.has_noise & ~s.outlier
-    if d.scale_factor == 0 or good.sum() < 10:
+    spread = float(getattr(d, "scale_factor_sigma", 0.0) or 0.0)
+    if (d.scale_factor == 0 and spread == 0) or good.sum() < 10:
         return []
     rest = (s.error[good] - s.gaussian[good] - s.correlated[good] - s.bias[good]).ravel()
     x = s.clean[good].ravel()
@@ -378,6 +396,12 @@ def scale_factor_checks(s, d) -> list:
     slope = float(x @ rest) / xx
     resid = rest - slope * x
     stderr = np.sqrt(resid @ resid / max(len(x) - 1, 1) / xx)
+    if spread > 0:
+        sd = float(np.hypot(spread, stderr))
+        return [Check(s.name, "scale factor draw", slope, d.scale_factor, int(good.sum()), "normal",
+                      lambda a, c=d.scale_factor, sd=sd: stats.mean_interval(c, sd, 1, a), "",
+                      f"slope of the residual error on the clean value: this run's unit, "
+                      f"N({d.scale_factor:g}, {spread:g}^2), slope s.e. {stderr:.2g}")]
     tol = max(4 * stderr, 1e-9)
     return [Check(s.name, "scale factor", slope, d.scale_factor, int(good.sum()), "bound",
                   (d.scale_factor - tol, d.scale_factor + tol), "",

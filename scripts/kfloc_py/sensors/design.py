@@ -29,10 +29,12 @@ class SensorDesign:
     t_gap: float = 0.0
     shared: str | None = None         # group whose sensors share one correlated draw
     outlier_probability: float = 0.0
-    bias_constant: np.ndarray | None = None
+    bias_constant: np.ndarray | None = None   # the mean of the unit's constant bias
+    bias_constant_sigma: np.ndarray | None = None  # its sd over units, drawn once per run
     bias_gm_sigma: np.ndarray | None = None   # stationary sd of the Gauss-Markov bias
     bias_gm_tau: float = 0.0
-    scale_factor: float = 0.0         # relative, e.g. 0.003 for 0.3 % of the value
+    scale_factor: float = 0.0         # relative, e.g. 0.003 for 0.3 % of the value (mean)
+    scale_factor_sigma: float = 0.0   # sd over units of the scale factor, drawn once per run
     resolution: np.ndarray | None = None  # quantization step per channel, 0 = none
     dropout_probability: float = 0.0
     beacon_position: np.ndarray | None = None  # ranges: the beacon; usbl: the transceiver (NED, m)
@@ -111,9 +113,11 @@ def parse_sensor(name: str, spec: dict, scenario: dict) -> SensorDesign:
         shared=shared,
         outlier_probability=float(_get(outl, "probability", default=0.0)),
         bias_constant=_vector(_get(bias, "constant"), n),
+        bias_constant_sigma=_vector(_get(bias, "constant_sigma"), n),
         bias_gm_sigma=_vector(_get(bias, "gauss_markov_sigma"), n),
         bias_gm_tau=float(_get(bias, "gauss_markov_tau", default=0.0)),
         scale_factor=float(_get(spec, "scale_factor", default=0.0)),
+        scale_factor_sigma=float(_get(spec, "scale_factor_sigma", default=0.0)),
         resolution=_vector(_get(spec, "resolution"), n),
         dropout_probability=float(_get(spec, "dropout_probability", default=0.0)),
         raw=spec)

@@ -47,8 +47,13 @@ struct CorrelatedParams {
   std::string group;           // default: the sensor kind (all ranges share "range")
 };
 
+// The constant part is a property of one unit: a fleet's units differ by their data sheet's
+// spread. With constant_sigma > 0 every run draws its unit's constant once,
+// ~ N(constant, constant_sigma^2) per channel (kfloc/sensors/unit_errors.hpp); 0 = the
+// same constant in every run.
 struct BiasParams {
-  Eigen::VectorXd constant;            // per channel
+  Eigen::VectorXd constant;            // per channel (the mean of the draw)
+  Eigen::VectorXd constant_sigma;      // per channel, sd of the per-run draw, 0 = none
   Eigen::VectorXd gauss_markov_sigma;  // stationary sigma per channel, 0 = off
   double gauss_markov_tau = 300.0;     // correlation time, s
 };
@@ -112,7 +117,8 @@ struct SensorParams {
   CorrelatedParams correlated;
   OutlierParams outliers;
   BiasParams bias;
-  double scale_factor = 0.0;         // measured = (1 + s) clean + ...
+  double scale_factor = 0.0;         // measured = (1 + s) clean + ... (the mean of the draw)
+  double scale_factor_sigma = 0.0;   // sd of s drawn once per run (as bias.constant_sigma)
   Eigen::VectorXd resolution;        // quantisation step per channel, 0 = none
   double dropout_probability = 0.0;
   OdometryParams odometry;           // kind odometry only

@@ -1,6 +1,8 @@
 #pragma once
 // All noise elements of one sensor, applied to a clean measurement in this order:
 //   x = (1 + scale_factor) clean + bias(t) + gaussian + correlated(t) + outlier offset
+// with this run's unit's scale factor and constant bias (unit_errors.hpp: drawn once when
+// the sensor's sigmas ask for it, the configured values otherwise)
 //   x = wrap(x) on angle channels, then x = quantize(x, resolution)
 //   error = x - clean (wrapped on angle channels)
 // gaussian = L z + relative_sigma |clean| z' (full covariance plus a part that grows with
@@ -18,6 +20,7 @@
 #include "kfloc/sensors/dropout.hpp"
 #include "kfloc/sensors/gaussian_noise.hpp"
 #include "kfloc/sensors/outliers.hpp"
+#include "kfloc/sensors/unit_errors.hpp"
 
 namespace kfloc::sensors {
 
@@ -37,9 +40,12 @@ class NoiseChannel {
 
   // The noisy measurement at sample time t (s, non-decreasing) of `clean`.
   NoiseDraw apply(double t, const Eigen::VectorXd& clean);
+  // This run's unit: the constant bias and scale factor every sample gets.
+  const UnitErrors& unit() const { return unit_; }
 
  private:
   scenario::SensorParams params_;
+  UnitErrors unit_;  // before bias_, which starts from its constant
   std::vector<bool> angles_;
   GaussianNoise gaussian_;
   Rng gaussian_rng_;
