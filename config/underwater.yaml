@@ -136,9 +136,13 @@ estimator_datasheet:
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   # The 14-state model: the 11 states of `estimator` plus the AHRS's attitude error.
   sensor_errors:
-    # The DVL's constant bias (+-0.2 cm/s) and scale factor (+-0.3 %, at 1 m/s on the
-    # forward axis), a random constant to the filter: a Gauss-Markov error with a correlation
-    # time longer than a run.
+    # The DVL's constant bias and scale factor, a random constant to the filter (a
+    # Gauss-Markov error with a correlation time longer than a run) whose prior is the
+    # preset's distribution of units: bias sd 0.002 m/s per axis, scale sd 0.003 of the
+    # velocity. Per axis sigma^2 = 0.002^2 + (0.003 V_axis)^2: forward V_u = 1.0 m/s (the
+    # vehicle's speed through the water, +-0.05 over ground from the current on the legs):
+    # 0.0036; lateral |v| <= 0.1 and heave |w| <= 0.03 m/s: 0.002 (0.00202). The scale part
+    # correlates u and v by 0.1 at most, left out.
     dvl: {sigma: [0.0036, 0.002, 0.002], tau: 600.0}
     depth: {sigma: 0.03, tau: 600.0}          # the quartz sensor's slow drift (0.01 % FS)
     range: {sigma: 0.01, tau: 1.0}            # the common term: t_gap 2 s -> tau = t_gap / 2

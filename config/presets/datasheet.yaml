@@ -11,9 +11,16 @@ sensors:
     # +-1.0 cm/s at 1 m/s, +-1.8 at 3 m/s, +-2.6 at 5 m/s:
     # sigma(V)^2 = 0.0085^2 + (0.0053 V)^2 fits all three within 0.2 cm/s.
     noise: {sigma: 0.0085, relative_sigma: 0.0053}
-    scale_factor: 0.003          # long-term accuracy +-0.3 % ...
+    # Long-term accuracy +-0.3 % +-0.2 cm/s: the spread over a fleet of units, not one unit's
+    # error. Read as one standard deviation (as the estimator's prior reads it,
+    # config/underwater.yaml estimator_datasheet.sensor_errors.dvl), so every run draws its
+    # own unit, once: scale factor ~ N(0, 0.003^2), constant bias ~ N(0, 0.002^2) per axis
+    # (docs/sensors.md, "Unit draws").
+    scale_factor: 0.0
+    scale_factor_sigma: 0.003    # +-0.3 %
     bias:
-      constant: [0.002, -0.002, 0.001]   # ... +-0.2 cm/s
+      constant: [0.0, 0.0, 0.0]
+      constant_sigma: [0.002, 0.002, 0.002]   # +-0.2 cm/s on each axis
     resolution: 0.001
     correlated: {sigma: 0.0, t_gap: 1.0}
     outliers: {probability: 0.005, distribution: uniform, low: -0.5, high: 0.5}
