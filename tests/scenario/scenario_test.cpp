@@ -67,7 +67,11 @@ TEST(Scenario, TheShippedScenarioLoadsWithBothPresets) {
   const Scenario d = parse_scenario(
       std::string(kMinimal).replace(std::string(kMinimal).find("seed-table-3.6"), 14, "datasheet"),
       "d.yaml", presets());
-  EXPECT_DOUBLE_EQ(d.sensor("dvl").scale_factor, 0.003);
+  // The DVL's long-term accuracy is a fleet's spread: each run draws its unit.
+  EXPECT_DOUBLE_EQ(d.sensor("dvl").scale_factor, 0.0);
+  EXPECT_DOUBLE_EQ(d.sensor("dvl").scale_factor_sigma, 0.003);
+  EXPECT_EQ(d.sensor("dvl").bias.constant_sigma, Eigen::Vector3d::Constant(0.002));
+  EXPECT_TRUE(d.sensor("dvl").bias.constant.isZero());
   EXPECT_NEAR(d.sensor("ahrs").resolution[0], 0.1 * M_PI / 180.0, 1e-7);
   EXPECT_DOUBLE_EQ(d.sensor("range1").relative_sigma, 0.001);
 }
