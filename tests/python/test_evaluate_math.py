@@ -321,3 +321,33 @@ def test_scan_outliers_are_judged_per_observation(tmp_path):
     s.measurement = [()] * len(s.utime)
     known, _, _ = innovations.injected(log, s)
     assert known.tolist() == [False, False, False, True, False, False]
+
+
+def test_crlb_a_drawn_dvl_unit_is_a_random_constant_the_velocity_cannot_average_away():
+    """z = (1 + s) v + b + w per DVL axis with b ~ N(0, sb^2) and s ~ N(0, ss^2) drawn once
+    per run (bias.constant_sigma, scale_factor_sigma): at a constant forward speed V only
+    (b_u + s V) shows on u, so N samples leave the bound on u at the (u, u) element of
+    inv(diag(1/s0^2, 1/sb^2, 1/ss^2) + N/sd^2 h h'), h = [1, 1, V]; at rest s does nothing."""
+    from kfloc_py.sensors import design
+    d = design.parse_sensor("dvl", {"period": 0.2, "noise": {"sigma": 0.01},
+                                    "bias": {"constant_sigma": [0.002, 0.0, 0.0]},
+                                    "scale_factor_sigma": 0.003}, {})
+    biases = crlb.bias_states({"dvl": d}, {"dvl"})
+    assert sorted((b.source, b.scale, b.channel) for b in biases) == [("unit", False, 0), ("unit", True, 0)]
+    assert all(b.tau == np.inf for b in biases)
+    t = np.arange(0, 20.001, 0.01)
+    V, sd, s0, N = 1.5, 0.01, 1.0, 100
+    pos = np.column_stack([V * t, np.zeros_like(t), np.zeros_like(t)])
+    tr = _truth(t, pos, np.zeros(len(t)))
+    tr.velocity_body[:, 0] = V
+    meas = [crlb.Measurement(0.2 * (i + 1), "dvl", np.eye(3) * sd ** 2, None, 0.0, "dvl") for i in range(N)]
+    P0 = np.diag([1e-14] * 3 + [s0 ** 2] * 3)
+    P = crlb.bound(tr, meas, np.array([0.2 * N]), accel_psd=0.0, P0=P0, t0=0.0, biases=biases)
+    h = np.array([1.0, 1.0, V])
+    J = np.diag([1 / s0 ** 2, 1 / 0.002 ** 2, 1 / 0.003 ** 2]) + N / sd ** 2 * np.outer(h, h)
+    assert P[0, 3, 3] == pytest.approx(np.linalg.inv(J)[0, 0], rel=1e-6)
+    assert P[0, 4, 4] == pytest.approx(1.0 / (1 / s0 ** 2 + N / sd ** 2), rel=1e-6)  # v: no unit error
+    still = _truth(t, np.zeros((len(t), 3)), np.zeros(len(t)))
+    P = crlb.bound(still, meas, np.array([0.2 * N]), accel_psd=0.0, P0=P0, t0=0.0, biases=biases)
+    J = np.diag([1 / s0 ** 2, 1 / 0.002 ** 2]) + N / sd ** 2 * np.ones((2, 2))
+    assert P[0, 3, 3] == pytest.approx(np.linalg.inv(J)[0, 0], rel=1e-6)

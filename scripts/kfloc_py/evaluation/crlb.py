@@ -68,7 +68,10 @@ class BiasState:
     sensors: tuple = ()           # adds to these sensors' measurement channel ...
     channel: int = 0
     attitude_axis: int | None = None  # ... or is the AHRS's error of roll/pitch/yaw
-    source: str = "bias"          # "bias" (Gauss-Markov) or "correlated" (t_gap term)
+    source: str = "bias"          # "bias" (Gauss-Markov), "correlated" (t_gap term) or
+                                  # "unit" (a constant drawn per run: tau infinite)
+    scale: bool = False           # the unit's scale factor: adds s x the clean value on
+                                  # every channel of its sensors instead of s on `channel`
 
 
 def bias_states(designs: dict, sensors, correlated: bool = True) -> list:
@@ -79,7 +82,10 @@ def bias_states(designs: dict, sensors, correlated: bool = True) -> list:
       - with `correlated`, every t_gap term (`correlated.sigma`, `t_gap`) as the Gauss-Markov
         process with the same variance and the same integral of its autocorrelation,
         tau = t_gap / 2 (the estimator's model of it, docs/models.md); a shared group is one
-        state that adds to every sensor of the group.
+        state that adds to every sensor of the group;
+      - the unit's drawn constants (`bias.constant_sigma`, `scale_factor_sigma`: one draw
+        per run, docs/sensors.md "Unit draws") as random constants, sd the draw's, no
+        process noise (the scale factor of the DVL, ranges and depth only).
     Left out, each would leave the bound lower (more optimistic) than the problem is."""
     out = []
     groups = {}
@@ -95,6 +101,11 @@ def bias_states(designs: dict, sensors, correlated: bool = True) -> list:
         if correlated and d.correlated_sigma is not None and d.t_gap > 0:
             terms += [(c, float(sg), d.t_gap / 2, "correlated", d.shared)
                       for c, sg in enumerate(np.asarray(d.correlated_sigma, dtype=float))]
+        if d.bias_constant_sigma is not None:
+            terms += [(c, float(sg), np.inf, "unit", None)
+                      for c, sg in enumerate(np.asarray(d.bias_constant_sigma, dtype=float))]
+        if d.scale_factor_sigma > 0 and kind is not None and kind.name in ("dvl", "range", "depth"):
+            out.append(BiasState(d.scale_factor_sigma, np.inf, sensors=(name,), source="unit", scale=True))
         for c, sigma, tau, source, group in terms:
             if not sigma > 0:
                 continue
@@ -144,6 +155,15 @@ def measurement_jacobian(kind: str, position: np.ndarray, beacon=None) -> np.nda
     if jacobian is None:
         raise ValueError(kind)
     return jacobian(position, beacon)
+
+
+def _clean_value(m, tr, k) -> np.ndarray:
+    """The true value of a range, DVL or depth measurement at truth sample k (channels)."""
+    if m.beacon is not None:
+        return np.array([np.linalg.norm(tr.position[k] - m.beacon)])
+    if m.kind == "dvl":
+        return np.asarray(tr.velocity_body[k], dtype=float)
+    return np.array([tr.position[k][2]])
 
 
 def joseph_update(P, H, R, identity=None):
@@ -223,14 +243,14 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
         Hm = np.zeros((h6.shape[0], n))
         Hm[:, :6] = h6
         for i, b in enumerate(biases):
-            if m.sensor in b.sensors and b.channel < h6.shape[0]:
+            if m.sensor in b.sensors and b.scale:
+                Hm[:, 6 + i] = _clean_value(m, tr, k)
+            elif m.sensor in b.sensors and b.channel < h6.shape[0]:
                 Hm[b.channel, 6 + i] = 1.0
         H.append(Hm)
         R = np.asarray(m.R, dtype=float)
         if m.relative_sigma > 0:
-            clean = (np.linalg.norm(tr.position[k] - m.beacon) if m.beacon is not None
-                     else np.linalg.norm(tr.velocity_body[k]) if m.kind == "dvl"
-                     else abs(tr.position[k][2]))
+            clean = np.linalg.norm(_clean_value(m, tr, k))
             R = R + np.eye(len(R)) * (m.relative_sigma * clean) ** 2
         Rm.append(R)
     P = np.zeros((n, n))
