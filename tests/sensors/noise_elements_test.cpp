@@ -304,7 +304,7 @@ SensorParams drawn_dvl() {
   SensorParams p = default_params("dvl");
   p.period = 0.2;
   p.bias.constant = Eigen::Vector3d(0.001, 0.0, -0.002);
-  p.bias.constant_sigma = Eigen::Vector3d(0.002, 0.004, 0.0);  // w not drawn
+  p.bias.constant_sigma = Eigen::Vector3d(0.002, 0.004, 0.001);
   p.scale_factor = 0.001;
   p.scale_factor_sigma = 0.003;
   return p;
@@ -331,7 +331,8 @@ TEST(UnitErrors, OverSeedsTheDrawsHaveTheConfiguredMeanAndSpread) {
   EXPECT_NEAR(variance(v), 0.004 * 0.004, variance_tolerance(0.004 * 0.004, k));
   EXPECT_NEAR(mean(s), 0.001, mean_tolerance(0.003, k));
   EXPECT_NEAR(variance(s), 0.003 * 0.003, variance_tolerance(0.003 * 0.003, k));
-  for (double x : w) EXPECT_EQ(x, -0.002);  // sigma 0: the constant, exactly
+  EXPECT_NEAR(mean(w), -0.002, mean_tolerance(0.001, k));
+  EXPECT_NEAR(variance(w), 0.001 * 0.001, variance_tolerance(0.001 * 0.001, k));
   // The channels and the scale factor are independent draws.
   Eigen::MatrixXd samples(k, 3);
   for (std::size_t i = 0; i < k; ++i) samples.row(i) << u[i], v[i], s[i];
@@ -367,6 +368,11 @@ TEST(UnitErrors, OneSeedGivesOneUnitAndEverySampleCarriesIt) {
 
 TEST(UnitErrors, SigmaZeroKeepsTheConstantsAndEveryOtherDrawExactly) {
   SensorParams fixed = drawn_dvl();
+  fixed.bias.constant_sigma << 0.002, 0.0, 0.0;  // only u drawn: v and w keep their constants
+  const UnitErrors partly = draw_unit_errors(fixed, 5);
+  EXPECT_NE(partly.bias[0], fixed.bias.constant[0]);
+  EXPECT_EQ(partly.bias[1], fixed.bias.constant[1]);
+  EXPECT_EQ(partly.bias[2], fixed.bias.constant[2]);
   fixed.bias.constant_sigma.setZero();
   fixed.scale_factor_sigma = 0.0;
   const UnitErrors e = draw_unit_errors(fixed, 5);
