@@ -174,3 +174,33 @@ def test_every_underwater_driver_passes_on_real_generator_output(build_dir, root
     assert doc["passed"] and not failed and not doc["designed_but_absent"]
     checked = {c["sensor"] for c in doc["checks"] if c["passed"] is True}
     assert {"dvl", "ahrs", "depth", "range1", "range2", "range3", "range4", "usbl"} <= checked, checked
+
+
+def test_the_drawn_dvl_unit_is_logged_and_is_what_sim_noise_carries(build_dir, root, tmp_path):
+    # The datasheet DVL draws its unit per run: the generator says which at start (info), the
+    # same seed draws the same unit, another seed another, and SIM_NOISE_DVL's bias is it.
+    import re
+    import numpy as np
+    from kfloc_py.logs import reader
+    scenario = tmp_path / "underwater.yaml"
+    scenario.write_text((root / "config" / "underwater.yaml").read_text()
+                        .replace("  preset: seed-table-3.6", "  preset: datasheet", 1))
+    os.symlink(root / "config" / "presets", tmp_path / "presets")
+
+    def draw(seed, name):
+        log = tmp_path / name
+        p = subprocess.run([str(build_dir / "bin" / "kfloc-batch-generate"), "--config", str(scenario),
+                            "--duration", "3", "--seed", str(seed), "--out", str(log)],
+                           check=True, capture_output=True, text=True)
+        m = re.search(r"dvl: seed (\d+) drew its unit: constant bias \[([^\]]*)\].*scale factor (\S+)",
+                      p.stdout + p.stderr)
+        assert m and int(m.group(1)) == seed, p.stdout + p.stderr
+        bias = np.array([float(x) for x in m.group(2).split(",")])
+        noise = [n for n in reader.read_log(str(log)).channel("SIM_NOISE_DVL").messages if n.status == 0]
+        assert noise and all(np.allclose(n.bias, bias, rtol=1e-5, atol=0) for n in noise)
+        return bias, float(m.group(3))
+
+    a, b, c = draw(3, "a.lcm"), draw(3, "b.lcm"), draw(4, "c.lcm")
+    assert np.array_equal(a[0], b[0]) and a[1] == b[1]
+    assert not np.allclose(a[0], c[0]) and a[1] != c[1]
+    assert np.all(np.abs(a[0]) < 5 * 0.002) and abs(a[1]) < 5 * 0.003   # N(0, 0.002^2), N(0, 0.003^2)
