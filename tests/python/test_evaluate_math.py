@@ -333,8 +333,8 @@ def test_crlb_a_drawn_dvl_unit_is_a_random_constant_the_velocity_cannot_average_
                                     "bias": {"constant_sigma": [0.002, 0.0, 0.0]},
                                     "scale_factor_sigma": 0.003}, {})
     biases = crlb.bias_states({"dvl": d}, {"dvl"})
-    assert sorted((b.source, b.scale, b.channel) for b in biases) == [("unit", False, 0), ("unit", True, 0)]
-    assert all(b.tau == np.inf for b in biases)
+    assert sorted((b.source, b.scale, b.channel) for b in biases) == [("scale", True, 0), ("unit", False, 0)]
+    assert all(b.tau == crlb.UNIT_TAU for b in biases)
     t = np.arange(0, 20.001, 0.01)
     V, sd, s0, N = 1.5, 0.01, 1.0, 100
     pos = np.column_stack([V * t, np.zeros_like(t), np.zeros_like(t)])

@@ -68,10 +68,19 @@ class BiasState:
     sensors: tuple = ()           # adds to these sensors' measurement channel ...
     channel: int = 0
     attitude_axis: int | None = None  # ... or is the AHRS's error of roll/pitch/yaw
-    source: str = "bias"          # "bias" (Gauss-Markov), "correlated" (t_gap term) or
-                                  # "unit" (a constant drawn per run: tau infinite)
-    scale: bool = False           # the unit's scale factor: adds s x the clean value on
-                                  # every channel of its sensors instead of s on `channel`
+    source: str = "bias"          # "bias" (Gauss-Markov), "correlated" (t_gap term), "unit"
+                                  # (a constant bias drawn per run) or "scale" (the drawn
+                                  # scale factor s: adds s x the true value on every channel
+                                  # of its sensors instead of s on `channel`)
+
+    @property
+    def scale(self) -> bool:
+        return self.source == "scale"
+
+
+# The correlation time of a unit's drawn constant: a random constant over any run (phi = 1 to
+# 1e-14), finite so that the JSON holds a number.
+UNIT_TAU = 1e12
 
 
 def bias_states(designs: dict, sensors, correlated: bool = True) -> list:
@@ -102,10 +111,10 @@ def bias_states(designs: dict, sensors, correlated: bool = True) -> list:
             terms += [(c, float(sg), d.t_gap / 2, "correlated", d.shared)
                       for c, sg in enumerate(np.asarray(d.correlated_sigma, dtype=float))]
         if d.bias_constant_sigma is not None:
-            terms += [(c, float(sg), np.inf, "unit", None)
+            terms += [(c, float(sg), UNIT_TAU, "unit", None)
                       for c, sg in enumerate(np.asarray(d.bias_constant_sigma, dtype=float))]
         if d.scale_factor_sigma > 0 and kind is not None and kind.name in ("dvl", "range", "depth"):
-            out.append(BiasState(d.scale_factor_sigma, np.inf, sensors=(name,), source="unit", scale=True))
+            out.append(BiasState(d.scale_factor_sigma, UNIT_TAU, sensors=(name,), source="scale"))
         for c, sigma, tau, source, group in terms:
             if not sigma > 0:
                 continue
