@@ -73,6 +73,42 @@ def test_wrong_timing_outliers_and_t_gap_fail(tmp_path):
         assert p in failed, (p, failed)
 
 
+def _unit_design():
+    """The DVL designed as a fleet (bias.constant_sigma, scale_factor_sigma): each run's unit
+    is one draw, which the verifier tests against the designed distribution."""
+    designed = synthetic.default_sensors()
+    designed["dvl"]["bias"] = {"constant": [0.0, 0.0, 0.0], "constant_sigma": [0.002, 0.002, 0.002]}
+    designed["dvl"]["scale_factor"] = 0.0
+    designed["dvl"]["scale_factor_sigma"] = 0.003
+    return designed
+
+
+def test_a_drawn_unit_is_checked_against_its_distribution(tmp_path):
+    # This run's unit: 0.9, -1.6 and 0.3 sigma from the designed mean, scale 1.5 sigma.
+    real = synthetic.default_sensors()
+    real["dvl"]["bias"] = {"constant": [0.0018, -0.0032, 0.0006]}
+    real["dvl"]["scale_factor"] = 0.0045
+    path = _write(tmp_path / "unit.lcmlog", sensors=real, designed=_unit_design())
+    assert verify.main([str(path), "--json", str(tmp_path / "v.json")]) == 0
+    doc, failed = _failed(tmp_path / "v.json")
+    assert doc["passed"] and not failed
+    checks = {(c["sensor"], c["parameter"]): c for c in doc["checks"]}
+    assert checks[("dvl", "bias v draw")]["measured"] == pytest.approx(-0.0032)
+    assert checks[("dvl", "bias u constant over the run")]["passed"] is True
+    assert checks[("dvl", "scale factor draw")]["measured"] == pytest.approx(0.0045, abs=3e-4)
+
+
+def test_a_unit_outside_its_distribution_fails(tmp_path):
+    # 10 sigma out on v and on the scale factor: not a unit of this fleet.
+    real = synthetic.default_sensors()
+    real["dvl"]["bias"] = {"constant": [0.0, 0.02, 0.0]}
+    real["dvl"]["scale_factor"] = 0.03
+    path = _write(tmp_path / "far.lcmlog", sensors=real, designed=_unit_design())
+    assert verify.main([str(path), "--json", str(tmp_path / "v.json")]) == 1
+    _, failed = _failed(tmp_path / "v.json")
+    assert failed == {("dvl", "bias v draw"), ("dvl", "scale factor draw")}, failed
+
+
 def test_log_without_scenario_is_an_input_error(tmp_path):
     log = lcm.EventLog(str(tmp_path / "bare.lcmlog"), "w", overwrite=True)
     log.close()
@@ -138,3 +174,33 @@ def test_every_underwater_driver_passes_on_real_generator_output(build_dir, root
     assert doc["passed"] and not failed and not doc["designed_but_absent"]
     checked = {c["sensor"] for c in doc["checks"] if c["passed"] is True}
     assert {"dvl", "ahrs", "depth", "range1", "range2", "range3", "range4", "usbl"} <= checked, checked
+
+
+def test_the_drawn_dvl_unit_is_logged_and_is_what_sim_noise_carries(build_dir, root, tmp_path):
+    # The datasheet DVL draws its unit per run: the generator says which at start (info), the
+    # same seed draws the same unit, another seed another, and SIM_NOISE_DVL's bias is it.
+    import re
+    import numpy as np
+    from kfloc_py.logs import reader
+    scenario = tmp_path / "underwater.yaml"
+    scenario.write_text((root / "config" / "underwater.yaml").read_text()
+                        .replace("  preset: seed-table-3.6", "  preset: datasheet", 1))
+    os.symlink(root / "config" / "presets", tmp_path / "presets")
+
+    def draw(seed, name):
+        log = tmp_path / name
+        p = subprocess.run([str(build_dir / "bin" / "kfloc-batch-generate"), "--config", str(scenario),
+                            "--duration", "3", "--seed", str(seed), "--out", str(log)],
+                           check=True, capture_output=True, text=True)
+        m = re.search(r"dvl: seed (\d+) drew its unit: constant bias \[([^\]]*)\].*scale factor (\S+)",
+                      p.stdout + p.stderr)
+        assert m and int(m.group(1)) == seed, p.stdout + p.stderr
+        bias = np.array([float(x) for x in m.group(2).split(",")])
+        noise = [n for n in reader.read_log(str(log)).channel("SIM_NOISE_DVL").messages if n.status == 0]
+        assert noise and all(np.allclose(n.bias, bias, rtol=1e-5, atol=0) for n in noise)
+        return bias, float(m.group(3))
+
+    a, b, c = draw(3, "a.lcm"), draw(3, "b.lcm"), draw(4, "c.lcm")
+    assert np.array_equal(a[0], b[0]) and a[1] == b[1]
+    assert not np.allclose(a[0], c[0]) and a[1] != c[1]
+    assert np.all(np.abs(a[0]) < 5 * 0.002) and abs(a[1]) < 5 * 0.003   # N(0, 0.002^2), N(0, 0.003^2)
