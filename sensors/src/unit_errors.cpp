@@ -12,7 +12,9 @@ UnitErrors draw_unit_errors(const scenario::SensorParams& p, std::uint64_t scena
   // draw does not depend on whether another channel is drawn.
   for (Eigen::Index i = 0; i < u.bias.size(); ++i) {
     const double z = standard_normal(rng);
-    if (i < p.bias.constant_sigma.size() && p.bias.constant_sigma[i] > 0.0) u.bias[i] += p.bias.constant_sigma[i] * z;
+    if (i < p.bias.constant_sigma.size() && p.bias.constant_sigma[i] > 0.0) {
+      u.bias[i] += p.bias.constant_sigma[i] * z;
+    }
   }
   const double z = standard_normal(rng);
   u.scale_factor = p.scale_factor;
