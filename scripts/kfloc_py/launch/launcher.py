@@ -439,7 +439,8 @@ class Launcher:
         (self.run.out / "launch.json").write_text(json.dumps(summary, indent=2) + "\n")
         lost = sum(self.rates.gaps.lost.values())
         self.say(f"{'FAILED: ' + ', '.join(failed) if failed else 'done'} after {wall:.1f} s; "
-                 f"{self.rates.total()} messages, {lost} lost (by seq); {self.run.out}")
+                 f"{self.rates.total()} messages, {lost} missed by the launcher's monitor "
+                 f"(by seq; the log has its own count); {self.run.out}")
         self.launch_log.close()
         return code
 
