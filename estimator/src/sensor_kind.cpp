@@ -10,7 +10,7 @@ namespace {
 using RowFn = const SensorKindInfo& (*)();
 // Indexed by SensorKind: generated from the same list as the enum.
 constexpr RowFn kRows[] = {
-#define KFLOC_SENSOR_KIND_ROW_FN(kind, row, update) &kinds::row,
+#define KFLOC_SENSOR_KIND_ROW_FN(kind, row, fusion) &kinds::row,
     KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ROW_FN)
 #undef KFLOC_SENSOR_KIND_ROW_FN
 };

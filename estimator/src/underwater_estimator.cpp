@@ -86,6 +86,10 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
     const Config s = sensors.child(name);
     const SensorKind kind = kind_named(s.get_choice("type", types));
     SensorSpec spec = read_sensor_spec(s, name, kind);
+    if (params.sensors.size() >= UnderwaterSensorSettings::kMaxSensors) {
+      sensors.fail(name, "more than " + std::to_string(UnderwaterSensorSettings::kMaxSensors) +
+                             " sensors are not supported");
+    }
     params.sensors.emplace_back().kind = kind;
     if (const auto read_keys = kind_info(kind).read_underwater_keys) {
       read_keys(s, scenario, static_cast<int>(specs.size()), spec, params);

@@ -257,16 +257,18 @@ TEST(UnderwaterFuserConfig, UsblNoiseIsSphericalWithoutADistanceForm) {
   }
 }
 
-// The table of updates the list of kinds generates: every underwater kind but the AHRS (the
-// process model's input) is an update of the fuser, in its own file, for every filter the
-// estimator builds; the indoor kinds are not. A kind listed as `fuser` by mistake would have
-// its measurements refused as invalid.
+// The tables the list of kinds generates: every underwater kind but the AHRS (the process
+// model's input) is an update of the fuser, in its own file, for every filter the estimator
+// builds; the indoor kinds are not. A kind listed as `fuser` by mistake would have its
+// measurements refused as invalid. The ranges and the USBL can start the filter.
 template <class Fuser>
 void expect_underwater_kinds_update(const char* filter) {
   for (std::size_t i = 0; i < kSensorKindCount; ++i) {
     const auto kind = static_cast<SensorKind>(i);
     const bool underwater = std::string(kind_info(kind).model) == "underwater";
     EXPECT_EQ(Fuser::updates(kind), underwater && kind != SensorKind::Attitude)
+        << to_string(kind) << " with " << filter;
+    EXPECT_EQ(Fuser::starts(kind), kind == SensorKind::Range || kind == SensorKind::Usbl)
         << to_string(kind) << " with " << filter;
   }
 }

@@ -1,10 +1,13 @@
 // An acoustic range to one beacon (`beacon: <id>`, its position from the scenario's
 // `beacons`). All beacons may share one channel: each range sensor decodes its own beacon's.
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "kfloc/estimator/noise_config.hpp"
 #include "kfloc/estimator/sensor_kind_info.hpp"
 #include "kfloc/estimator/underwater_fuser.hpp"
+#include "kfloc/models/trilateration.hpp"
 #include "kfloc/range_t.hpp"
 
 namespace kfloc::estimator::kinds {
@@ -58,6 +61,36 @@ void range_update(UnderwaterFuser<Filter>& fuser, const UnderwaterSensor& beacon
   fuser.count_refusals(out, m, false);
 }
 KFLOC_UNDERWATER_UPDATE_INSTANCES(range)
+
+// Trilaterated from the latest range of three or more beacons inside the window and the
+// latest depth (docs/models.md, "Initialisation").
+bool range_initial_position(const UnderwaterStart& start, Eigen::Vector3d& position,
+                            Eigen::Matrix3d& covariance) {
+  const UnderwaterSample* depth = start.latest_of(SensorKind::Depth);
+  if (depth == nullptr || !depth->valid) return false;
+  // Runs until the first fix only: the vector here is the one allocation outside set-up.
+  std::vector<models::BeaconRange> ranges;
+  for (std::size_t i = 0; i < start.settings.sensors.size(); ++i) {
+    const UnderwaterSensor& beacon = start.settings.sensors[i];
+    const UnderwaterSample& s = start.latest[i];
+    if (beacon.kind != SensorKind::Range || !s.valid || start.now - s.utime > start.window) {
+      continue;
+    }
+    const double range = s.z[RangeZ::range];
+    const double sigma = std::sqrt(beacon.noise_of<1>().covariance(range)(0, 0));
+    ranges.push_back({beacon.anchor, range, sigma});
+  }
+  if (ranges.size() < 3) return false;
+  const double depth_sigma = std::sqrt(
+      start.settings.sensors[static_cast<std::size_t>(start.settings.first(SensorKind::Depth))]
+          .noise_of<1>()
+          .base()(0, 0));
+  const auto fix = models::trilaterate(ranges, depth->z[DepthZ::depth], depth_sigma);
+  if (!fix.ok()) return false;
+  position = fix.position;
+  covariance = fix.covariance;
+  return true;
+}
 
 const SensorKindInfo& range() {
   // m: acoustic ranges reach about 7 km

@@ -11,36 +11,36 @@
 
 namespace kfloc::estimator {
 
-// X(Enumerator, row, update): the kind; the function kinds::<row>() (src/kinds/<row>.cpp)
-// that gives its row; and where its measurement update is: `kind_file` for an aiding
-// measurement of the underwater model, whose update kinds::<row>_update is in the same file
-// (underwater_fuser.hpp), or `fuser` for what a fuser does itself (the AHRS attitude, the
-// underwater process model's input; the indoor robot's two kinds, indoor_fuser.hpp). The
-// enum, the count and the tables are generated from this one list, so they cannot disagree;
-// a kind without its row or update fails to link.
-#define KFLOC_ESTIMATOR_SENSOR_KINDS(X)                                                     \
-  X(Attitude, attitude, fuser)     /* AHRS attitude: an input to the underwater model */    \
-  X(Velocity, velocity, kind_file) /* DVL body velocity */                                  \
-  X(Depth, depth, kind_file)       /* pressure depth */                                     \
-  X(Range, range, kind_file)       /* acoustic range to beacon `id` */                      \
-  X(Usbl, usbl, kind_file)         /* USBL position fix, and the transceiver it is from */  \
-  X(Odometry, odometry, fuser)     /* wheel odometry: the indoor motion input */            \
+// X(Enumerator, row, fusion): the kind; the function kinds::<row>() (src/kinds/<row>.cpp)
+// that gives its row; and what its file does for the underwater fuser (underwater_fuser.hpp):
+// `aids` (its update kinds::<row>_update is there), `aids_starts` (and a first position from
+// its samples, kinds::<row>_initial_position), or `fuser` for what a fuser does itself (the
+// AHRS attitude, the underwater process model's input; the indoor robot's two kinds,
+// indoor_fuser.hpp). The enum, the count and the tables are generated from this one list,
+// so they cannot disagree; a kind without its row or update fails to link.
+#define KFLOC_ESTIMATOR_SENSOR_KINDS(X)                                                      \
+  X(Attitude, attitude, fuser)     /* AHRS attitude: an input to the underwater model */     \
+  X(Velocity, velocity, aids)      /* DVL body velocity */                                   \
+  X(Depth, depth, aids)            /* pressure depth */                                      \
+  X(Range, range, aids_starts)     /* acoustic range to beacon `id` */                       \
+  X(Usbl, usbl, aids_starts)       /* USBL position fix, and the transceiver it is from */   \
+  X(Odometry, odometry, fuser)     /* wheel odometry: the indoor motion input */             \
   X(Landmark, landmark, fuser)     /* LRF range and bearing to landmark `id` (-1: to find) */
 
 enum class SensorKind : std::uint8_t {
-#define KFLOC_SENSOR_KIND_ENUMERATOR(kind, row, update) kind,
+#define KFLOC_SENSOR_KIND_ENUMERATOR(kind, row, fusion) kind,
   KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ENUMERATOR)
 #undef KFLOC_SENSOR_KIND_ENUMERATOR
 };
 
-#define KFLOC_SENSOR_KIND_ONE(kind, row, update) +1
+#define KFLOC_SENSOR_KIND_ONE(kind, row, fusion) +1
 inline constexpr std::size_t kSensorKindCount =
     0 KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ONE);
 #undef KFLOC_SENSOR_KIND_ONE
 
 struct SensorKindInfo;
 namespace kinds {
-#define KFLOC_SENSOR_KIND_ROW(kind, row, update) const SensorKindInfo& row();
+#define KFLOC_SENSOR_KIND_ROW(kind, row, fusion) const SensorKindInfo& row();
 KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_SENSOR_KIND_ROW)
 #undef KFLOC_SENSOR_KIND_ROW
 }  // namespace kinds

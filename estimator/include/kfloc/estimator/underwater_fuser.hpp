@@ -3,12 +3,13 @@
 // AHRS attitude is the process model's input (held between AHRS samples); DVL, depth,
 // ranges and USBL fixes are measurement updates, each kind's in its own file
 // (src/kinds/<name>.cpp: its noise policy, its chi-square gate, its run of refusals), called
-// through the table the list of kinds generates. Initialisation: trilateration from the
-// latest range of at least three beacons (within `init_window`) and the latest depth, or
-// else the latest USBL fix; velocity from the latest DVL sample; sensor-error states
-// (N = 11) start at zero with their stationary variance. A filter that keeps rejecting a
-// kind's measurements (it lost track) or fails numerically is reset and initialised again;
-// resets() counts it.
+// through the table the list of kinds generates. Initialisation: with the attitude and a
+// depth, the first position the kinds that can give one offer, in the list's order (the
+// ranges: trilateration from the latest range of three or more beacons within
+// `init_window` and the depth; else the USBL: the latest fix once the one before agrees);
+// velocity from the latest DVL sample; sensor-error states (N = 11) start at zero with their
+// stationary variance. A filter that keeps rejecting a kind's measurements (it lost track)
+// or fails numerically is reset and initialised again; resets() counts it.
 
 #include <algorithm>
 #include <array>
@@ -31,7 +32,6 @@
 #include "kfloc/filter/measurement_noise.hpp"
 #include "kfloc/filter/ukf.hpp"
 #include "kfloc/models/rotation_cache.hpp"
-#include "kfloc/models/trilateration.hpp"
 #include "kfloc/models/underwater_measurements.hpp"
 #include "kfloc/models/underwater_process.hpp"
 
@@ -58,6 +58,7 @@ struct UnderwaterSensor {
 // filter.
 struct UnderwaterSensorSettings {
   static constexpr int kMaxBeacons = 8;
+  static constexpr int kMaxSensors = 16;  // the initialisation's samples are fixed-size
   std::vector<UnderwaterSensor> sensors;
 
   int count(SensorKind kind) const {
@@ -93,20 +94,56 @@ using UnderwaterParams = UnderwaterParamsT<models::uw::kStateDim>;
 template <class Filter>
 class UnderwaterFuser;
 
-// The update of each kind whose list entry says `kind_file` (sensor_kind.hpp), defined in the
-// kind's file src/kinds/<row>.cpp for every filter of KFLOC_UNDERWATER_FILTERS: called with
-// the filter predicted to the measurement's time and the measurement's sensor entry.
+// A sensor's latest sample (or the one before), kept for the initialisation: the first six
+// components of its Measurement::z (the USBL's fix and transceiver).
+struct UnderwaterSample {
+  Utime utime = 0;
+  bool valid = false;
+  std::array<double, 6> z{};
+};
+
+// What the initialisation has at hand when a kind that can start the filter is asked for a
+// first position: every sensor's entry and its latest sample and the one before (by sensor
+// index), the held attitude, and the section's initialisation settings.
+struct UnderwaterStart {
+  const UnderwaterSensorSettings& settings;
+  const UnderwaterSample* latest;
+  const UnderwaterSample* previous;
+  Utime now = 0;
+  Utime window = 0;             // us: samples older than this are not used
+  double velocity_sigma = 0.0;  // m/s, when no DVL sample is at hand
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // body to NED, the held attitude
+  const filter::ChiSquareGate<3>& gate3;
+
+  // The latest sample of the first sensor of `kind`, or nullptr without one.
+  const UnderwaterSample* latest_of(SensorKind kind) const {
+    const int i = settings.first(kind);
+    return i < 0 ? nullptr : &latest[i];
+  }
+};
+
+// What each kind's file gives the underwater fuser, by its list entry (sensor_kind.hpp):
+// with `aids` its update, called with the filter predicted to the measurement's time and the
+// measurement's sensor entry, for every filter of KFLOC_UNDERWATER_UPDATE_INSTANCES; with
+// `aids_starts` also a first position (and its covariance) from the samples, or false.
 namespace kinds {
-#define KFLOC_UNDERWATER_UPDATE_kind_file(row)                                                 \
+#define KFLOC_UNDERWATER_UPDATE_DECLARATION(row)                                               \
   template <class Filter>                                                                      \
   void row##_update(UnderwaterFuser<Filter>& fuser, const UnderwaterSensor& sensor,            \
                     const Measurement& m, UpdateRecord& out);
-#define KFLOC_UNDERWATER_UPDATE_fuser(row)
-#define KFLOC_UNDERWATER_UPDATE_DECLARATION(kind, row, update) KFLOC_UNDERWATER_UPDATE_##update(row)
-KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_UPDATE_DECLARATION)
+#define KFLOC_UNDERWATER_aids(row) KFLOC_UNDERWATER_UPDATE_DECLARATION(row)
+#define KFLOC_UNDERWATER_aids_starts(row)                                                      \
+  KFLOC_UNDERWATER_UPDATE_DECLARATION(row)                                                     \
+  bool row##_initial_position(const UnderwaterStart& start, Eigen::Vector3d& position,         \
+                              Eigen::Matrix3d& covariance);
+#define KFLOC_UNDERWATER_fuser(row)
+#define KFLOC_UNDERWATER_DECLARATIONS(kind, row, fusion) KFLOC_UNDERWATER_##fusion(row)
+KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_DECLARATIONS)
+#undef KFLOC_UNDERWATER_DECLARATIONS
+#undef KFLOC_UNDERWATER_fuser
+#undef KFLOC_UNDERWATER_aids_starts
+#undef KFLOC_UNDERWATER_aids
 #undef KFLOC_UNDERWATER_UPDATE_DECLARATION
-#undef KFLOC_UNDERWATER_UPDATE_fuser
-#undef KFLOC_UNDERWATER_UPDATE_kind_file
 }  // namespace kinds
 
 // The filters the underwater estimator builds (underwater_estimator.cpp: EKF or UKF of the
@@ -138,27 +175,12 @@ class UnderwaterFuser {
         gates_(params_.gate_probability, params_.gate_probability, params_.gate_probability,
                params_.gate_probability, params_.gate_probability, params_.gate_probability),
         dvl_sensor_(params_.first(SensorKind::Velocity)),
-        depth_sensor_(params_.first(SensorKind::Depth)),
-        usbl_sensor_(params_.first(SensorKind::Usbl)) {
-    for (std::size_t i = 0; i < params_.sensors.size(); ++i) {
-      if (params_.sensors[i].kind == SensorKind::Range) {
-        beacon_sensors_.push_back(static_cast<int>(i));
-      }
+        depth_sensor_(params_.first(SensorKind::Depth)) {
+    if (params_.sensors.size() > latest_.size()) {
+      throw std::invalid_argument("more than " + std::to_string(Params::kMaxSensors) +
+                                  " sensors are not supported");
     }
-    if (beacon_sensors_.size() > latest_range_.size()) {
-      throw std::invalid_argument("more than " + std::to_string(Params::kMaxBeacons) +
-                                  " beacons are not supported");
-    }
-    latest_range_.fill(Sample{});
   }
-
-  // A recent sample of a sensor, kept for initialisation.
-  struct Sample {
-    Utime utime = 0;
-    bool valid = false;
-    std::array<double, 3> z{};
-    std::array<double, 3> anchor{};  // USBL: the transceiver the fix was measured from
-  };
 
   static const char* frame() { return "ned"; }
 
@@ -177,6 +199,10 @@ class UnderwaterFuser {
   // Whether measurements of `kind` are updates of this fuser (kinds::<row>_update).
   static bool updates(SensorKind kind) {
     return kUpdates[static_cast<std::size_t>(kind)] != nullptr;
+  }
+  // Whether samples of `kind` can give the filter its first position.
+  static bool starts(SensorKind kind) {
+    return kStarts[static_cast<std::size_t>(kind)] != nullptr;
   }
 
   bool initialized() const { return initialized_; }
@@ -197,8 +223,7 @@ class UnderwaterFuser {
     // not initialised: a slot of the engine's history copies them only when its version is
     // not the fuser's. A version number is never given to two different sets of samples.
     std::uint64_t samples_version = std::numeric_limits<std::uint64_t>::max();  // none
-    Sample latest_dvl, latest_depth, latest_usbl, previous_usbl;
-    std::array<Sample, Params::kMaxBeacons> latest_range;
+    std::array<UnderwaterSample, Params::kMaxSensors> latest, previous;  // by sensor
   };
   void save(Snapshot& s) const {
     filter_.save(s.filter);
@@ -210,11 +235,8 @@ class UnderwaterFuser {
     s.rejection_runs = rejection_runs_;
     if (s.samples_version != samples_version_) {
       s.samples_version = samples_version_;
-      s.latest_dvl = latest_dvl_;
-      s.latest_depth = latest_depth_;
-      s.latest_usbl = latest_usbl_;
-      s.previous_usbl = previous_usbl_;
-      s.latest_range = latest_range_;
+      s.latest = latest_;
+      s.previous = previous_;
     }
   }
   void restore(const Snapshot& s) {
@@ -227,11 +249,8 @@ class UnderwaterFuser {
     rejection_runs_ = s.rejection_runs;
     if (samples_version_ != s.samples_version) {
       samples_version_ = s.samples_version;
-      latest_dvl_ = s.latest_dvl;
-      latest_depth_ = s.latest_depth;
-      latest_usbl_ = s.latest_usbl;
-      previous_usbl_ = s.previous_usbl;
-      latest_range_ = s.latest_range;
+      latest_ = s.latest;
+      previous_ = s.previous;
     }
   }
 
@@ -329,15 +348,29 @@ class UnderwaterFuser {
                            UpdateRecord&);
   // Indexed by SensorKind, from the list: kinds::<row>_update, or nullptr for what the fuser
   // does itself (the attitude input) or does not take (the indoor kinds).
-#define KFLOC_UNDERWATER_UPDATE_kind_file(row) &kinds::row##_update<Filter>,
-#define KFLOC_UNDERWATER_UPDATE_fuser(row) nullptr,
-#define KFLOC_UNDERWATER_UPDATE_ENTRY(kind, row, update) KFLOC_UNDERWATER_UPDATE_##update(row)
-  static constexpr UpdateFn kUpdates[] = {
-      KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_UPDATE_ENTRY)};
-#undef KFLOC_UNDERWATER_UPDATE_ENTRY
-#undef KFLOC_UNDERWATER_UPDATE_fuser
-#undef KFLOC_UNDERWATER_UPDATE_kind_file
+#define KFLOC_UNDERWATER_aids(row) &kinds::row##_update<Filter>,
+#define KFLOC_UNDERWATER_aids_starts(row) &kinds::row##_update<Filter>,
+#define KFLOC_UNDERWATER_fuser(row) nullptr,
+#define KFLOC_UNDERWATER_ENTRY(kind, row, fusion) KFLOC_UNDERWATER_##fusion(row)
+  static constexpr UpdateFn kUpdates[] = {KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_ENTRY)};
+#undef KFLOC_UNDERWATER_ENTRY
+#undef KFLOC_UNDERWATER_fuser
+#undef KFLOC_UNDERWATER_aids_starts
+#undef KFLOC_UNDERWATER_aids
   static_assert(std::size(kUpdates) == kSensorKindCount);
+
+  using StartFn = bool (*)(const UnderwaterStart&, Eigen::Vector3d&, Eigen::Matrix3d&);
+  // Indexed by SensorKind: kinds::<row>_initial_position, or nullptr; tried in this order.
+#define KFLOC_UNDERWATER_aids(row) nullptr,
+#define KFLOC_UNDERWATER_aids_starts(row) &kinds::row##_initial_position,
+#define KFLOC_UNDERWATER_fuser(row) nullptr,
+#define KFLOC_UNDERWATER_ENTRY(kind, row, fusion) KFLOC_UNDERWATER_##fusion(row)
+  static constexpr StartFn kStarts[] = {KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_ENTRY)};
+#undef KFLOC_UNDERWATER_ENTRY
+#undef KFLOC_UNDERWATER_fuser
+#undef KFLOC_UNDERWATER_aids_starts
+#undef KFLOC_UNDERWATER_aids
+  static_assert(std::size(kStarts) == kSensorKindCount);
 
   template <int M>
   const filter::ChiSquareGate<M>& gate() const {
@@ -363,9 +396,8 @@ class UnderwaterFuser {
   const UnderwaterSensor& sensor(int index) const {
     return params_.sensors[static_cast<std::size_t>(index)];
   }
-  // Read only when a DVL sample is at hand, so only with a DVL.
-  const filter::MeasurementNoise<3>& dvl_noise() const {
-    return sensor(dvl_sensor_).template noise_of<3>();
+  const UnderwaterSample& sample(int index) const {
+    return latest_[static_cast<std::size_t>(index)];
   }
 
   // Predicts `f` from time `from` to `to` with attitude `input` held, in steps of at most
@@ -388,89 +420,34 @@ class UnderwaterFuser {
 
   void remember(const Measurement& m) {
     samples_version_ = ++samples_versions_;  // a new number: not restored by a rewind
-    if (m.kind == SensorKind::Velocity) {
-      latest_dvl_ = Sample{m.utime, true, {m.z[0], m.z[1], m.z[2]}};
-    } else if (m.kind == SensorKind::Depth) {
-      latest_depth_ = Sample{m.utime, true, {m.z[0], 0.0, 0.0}};
-    } else if (m.kind == SensorKind::Range) {
-      for (std::size_t i = 0; i < beacon_sensors_.size(); ++i) {
-        if (beacon_sensors_[i] == m.sensor) latest_range_[i] = Sample{m.utime, true, {m.z[0]}};
-      }
-    } else if (m.kind == SensorKind::Usbl) {
-      previous_usbl_ = latest_usbl_;
-      latest_usbl_ = Sample{m.utime, true, {m.z[UsblZ::n], m.z[UsblZ::e], m.z[UsblZ::d]},
-                            {m.z[UsblZ::transceiver_n], m.z[UsblZ::transceiver_e],
-                             m.z[UsblZ::transceiver_d]}};
-    }
+    const auto i = static_cast<std::size_t>(m.sensor);
+    if (i >= params_.sensors.size()) return;
+    previous_[i] = latest_[i];
+    UnderwaterSample& s = latest_[i];
+    s.utime = m.utime;
+    s.valid = true;
+    std::copy_n(m.z.begin(), s.z.size(), s.z.begin());
   }
 
-  // The initial position: trilaterated from three or more recent ranges and the depth, or
-  // else the latest USBL fix with its R once the fix before it agrees. False while neither
-  // is at hand.
+  // The initial position: the first kind in the list's order that gives one from its samples
+  // (the ranges: trilaterated with the depth; else the USBL: two agreeing fixes). False while
+  // none does.
   bool initial_position(Utime now, Eigen::Vector3d& position, Eigen::Matrix3d& covariance) const {
-    // Runs until the first fix only: the vector here is the one allocation outside set-up.
-    std::vector<models::BeaconRange> ranges;
-    for (std::size_t i = 0; i < beacon_sensors_.size(); ++i) {
-      const Sample& s = latest_range_[i];
-      if (!s.valid || now - s.utime > params_.init_window) continue;
-      const UnderwaterSensor& beacon = sensor(beacon_sensors_[i]);
-      ranges.push_back({beacon.anchor, s.z[0],
-                        std::sqrt(beacon.noise_of<1>().covariance(s.z[0])(0, 0))});
-    }
-    if (ranges.size() >= 3) {
-      const double depth_sigma =
-          std::sqrt(sensor(depth_sensor_).template noise_of<1>().base()(0, 0));
-      const auto fix = models::trilaterate(ranges, latest_depth_.z[0], depth_sigma);
-      if (fix.ok()) {
-        position = fix.position;
-        covariance = fix.covariance;
+    const UnderwaterStart start{params_, latest_.data(), previous_.data(), now,
+                                params_.init_window, params_.init_velocity_sigma,
+                                input_.rotation(), gate<3>()};
+    for (const StartFn initial_position_of : kStarts) {
+      if (initial_position_of != nullptr && initial_position_of(start, position, covariance)) {
         return true;
       }
     }
-    if (!latest_usbl_.valid || !previous_usbl_.valid ||
-        now - latest_usbl_.utime > params_.init_window) {
-      return false;
-    }
-    Eigen::Vector3d previous;
-    Eigen::Matrix3d previous_covariance;
-    usbl_fix(latest_usbl_, position, covariance);
-    usbl_fix(previous_usbl_, previous, previous_covariance);
-    return usbl_fixes_agree(position, covariance, previous, previous_covariance,
-                            to_seconds(latest_usbl_.utime - previous_usbl_.utime));
-  }
-
-  // A remembered USBL fix and its R (at the fix itself: there is no state yet).
-  void usbl_fix(const Sample& u, Eigen::Vector3d& position, Eigen::Matrix3d& covariance) const {
-    const models::UsblFixT<N> fix(Eigen::Vector3d(u.anchor[0], u.anchor[1], u.anchor[2]));
-    filter::State<N> at = filter::State<N>::Zero();
-    at.template head<3>() = Eigen::Vector3d(u.z[0], u.z[1], u.z[2]);
-    position = at.template head<3>();
-    covariance = fix.covariance(at, sensor(usbl_sensor_).template noise_of<3>().base());
-  }
-
-  // One fix cannot be told from an outlier (a 1-2 % wrong detection is metres off), so the
-  // filter initialises from a fix only when the one before agrees with it: their difference,
-  // less the displacement the latest DVL velocity gives over the interval (held attitude),
-  // inside the chi-square gate of R_1 + R_2 plus the velocity's uncertainty over the interval.
-  bool usbl_fixes_agree(const Eigen::Vector3d& latest, const Eigen::Matrix3d& latest_covariance,
-                        const Eigen::Vector3d& previous,
-                        const Eigen::Matrix3d& previous_covariance, double dt) const {
-    if (!(dt > 0.0) || dt > 3.0) return false;
-    Eigen::Vector3d moved = Eigen::Vector3d::Zero();
-    double velocity_sigma = params_.init_velocity_sigma;
-    if (latest_dvl_.valid && latest_usbl_.utime - latest_dvl_.utime <= params_.init_window) {
-      const Eigen::Vector3d v(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
-      moved = input_.rotation() * v * dt;
-      velocity_sigma = std::sqrt(dvl_noise().covariance(v.norm()).diagonal().maxCoeff());
-    }
-    const Eigen::Vector3d d = latest - previous - moved;
-    const Eigen::Matrix3d S = latest_covariance + previous_covariance +
-                              Eigen::Matrix3d::Identity() * (velocity_sigma * velocity_sigma * dt * dt);
-    return gate<3>().accepts(d.dot(S.ldlt().solve(d)));
+    return false;
   }
 
   void try_initialize(Utime now) {
-    if (!have_attitude_ || !latest_depth_.valid) return;
+    // The vehicle starts with its depth and attitude, a first position, and the DVL's
+    // velocity when there is a recent sample.
+    if (!have_attitude_ || depth_sensor_ < 0 || !sample(depth_sensor_).valid) return;
     Eigen::Vector3d position;
     Eigen::Matrix3d position_covariance;
     if (!initial_position(now, position, position_covariance)) return;
@@ -486,12 +463,14 @@ class UnderwaterFuser {
     P0.template topLeftCorner<3, 3>() =
         position_covariance + Eigen::Matrix3d::Identity() * (params_.init_position_sigma_floor *
                                                         params_.init_position_sigma_floor);
-    if (latest_dvl_.valid && now - latest_dvl_.utime <= params_.init_window) {
-      x0.template segment<3>(models::uw::kU) =
-          Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]);
+    const UnderwaterSample* dvl = dvl_sensor_ < 0 ? nullptr : &sample(dvl_sensor_);
+    if (dvl != nullptr && dvl->valid && now - dvl->utime <= params_.init_window) {
+      const Eigen::Vector3d velocity(dvl->z[VelocityZ::u], dvl->z[VelocityZ::v],
+                                     dvl->z[VelocityZ::w]);
+      x0.template segment<3>(models::uw::kU) = velocity;
       // At the measured speed: a speed-dependent DVL noise is larger than its base.
-      P0.template block<3, 3>(models::uw::kU, models::uw::kU) = dvl_noise().covariance(
-          Eigen::Vector3d(latest_dvl_.z[0], latest_dvl_.z[1], latest_dvl_.z[2]).norm());
+      P0.template block<3, 3>(models::uw::kU, models::uw::kU) =
+          sensor(dvl_sensor_).template noise_of<3>().covariance(velocity.norm());
     } else {
       P0.template block<3, 3>(models::uw::kU, models::uw::kU) =
           Eigen::Matrix3d::Identity() * (params_.init_velocity_sigma * params_.init_velocity_sigma);
@@ -510,10 +489,9 @@ class UnderwaterFuser {
              filter::ChiSquareGate<4>, filter::ChiSquareGate<5>, filter::ChiSquareGate<6>>
       gates_;
   static_assert(std::tuple_size_v<decltype(gates_)> == Measurement::kMaxDim);
-  // The sensors the initialisation reads (indices into params_.sensors; -1: none): the first
-  // DVL, depth and USBL, and every beacon in the section's order.
-  int dvl_sensor_, depth_sensor_, usbl_sensor_;
-  std::vector<int> beacon_sensors_;
+  // The sensors the start needs (indices into params_.sensors; -1: none): the first DVL and
+  // depth.
+  int dvl_sensor_, depth_sensor_;
   models::Attitude input_;
   models::RotationCache rotations_;  // of the AHRS samples, for the rewinds' second pass
   bool have_attitude_ = false;
@@ -521,8 +499,8 @@ class UnderwaterFuser {
   Utime time_ = 0;
   std::int64_t resets_ = 0;
   std::array<int, kSensorKindCount> rejection_runs_{};  // by kind: gate refusals in a row
-  Sample latest_dvl_, latest_depth_, latest_usbl_, previous_usbl_;
-  std::array<Sample, Params::kMaxBeacons> latest_range_;
+  // By sensor: the latest sample and the one before, kept while the filter is not started.
+  std::array<UnderwaterSample, Params::kMaxSensors> latest_{}, previous_{};
   std::uint64_t samples_version_ = 0;   // of the samples above
   std::uint64_t samples_versions_ = 0;  // versions given so far
 };
