@@ -219,9 +219,9 @@ class UnderwaterFuser {
     Utime time = 0;
     std::int64_t resets = 0;
     std::array<int, kSensorKindCount> rejection_runs{};
-    // The initialisation's samples (a third of the snapshot) change only while the filter is
-    // not initialised: a slot of the engine's history copies them only when its version is
-    // not the fuser's. A version number is never given to two different sets of samples.
+    // The initialisation's samples (2 KB, most of the snapshot) change only while the filter
+    // is not initialised: a slot of the engine's history copies them only when its version
+    // is not the fuser's. A version number is never given to two different sets of samples.
     std::uint64_t samples_version = std::numeric_limits<std::uint64_t>::max();  // none
     std::array<UnderwaterSample, Params::kMaxSensors> latest, previous;  // by sensor
   };
