@@ -81,10 +81,8 @@ bool range_initial_position(const UnderwaterStart& start, Eigen::Vector3d& posit
     ranges.push_back({beacon.anchor, range, sigma});
   }
   if (ranges.size() < 3) return false;
-  const double depth_sigma = std::sqrt(
-      start.settings.sensors[static_cast<std::size_t>(start.settings.first(SensorKind::Depth))]
-          .noise_of<1>()
-          .base()(0, 0));
+  const double depth_sigma =
+      std::sqrt(start.settings.first_entry(SensorKind::Depth)->noise_of<1>().base()(0, 0));
   const auto fix = models::trilaterate(ranges, depth->z[DepthZ::depth], depth_sigma);
   if (!fix.ok()) return false;
   position = fix.position;

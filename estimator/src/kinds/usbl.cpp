@@ -89,9 +89,7 @@ bool usbl_initial_position(const UnderwaterStart& start, Eigen::Vector3d& positi
   if (dvl != nullptr && dvl->valid && latest.utime - dvl->utime <= start.window) {
     const Eigen::Vector3d v(dvl->z[VelocityZ::u], dvl->z[VelocityZ::v], dvl->z[VelocityZ::w]);
     moved = start.rotation * v * dt;
-    const auto& dvl_noise =
-        start.settings.sensors[static_cast<std::size_t>(start.settings.first(SensorKind::Velocity))]
-            .noise_of<3>();
+    const auto& dvl_noise = start.settings.first_entry(SensorKind::Velocity)->noise_of<3>();
     velocity_sigma = std::sqrt(dvl_noise.covariance(v.norm()).diagonal().maxCoeff());
   }
   const Eigen::Vector3d d = position - before - moved;

@@ -72,6 +72,11 @@ struct UnderwaterSensorSettings {
     }
     return -1;
   }
+  // The first entry of `kind`, or nullptr.
+  const UnderwaterSensor* first_entry(SensorKind kind) const {
+    const int i = first(kind);
+    return i < 0 ? nullptr : &sensors[static_cast<std::size_t>(i)];
+  }
 };
 
 // N: the state dimension of models::UnderwaterProcessT (6, or 11 with sensor errors).
@@ -198,11 +203,11 @@ class UnderwaterFuser {
 
   // Whether measurements of `kind` are updates of this fuser (kinds::<row>_update).
   static bool updates(SensorKind kind) {
-    return kUpdates[static_cast<std::size_t>(kind)] != nullptr;
+    return kKinds[static_cast<std::size_t>(kind)].update != nullptr;
   }
   // Whether samples of `kind` can give the filter its first position.
   static bool starts(SensorKind kind) {
-    return kStarts[static_cast<std::size_t>(kind)] != nullptr;
+    return kKinds[static_cast<std::size_t>(kind)].initial_position != nullptr;
   }
 
   bool initialized() const { return initialized_; }
@@ -287,7 +292,7 @@ class UnderwaterFuser {
       out.result = FuseResult::RejectedUnknownId;
       return;
     }
-    const UpdateFn update = kUpdates[static_cast<std::size_t>(m.kind)];
+    const UpdateFn update = kKinds[static_cast<std::size_t>(m.kind)].update;
     if (update == nullptr) {
       out.result = FuseResult::RejectedInvalid;
       return;
@@ -346,31 +351,25 @@ class UnderwaterFuser {
  private:
   using UpdateFn = void (*)(UnderwaterFuser&, const UnderwaterSensor&, const Measurement&,
                            UpdateRecord&);
-  // Indexed by SensorKind, from the list: kinds::<row>_update, or nullptr for what the fuser
-  // does itself (the attitude input) or does not take (the indoor kinds).
-#define KFLOC_UNDERWATER_aids(row) &kinds::row##_update<Filter>,
-#define KFLOC_UNDERWATER_aids_starts(row) &kinds::row##_update<Filter>,
-#define KFLOC_UNDERWATER_fuser(row) nullptr,
-#define KFLOC_UNDERWATER_ENTRY(kind, row, fusion) KFLOC_UNDERWATER_##fusion(row)
-  static constexpr UpdateFn kUpdates[] = {KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_ENTRY)};
-#undef KFLOC_UNDERWATER_ENTRY
-#undef KFLOC_UNDERWATER_fuser
-#undef KFLOC_UNDERWATER_aids_starts
-#undef KFLOC_UNDERWATER_aids
-  static_assert(std::size(kUpdates) == kSensorKindCount);
-
   using StartFn = bool (*)(const UnderwaterStart&, Eigen::Vector3d&, Eigen::Matrix3d&);
-  // Indexed by SensorKind: kinds::<row>_initial_position, or nullptr; tried in this order.
-#define KFLOC_UNDERWATER_aids(row) nullptr,
-#define KFLOC_UNDERWATER_aids_starts(row) &kinds::row##_initial_position,
-#define KFLOC_UNDERWATER_fuser(row) nullptr,
+  // What each kind's file gives this fuser: its update and its first position, or nullptr
+  // for what the fuser does itself (the attitude input) or does not take (the indoor kinds).
+  struct KindFusion {
+    UpdateFn update;
+    StartFn initial_position;
+  };
+  // Indexed by SensorKind, from the list; the first positions are tried in this order.
+#define KFLOC_UNDERWATER_aids(row) {&kinds::row##_update<Filter>, nullptr},
+#define KFLOC_UNDERWATER_aids_starts(row) \
+  {&kinds::row##_update<Filter>, &kinds::row##_initial_position},
+#define KFLOC_UNDERWATER_fuser(row) {nullptr, nullptr},
 #define KFLOC_UNDERWATER_ENTRY(kind, row, fusion) KFLOC_UNDERWATER_##fusion(row)
-  static constexpr StartFn kStarts[] = {KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_ENTRY)};
+  static constexpr KindFusion kKinds[] = {KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_ENTRY)};
 #undef KFLOC_UNDERWATER_ENTRY
 #undef KFLOC_UNDERWATER_fuser
 #undef KFLOC_UNDERWATER_aids_starts
 #undef KFLOC_UNDERWATER_aids
-  static_assert(std::size(kStarts) == kSensorKindCount);
+  static_assert(std::size(kKinds) == kSensorKindCount);
 
   template <int M>
   const filter::ChiSquareGate<M>& gate() const {
@@ -436,8 +435,8 @@ class UnderwaterFuser {
     const UnderwaterStart start{params_, latest_.data(), previous_.data(), now,
                                 params_.init_window, params_.init_velocity_sigma,
                                 input_.rotation(), gate<3>()};
-    for (const StartFn initial_position_of : kStarts) {
-      if (initial_position_of != nullptr && initial_position_of(start, position, covariance)) {
+    for (const KindFusion& kind : kKinds) {
+      if (kind.initial_position != nullptr && kind.initial_position(start, position, covariance)) {
         return true;
       }
     }
