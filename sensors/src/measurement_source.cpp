@@ -1,8 +1,7 @@
 #include "kfloc/sensors/measurement_source.hpp"
 
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
-
-#include <sstream>
 
 #include "kfloc/scenario/scenario.hpp"
 #include "kfloc/sensors/sensor_models.hpp"
@@ -30,21 +29,18 @@ class ChannelSource : public MeasurementSource {
   Eigen::Vector3d anchor_;  // a range's beacon, the USBL's transceiver
   NoiseChannel noise_;
 
+  static auto joined(const Eigen::VectorXd& v) {
+    return fmt::join(v.data(), v.data() + v.size(), ", ");
+  }
   // The drawn unit is in no message (SIM_NOISE's bias holds the constant, not the scale
   // factor): say it once, so a run can be checked against what it drew.
   void log_unit(const scenario::SensorParams& p, std::uint64_t seed) const {
     const UnitErrors& u = noise_.unit();
-    spdlog::info("{}: seed {} drew its unit: constant bias {} (mean {}, sigma {}), scale "
-                 "factor {:.6g} (mean {:g}, sigma {:g})",
-                 p.name, seed, list(u.bias), list(p.bias.constant), list(p.bias.constant_sigma),
-                 u.scale_factor, p.scale_factor, p.scale_factor_sigma);
-  }
-  static std::string list(const Eigen::VectorXd& v) {
-    std::ostringstream s;
-    s.precision(6);
-    for (Eigen::Index i = 0; i < v.size(); ++i) s << (i == 0 ? "[" : ", ") << v[i];
-    s << "]";
-    return s.str();
+    spdlog::info("{}: seed {} drew its unit: constant bias [{:.6g}] (mean [{:.6g}], sigma "
+                 "[{:.6g}]), scale factor {:.6g} (mean {:g}, sigma {:g})",
+                 p.name, seed, joined(u.bias), joined(p.bias.constant),
+                 joined(p.bias.constant_sigma), u.scale_factor, p.scale_factor,
+                 p.scale_factor_sigma);
   }
 };
 
