@@ -385,7 +385,7 @@ def scale_factor_checks(s, d) -> list:
     run's unit's draw from N(scale_factor, scale_factor_sigma^2), tested against that
     distribution widened by the slope's standard error."""
     good = s.has_noise & ~s.outlier
-    spread = float(getattr(d, "scale_factor_sigma", 0.0) or 0.0)
+    spread = float(d.scale_factor_sigma)
     if (d.scale_factor == 0 and spread == 0) or good.sum() < 10:
         return []
     rest = (s.error[good] - s.gaussian[good] - s.correlated[good] - s.bias[good]).ravel()
