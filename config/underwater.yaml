@@ -128,13 +128,16 @@ estimator_datasheet:
   gate_probability: 0.999
   max_consecutive_range_rejections: 40
   process:
-    acceleration_noise: [0.005, 0.005, 0.005]   # tuned on seeds 1..8 (docs/results.md)
+    # Tuned on seeds 1..8 (docs/results.md): heave 0.002, where 0.005 left w under-confident
+    # (per-axis NEES 0.66; the vehicle's vertical velocity barely changes).
+    acceleration_noise: [0.005, 0.005, 0.002]
     max_step: 0.05
   ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
   ekf: {covariance_update: joseph}
   initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
-  # The 14-state model: the 11 states of `estimator` plus the AHRS's attitude error.
+  # The 15-state model: the 11 states of `estimator`, the AHRS's attitude error and the
+  # depth sensor's second error.
   sensor_errors:
     # The DVL's constant bias and scale factor, a random constant to the filter (a
     # Gauss-Markov error with a correlation time longer than a run) whose prior is the
@@ -145,6 +148,9 @@ estimator_datasheet:
     # correlates u and v by 0.1 at most, left out.
     dvl: {sigma: [0.0036, 0.002, 0.002], tau: 600.0}
     depth: {sigma: 0.03, tau: 600.0}          # the quartz sensor's slow drift (0.01 % FS)
+    # Its 5 mm term redrawn every 5 s (t_gap): 250 samples of one error, which a white R
+    # cannot carry (docs/models.md, "The datasheet preset"); tau = t_gap / 2.
+    depth_2: {sigma: 0.005, tau: 2.5}
     range: {sigma: 0.01, tau: 1.0}            # the common term: t_gap 2 s -> tau = t_gap / 2
     # The AHRS's 1-degree attitude error (tau 60 s): the vehicle moves with the true
     # attitude, so a heading error of 1 degree is a 1.7 cm/s drift at 1 m/s.
@@ -161,7 +167,7 @@ estimator_datasheet:
       channel: SENSOR_DEPTH
       type: depth
       period: 0.02
-      noise: {covariance: [0.010]}                 # m (the 5 mm t_gap term is left out)
+      noise: {covariance: [0.010]}                 # m (the 5 mm t_gap term: depth_2)
     # Ranges: sigma(d)^2 = 0.015^2 + (0.001 d)^2, d the slant range (m)
     range1: {channel: SENSOR_RANGE1, type: range, beacon: 1, period: 0.1,
              noise: {covariance: [0.015], form: quadratic, slope: [0.001]}}

@@ -24,9 +24,10 @@ std::vector<models::GaussMarkov> read_gauss_markov(const Config& errors, const s
   return out;
 }
 
-// `sensor_errors` (docs/models.md): the DVL, depth and common range errors as states, and
-// with `ahrs` the AHRS's attitude error (roll, pitch, yaw) too.
-models::SensorErrors read_sensor_errors(const Config& errors, bool attitude) {
+// `sensor_errors` (docs/models.md): the DVL, depth and common range errors as states, with
+// `ahrs` the AHRS's attitude error (roll, pitch, yaw) too, and with `depth_2` a second depth
+// error.
+models::SensorErrors read_sensor_errors(const Config& errors, bool attitude, bool second_depth) {
   models::SensorErrors e;
   const auto dvl = read_gauss_markov(errors, "dvl", 3);
   for (int axis = 0; axis < 3; ++axis) e.dvl(axis) = dvl[static_cast<std::size_t>(axis)];
@@ -36,11 +37,12 @@ models::SensorErrors read_sensor_errors(const Config& errors, bool attitude) {
     const auto ahrs = read_gauss_markov(errors, "ahrs", 3);
     for (int axis = 0; axis < 3; ++axis) e.attitude(axis) = ahrs[static_cast<std::size_t>(axis)];
   }
+  if (second_depth) e.second_depth() = read_gauss_markov(errors, "depth_2", 1)[0];
   return e;
 }
 
-// N = 6 (vehicle), 11 (and sensor errors) or 14 (and attitude errors): the rest of the
-// section is the same.
+// N = 6 (vehicle), 11 (and sensor errors), 14 (and attitude errors) or 15 (and a second
+// depth error): the rest of the section is the same.
 template <int N>
 std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Config& section,
                                                const std::string& algorithm) {
@@ -50,7 +52,8 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
   const Eigen::MatrixXd accel = process.get_covariance("acceleration_noise", 3);
   models::SensorErrors errors;
   if constexpr (Process::kHasSensorErrors) {
-    errors = read_sensor_errors(section.child("sensor_errors"), Process::kHasAttitudeErrors);
+    errors = read_sensor_errors(section.child("sensor_errors"), Process::kHasAttitudeErrors,
+                                Process::kHasSecondDepthError);
   }
   // The turn term of Q (docs/models.md, "Process model"): 0 (off) unless configured.
   const double turn_noise = process.get_nonnegative("turn_noise", 0.0);
@@ -108,7 +111,15 @@ std::unique_ptr<EstimatorCore> make_underwater_estimator(const Config& scenario,
                                                          const Config& section,
                                                          const std::string& algorithm) {
   if (section.has("sensor_errors")) {
-    if (section.child("sensor_errors").has("ahrs")) {
+    const Config errors = section.child("sensor_errors");
+    // The models nest: a second depth error is a state of the 15-state model only.
+    if (errors.has("depth_2")) {
+      if (!errors.has("ahrs")) {
+        errors.fail("depth_2", "needs `ahrs` too (the 15-state model: docs/models.md)");
+      }
+      return make_underwater<models::uw::kTwoDepthErrorStateDim>(scenario, section, algorithm);
+    }
+    if (errors.has("ahrs")) {
       return make_underwater<models::uw::kAttitudeErrorStateDim>(scenario, section, algorithm);
     }
     return make_underwater<models::uw::kSensorErrorStateDim>(scenario, section, algorithm);

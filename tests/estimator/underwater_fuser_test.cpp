@@ -179,6 +179,31 @@ TEST_P(UnderwaterFuserTest, UsblAloneInitialisesAndTracksAndHelpsBesideTheBeacon
   EXPECT_EQ(both.resets, 0);
 }
 
+// `depth_2` (a second depth error) selects the 15-state model, which nests the 14-state one:
+// without `ahrs` it is refused naming the key; with both the estimate has 15 states.
+TEST(UnderwaterFuserConfig, ASecondDepthErrorIsThe15StateModelAndNeedsTheAhrsTerm) {
+  std::string alone = testing::scenario_with_sensor_errors();
+  const std::string depth = "    depth: {sigma: 0.02, tau: 1.0}\n";
+  const std::string second = "    depth_2: {sigma: 0.005, tau: 2.5}\n";
+  alone.insert(alone.find(depth) + depth.size(), second);
+  try {
+    make_estimator(Config::parse(alone, "test-scenario"), "ekf");
+    FAIL() << "depth_2 without ahrs was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor_errors.depth_2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ahrs"), std::string::npos) << e.what();
+  }
+  std::string both = alone;
+  both.insert(both.find(second) + second.size(),
+              "    ahrs: {sigma: [0.01, 0.01, 0.01], tau: 60.0}\n");
+  for (const char* algorithm : {"ekf", "ukf"}) {
+    const auto core = make_estimator(Config::parse(both, "test-scenario"), algorithm);
+    const auto names = core->state_names();
+    ASSERT_EQ(names.size(), 15u) << algorithm;
+    EXPECT_EQ(names[models::uw::kBd2], "depth_error_2");
+  }
+}
+
 TEST(UnderwaterFuserConfig, SensorErrorsNeedEveryTermWithPositiveSigma) {
   const auto with = [](const std::string& from, const std::string& to) {
     std::string s = testing::scenario_with_sensor_errors();
@@ -282,6 +307,8 @@ TEST(UnderwaterFuserKinds, EveryUnderwaterMeasurementKindIsAnUpdateOfEveryFilter
   expect_underwater_kinds_update<UnderwaterFuser<Ukf<UnderwaterProcessT<11>>>>("UKF 11");
   expect_underwater_kinds_update<UnderwaterFuser<Ekf<UnderwaterProcessT<14>>>>("EKF 14");
   expect_underwater_kinds_update<UnderwaterFuser<Ukf<UnderwaterProcessT<14>>>>("UKF 14");
+  expect_underwater_kinds_update<UnderwaterFuser<Ekf<UnderwaterProcessT<15>>>>("EKF 15");
+  expect_underwater_kinds_update<UnderwaterFuser<Ukf<UnderwaterProcessT<15>>>>("UKF 15");
 }
 
 // A measurement is fused with its own sensor's entry: one whose kind is not its sensor's

@@ -318,6 +318,46 @@ TEST(UnderwaterAttitudeErrors, JacobiansMatchNumericAndTheVehicleMovesWithTheTru
   }
 }
 
+SensorErrors test_two_depth_errors() {
+  SensorErrors e = test_attitude_errors();
+  e.second_depth() = {0.005, 2.5};
+  return e;
+}
+
+// The 15-state model is the 14-state one with a second depth error: the depth sees both, the
+// second decays with its own tau and adds its own Q, and nothing else moves.
+TEST(UnderwaterTwoDepthErrors, TheDepthSeesBothErrorsAndTheRestIsThe14StateModel) {
+  Gaussian g(7);
+  const UnderwaterTwoDepthErrorProcess process(Eigen::Matrix3d::Identity() * 0.01, false,
+                                               test_two_depth_errors());
+  const UnderwaterAttitudeErrorProcess fourteen(Eigen::Matrix3d::Identity() * 0.01, false,
+                                                test_attitude_errors());
+  const DvlT<15> dvl;
+  const DepthT<15> depth;
+  const RangeToBeaconT<15> range(Eigen::Vector3d(10.0, -20.0, 2.0));
+  for (int k = 0; k < 20; ++k) {
+    State<15> x;
+    x.head<14>() = random_state_with_attitude_errors(g);
+    x[uw::kBd2] = 0.005 * g.normal();
+    const Attitude a = random_attitude(g);
+    const double dt = 0.2 * g.uniform();
+    expect_jacobians_match_numeric(process, dvl, depth, range, x, a, dt);
+    EXPECT_NEAR(depth.h(x)[0], x[uw::kD] + x[uw::kBd] + x[uw::kBd2], 1e-15);
+    EXPECT_DOUBLE_EQ(dvl.H(x)(0, uw::kBd2), 0.0);
+    EXPECT_DOUBLE_EQ(range.H(x)(0, uw::kBd2), 0.0);
+
+    const State<14> x14 = x.head<14>();
+    const State<15> next = process.f(x, a, dt);
+    EXPECT_TRUE(next.head<14>().isApprox(fourteen.f(x14, a, dt), 1e-14));
+    const double phi = std::exp(-dt / 2.5);
+    EXPECT_NEAR(next[uw::kBd2], x[uw::kBd2] * phi, 1e-18);
+    const Covariance<15> Q = process.Q(x, a, dt);
+    EXPECT_TRUE(Q.topLeftCorner(14, 14).isApprox(fourteen.Q(x14, a, dt), 1e-14));
+    EXPECT_NEAR(Q(uw::kBd2, uw::kBd2), 0.005 * 0.005 * (1.0 - phi * phi), 1e-18);
+    EXPECT_TRUE(Q.row(uw::kBd2).head<14>().isZero());
+  }
+}
+
 // The DVL's distance for a speed-dependent noise is the body speed.
 TEST(UnderwaterMeasurements, DvlDistanceIsTheSpeed) {
   State<11> x = State<11>::Zero();
@@ -382,6 +422,8 @@ TEST(UnderwaterProcess, StructuredCovariancePropagationEqualsDenseProduct) {
       g, UnderwaterSensorErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_sensor_errors()));
   expect_structured_propagation_equals_dense<14>(
       g, UnderwaterAttitudeErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_attitude_errors()));
+  expect_structured_propagation_equals_dense<15>(
+      g, UnderwaterTwoDepthErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_two_depth_errors()));
 }
 
 // A Gauss-Markov error started at its stationary variance keeps it over any sequence of

@@ -31,13 +31,15 @@ TEST(AllocationCounter, SeesAllocations) {
 
 template <class F>
 class NoAllocation : public ::testing::Test {};
-// The 6-state vehicle model, the 11-state model with sensor-error states and the 14-state
-// model with the attitude errors too.
+// The 6-state vehicle model, the 11-state model with sensor-error states, the 14-state model
+// with the attitude errors too and the 15-state model with a second depth error.
 using Filters = ::testing::Types<Ekf<models::UnderwaterProcess>, Ukf<models::UnderwaterProcess>,
                                  Ekf<models::UnderwaterSensorErrorProcess>,
                                  Ukf<models::UnderwaterSensorErrorProcess>,
                                  Ekf<models::UnderwaterAttitudeErrorProcess>,
-                                 Ukf<models::UnderwaterAttitudeErrorProcess>>;
+                                 Ukf<models::UnderwaterAttitudeErrorProcess>,
+                                 Ekf<models::UnderwaterTwoDepthErrorProcess>,
+                                 Ukf<models::UnderwaterTwoDepthErrorProcess>>;
 TYPED_TEST_SUITE(NoAllocation, Filters);
 
 TYPED_TEST(NoAllocation, UnderwaterStepsDoNotAllocate) {

@@ -9,7 +9,7 @@
 
 namespace kfloc::estimator {
 
-constexpr int kMaxState = 14;
+constexpr int kMaxState = 15;
 
 enum class FuseResult : std::uint8_t {
   Fused,

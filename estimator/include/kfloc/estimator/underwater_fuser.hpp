@@ -152,7 +152,7 @@ KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_DECLARATIONS)
 }  // namespace kinds
 
 // The filters the underwater estimator builds (underwater_estimator.cpp: EKF or UKF of the
-// three state dimensions); each kind's file compiles its update for these with
+// four state dimensions); each kind's file compiles its update for these with
 // KFLOC_UNDERWATER_UPDATE_INSTANCES(row).
 #define KFLOC_UNDERWATER_UPDATE_INSTANCE(row, filter_type, n)                                  \
   template void row##_update<filter::filter_type<models::UnderwaterProcessT<n>>>(             \
@@ -164,7 +164,9 @@ KFLOC_ESTIMATOR_SENSOR_KINDS(KFLOC_UNDERWATER_DECLARATIONS)
   KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ekf, models::uw::kSensorErrorStateDim)                 \
   KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ukf, models::uw::kSensorErrorStateDim)                 \
   KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ekf, models::uw::kAttitudeErrorStateDim)               \
-  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ukf, models::uw::kAttitudeErrorStateDim)
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ukf, models::uw::kAttitudeErrorStateDim)               \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ekf, models::uw::kTwoDepthErrorStateDim)               \
+  KFLOC_UNDERWATER_UPDATE_INSTANCE(row, Ukf, models::uw::kTwoDepthErrorStateDim)
 
 template <class Filter>
 class UnderwaterFuser {
@@ -198,6 +200,7 @@ class UnderwaterFuser {
     if constexpr (Process::kHasAttitudeErrors) {
       names.insert(names.end(), {"roll_error", "pitch_error", "yaw_error"});
     }
+    if constexpr (Process::kHasSecondDepthError) names.emplace_back("depth_error_2");
     return names;
   }
 

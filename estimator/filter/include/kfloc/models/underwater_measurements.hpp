@@ -1,10 +1,11 @@
 #pragma once
 // Underwater measurement models over the state of underwater_process.hpp, N = 6
-// [n, e, d, u, v, w], N = 11 (with the sensor errors [bu, bv, bw, bd, br] appended) or N = 14
-// (and the attitude errors, which no measurement sees directly):
+// [n, e, d, u, v, w], N = 11 (with the sensor errors [bu, bv, bw, bd, br] appended), N = 14
+// (and the attitude errors, which no measurement sees directly) or N = 15 (and a second depth
+// error bd2):
 //   Dvl            z = [u, v, w] (+ [bu, bv, bw])   body velocity (bottom lock), M = 3,
 //                  distance(x) = |v|: a speed-dependent MeasurementNoise scales R with it
-//   Depth          z = d (+ bd)                     pressure depth, M = 1
+//   Depth          z = d (+ bd) (+ bd2)             pressure depth, M = 1
 //   RangeToBeacon  z = |p - b| (+ br)               slant range to a beacon at b (NED), M = 1,
 //                  H = [(p - b)' / |p - b|, 0 ..., (1)];  distance(x) = |p - b|, which a
 //                  distance-adaptive MeasurementNoise scales R with.
@@ -23,6 +24,8 @@ namespace kfloc::models {
 namespace uw {
 template <int N>
 inline constexpr bool kHasSensorErrors = N >= kSensorErrorStateDim;
+template <int N>
+inline constexpr bool kHasSecondDepthError = N == kTwoDepthErrorStateDim;
 }  // namespace uw
 
 template <int N_>
@@ -63,12 +66,14 @@ class DepthT : public filter::MeasurementModelBase<N_, 1> {
   filter::Vector<M> h(const StateType& x) const {
     double z = x[uw::kD];
     if constexpr (uw::kHasSensorErrors<N>) z += x[uw::kBd];
+    if constexpr (uw::kHasSecondDepthError<N>) z += x[uw::kBd2];
     return filter::Vector<M>(z);
   }
   filter::Jacobian<M, N> H(const StateType& /*x*/) const {
     filter::Jacobian<M, N> J = filter::Jacobian<M, N>::Zero();
     J(0, uw::kD) = 1.0;
     if constexpr (uw::kHasSensorErrors<N>) J(0, uw::kBd) = 1.0;
+    if constexpr (uw::kHasSecondDepthError<N>) J(0, uw::kBd2) = 1.0;
     return J;
   }
 };

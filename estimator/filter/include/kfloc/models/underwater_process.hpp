@@ -33,6 +33,12 @@
 //   p_k+1 = p + (R - sum_i e_i D_i) v dt,   R = R_nb(y),  D_i = dR_nb/d(angle i) at y
 // which couples e into the position through the velocity: a 1-degree heading error at 1 m/s
 // is a 1.7 cm/s drift that a white attitude term cannot represent.
+//
+// The two-depth-error variant (N = 15) appends a second depth error bd2, so that a depth
+// sensor with two errors of different time scales has a state for each: the depth is
+// d + bd + bd2. A quartz sensor drifts over minutes (bd, tau 600 s) and has a term that holds
+// for seconds (the driver's t_gap term, bd2, tau = t_gap / 2); one state cannot be both, and
+// 250 samples of the fast term in a window are 250 samples of one error, not independent ones.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -51,13 +57,15 @@ namespace uw {
 enum Index : int {
   kN = 0, kE = 1, kD = 2, kU = 3, kV = 4, kW = 5,        // vehicle
   kBu = 6, kBv = 7, kBw = 8, kBd = 9, kBr = 10,          // sensor errors (N >= 11)
-  kEr = 11, kEp = 12, kEy = 13,                          // attitude errors (N = 14)
+  kEr = 11, kEp = 12, kEy = 13,                          // attitude errors (N >= 14)
+  kBd2 = 14,                                             // second depth error (N = 15)
 };
 inline constexpr int kStateDim = 6;
 inline constexpr int kSensorErrorStateDim = 11;
 inline constexpr int kAttitudeErrorStateDim = 14;
-// The Gauss-Markov states of a model with N states: none, the five sensor errors, or those
-// and the three attitude errors.
+inline constexpr int kTwoDepthErrorStateDim = 15;
+// The Gauss-Markov states of a model with N states: none, the five sensor errors, those and
+// the three attitude errors, or all of these and a second depth error.
 inline constexpr int error_terms(int n) { return n - kStateDim; }
 }  // namespace uw
 
@@ -67,14 +75,17 @@ struct GaussMarkov {
   double tau = 1.0;  // s
 };
 
-// The Gauss-Markov errors in state order: bu, bv, bw, bd, br (N >= 11), er, ep, ey (N = 14).
+// The Gauss-Markov errors in state order: bu, bv, bw, bd, br (N >= 11), er, ep, ey (N >= 14),
+// bd2 (N = 15).
 struct SensorErrors {
-  std::array<GaussMarkov, 8> terms{};
+  static constexpr int kMaxTerms = uw::error_terms(uw::kTwoDepthErrorStateDim);
+  std::array<GaussMarkov, kMaxTerms> terms{};
 
   GaussMarkov& dvl(int axis) { return terms[static_cast<std::size_t>(axis)]; }
   GaussMarkov& depth() { return terms[3]; }
   GaussMarkov& range() { return terms[4]; }
   GaussMarkov& attitude(int axis) { return terms[static_cast<std::size_t>(5 + axis)]; }
+  GaussMarkov& second_depth() { return terms[8]; }
   // The first `count` terms (those of the model's states) each have sigma > 0 and tau > 0
   // (a zero sigma would leave a state with no variance).
   bool valid(int count = 5) const {
@@ -129,14 +140,15 @@ struct Attitude {
 template <int N_>
 class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   static_assert(N_ == uw::kStateDim || N_ == uw::kSensorErrorStateDim ||
-                    N_ == uw::kAttitudeErrorStateDim,
-                "the underwater state has 6 (vehicle), 11 (and sensor errors) or 14 (and attitude "
-                "errors) states");
+                    N_ == uw::kAttitudeErrorStateDim || N_ == uw::kTwoDepthErrorStateDim,
+                "the underwater state has 6 (vehicle), 11 (and sensor errors), 14 (and attitude "
+                "errors) or 15 (and a second depth error) states");
 
  public:
   static constexpr int N = N_;
   static constexpr bool kHasSensorErrors = N_ >= uw::kSensorErrorStateDim;
-  static constexpr bool kHasAttitudeErrors = N_ == uw::kAttitudeErrorStateDim;
+  static constexpr bool kHasAttitudeErrors = N_ >= uw::kAttitudeErrorStateDim;
+  static constexpr bool kHasSecondDepthError = N_ == uw::kTwoDepthErrorStateDim;
   // f is linear in x (the rotation comes from the input) except with the attitude errors,
   // whose first-order R(y - e) v multiplies states: the UKF predicts the others exactly
   // through F (filter/detail/linear_prediction.hpp).
@@ -146,7 +158,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   using StateT = filter::State<N>;
 
   // accel_psd: Sa, body-frame spectral density of the acceleration (m^2/s^3). errors: the
-  // Gauss-Markov terms of the N = 11 or 14 state (ignored for N = 6).
+  // Gauss-Markov terms of the N = 11, 14 or 15 state (ignored for N = 6).
   explicit UnderwaterProcessT(
       const Eigen::Matrix3d& accel_psd = Eigen::Matrix3d::Identity() * 0.01,
       bool use_attitude_covariance = false, const SensorErrors& errors = SensorErrors{},
@@ -191,7 +203,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
 
   // out = F P F' from the structure of F = [I, A, 0, G; 0, I, 0, 0; 0, 0, D, 0; 0, 0, 0, D'],
   // A = R dt (with the attitude errors: (R - sum e_i D_i) dt), G = the attitude coupling dt
-  // (N = 14 only), D = diag(phi): rows p += A rows v (+ G rows e), then columns p += columns
+  // (N >= 14 only), D = diag(phi): rows p += A rows v (+ G rows e), then columns p += columns
   // v A' (+ columns e G'), then rows and columns of the error states scaled by phi (scaling
   // commutes with the row and column sums). O(N) 3 x 3 products instead of two dense N x N.
   void propagate_covariance(const StateT& x, const filter::Covariance<N>& P, const Input& u,
@@ -254,7 +266,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     }
   }
 
-  // d(p_dot)/d(e) = -[D_0 v, D_1 v, D_2 v] (N = 14).
+  // d(p_dot)/d(e) = -[D_0 v, D_1 v, D_2 v] (N >= 14).
   Eigen::Matrix3d attitude_coupling(const StateT& x, const Input& u) const {
     const auto& D = rotation_derivatives(u);
     const Eigen::Vector3d v = x.template segment<3>(uw::kU);
@@ -264,7 +276,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   }
 
   // dR_nb / d(roll), d(pitch), d(yaw) at the input's angles, recomputed only when they changed
-  // (N = 14: every step and every sigma point needs them). Kept here, not in Attitude, so that
+  // (N >= 14: every step and every sigma point needs them). Kept here, not in Attitude, so that
   // the engine's snapshots of the input stay small for every model.
   const std::array<Eigen::Matrix3d, 3>& rotation_derivatives(const Input& u) const {
     if (u.roll != derivative_angles_[0] || u.pitch != derivative_angles_[1] ||
@@ -310,7 +322,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   static constexpr int kDecayBits = 6;
   struct DecaySlot {
     double dt = std::numeric_limits<double>::quiet_NaN();  // NaN == no dt: empty
-    std::array<double, 8> phi{};
+    std::array<double, SensorErrors::kMaxTerms> phi{};
   };
 
   Eigen::Matrix3d Sa_;
@@ -325,9 +337,11 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
                                                    0.0};  // NaN: none computed yet
 };
 
-// The vehicle alone; with its sensors' correlated errors; and with the AHRS's attitude error.
+// The vehicle alone; with its sensors' correlated errors; with the AHRS's attitude error; and
+// with a second depth error.
 using UnderwaterProcess = UnderwaterProcessT<uw::kStateDim>;
 using UnderwaterSensorErrorProcess = UnderwaterProcessT<uw::kSensorErrorStateDim>;
 using UnderwaterAttitudeErrorProcess = UnderwaterProcessT<uw::kAttitudeErrorStateDim>;
+using UnderwaterTwoDepthErrorProcess = UnderwaterProcessT<uw::kTwoDepthErrorStateDim>;
 
 }  // namespace kfloc::models
