@@ -94,7 +94,8 @@ def bias_states(designs: dict, sensors, correlated: bool = True) -> list:
         state that adds to every sensor of the group;
       - the unit's drawn constants (`bias.constant_sigma`, `scale_factor_sigma`: one draw
         per run, docs/sensors.md "Unit draws") as random constants, sd the draw's, no
-        process noise (the scale factor of the DVL, ranges and depth only).
+        process noise (a scale factor only for the bound's measurements: the AHRS's would
+        scale the attitude, which the bound takes from the truth).
     Left out, each would leave the bound lower (more optimistic) than the problem is."""
     out = []
     groups = {}
@@ -113,7 +114,7 @@ def bias_states(designs: dict, sensors, correlated: bool = True) -> list:
         if d.bias_constant_sigma is not None:
             terms += [(c, float(sg), UNIT_TAU, "unit", None)
                       for c, sg in enumerate(np.asarray(d.bias_constant_sigma, dtype=float))]
-        if d.scale_factor_sigma > 0 and kind is not None and kind.name in ("dvl", "range", "depth"):
+        if d.scale_factor_sigma > 0 and name in sensors:
             out.append(BiasState(d.scale_factor_sigma, UNIT_TAU, sensors=(name,), source="scale"))
         for c, sigma, tau, source, group in terms:
             if not sigma > 0:
@@ -166,13 +167,23 @@ def measurement_jacobian(kind: str, position: np.ndarray, beacon=None) -> np.nda
     return jacobian(position, beacon)
 
 
-def _clean_value(m, tr, k) -> np.ndarray:
-    """The true value of a range, DVL or depth measurement at truth sample k (channels)."""
-    if m.beacon is not None:
-        return np.array([np.linalg.norm(tr.position[k] - m.beacon)])
-    if m.kind == "dvl":
-        return np.asarray(tr.velocity_body[k], dtype=float)
-    return np.array([tr.position[k][2]])
+class _CleanValues:
+    """The true value of each measurement's channels at a truth sample: its kind's
+    truth_model (sensors/kinds.py, what the driver's generator measures), computed over
+    every event once per sensor and anchor, when first asked."""
+
+    def __init__(self, tr: Truth):
+        self._tr, self._by_sensor = tr, {}
+
+    def at(self, m, k) -> np.ndarray:
+        anchor = None if m.beacon is None else np.asarray(m.beacon, dtype=float)
+        key = (m.sensor, m.kind, None if anchor is None else anchor.tobytes())
+        values = self._by_sensor.get(key)
+        if values is None:
+            model = kinds.KINDS[m.kind].truth_model
+            values = np.asarray(model(self._tr, anchor, len(m.R)), dtype=float)
+            self._by_sensor[key] = values
+        return values[k]
 
 
 def joseph_update(P, H, R, identity=None):
@@ -246,6 +257,7 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
     step_index = np.cumsum(step) - 1
     meas = [measurements[i] for i in order[~is_eval]]
     truth_meas = np.flatnonzero(~is_eval)
+    clean = _CleanValues(tr)
     H, Rm = [], []
     for m, k in zip(meas, truth_meas):
         h6 = measurement_jacobian(m.kind, tr.position[k], m.beacon)
@@ -253,14 +265,13 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
         Hm[:, :6] = h6
         for i, b in enumerate(biases):
             if m.sensor in b.sensors and b.scale:
-                Hm[:, 6 + i] = _clean_value(m, tr, k)
+                Hm[:, 6 + i] = clean.at(m, k)
             elif m.sensor in b.sensors and b.channel < h6.shape[0]:
                 Hm[b.channel, 6 + i] = 1.0
         H.append(Hm)
         R = np.asarray(m.R, dtype=float)
-        if m.relative_sigma > 0:
-            clean = np.linalg.norm(_clean_value(m, tr, k))
-            R = R + np.eye(len(R)) * (m.relative_sigma * clean) ** 2
+        if m.relative_sigma > 0:   # the generator's k |clean| on every channel
+            R = R + np.eye(len(R)) * (m.relative_sigma * np.linalg.norm(clean.at(m, k))) ** 2
         Rm.append(R)
     P = np.zeros((n, n))
     P[:6, :6] = P0
