@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -76,6 +77,82 @@ TEST_P(UnderwaterFuserTest, InitialisesAndTracksTheVehicle) {
   // over- or under-confident by more than a factor of two in variance.
   EXPECT_GT(r.mean_nees, 1.0) << GetParam();
   EXPECT_LT(r.mean_nees, 6.0) << GetParam();
+}
+
+// The start takes the DVL's velocity from its two latest samples when they agree, and waits
+// for them up to init_window (1 s) after the position is at hand. The data set has its first
+// ranges and DVL sample at t = 0 and a DVL sample every 0.2 s:
+// - as it is, the start is at the second DVL sample (0.2 s);
+// - with the first DVL sample an outlier (30 sigma on u and v) it disagrees with the second,
+//   and the start is at the third (0.4 s), from the two good ones: nothing resets. (Taken
+//   as the velocity with the DVL's covariance it would make the gate refuse the good samples
+//   after it until the run of five refusals reset the filter.)
+// - without any DVL sample it is at 1 s, with the velocity prior.
+TEST_P(UnderwaterFuserTest, TheStartTakesTheVelocityFromTwoAgreeingDvlSamples) {
+  struct FirstEstimates final : RecordSink {
+    void on_record(const UpdateRecord&, const Estimate* post) override {
+      if (post == nullptr) return;
+      if (start < 0) start = post->utime;
+      if (post->utime > start + 2000000) return;
+      const double e = post->x[models::uw::kU] - 1.0;  // the truth's u: 1 m/s forward
+      worst_u = std::max(worst_u, e * e / post->P(models::uw::kU, models::uw::kU));
+    }
+    Utime start = -1;
+    double worst_u = 0.0;
+  };
+  const auto run_from_start = [&](const testing::Dataset& data, std::int64_t& resets) {
+    auto core = make_estimator(Config::parse(testing::kScenario, "test-scenario"), GetParam());
+    FirstEstimates first;
+    for (const auto& m : data.measurements) core->push(m, first);
+    resets = core->resets();
+    return first;
+  };
+  const auto data = testing::make_dataset(60.0, 25);
+  std::int64_t resets = -1;
+  const FirstEstimates clean = run_from_start(data, resets);
+  EXPECT_EQ(clean.start, 200000);
+  EXPECT_EQ(resets, 0);
+  EXPECT_LT(clean.worst_u, 25.0) << GetParam();
+
+  auto outlier = data;
+  const auto first_dvl = std::find_if(outlier.measurements.begin(), outlier.measurements.end(),
+                                      [](const Measurement& m) { return m.kind == SensorKind::Velocity; });
+  ASSERT_NE(first_dvl, outlier.measurements.end());
+  ASSERT_EQ(first_dvl->utime, 0);
+  first_dvl->z[0] += 3.0;
+  first_dvl->z[1] += 3.0;
+  const FirstEstimates after_outlier = run_from_start(outlier, resets);
+  EXPECT_EQ(after_outlier.start, 400000);
+  EXPECT_EQ(resets, 0);
+  EXPECT_LT(after_outlier.worst_u, 25.0) << GetParam();
+
+  auto silent = data;
+  silent.measurements.erase(std::remove_if(silent.measurements.begin(), silent.measurements.end(),
+                                           [](const Measurement& m) { return m.kind == SensorKind::Velocity; }),
+                            silent.measurements.end());
+  const FirstEstimates without_dvl = run_from_start(silent, resets);
+  EXPECT_EQ(without_dvl.start, 1000000);
+  EXPECT_EQ(resets, 0);
+  // The prior (0, sigma 0.5) is 2 sigma from the true 1 m/s.
+  EXPECT_LT(without_dvl.worst_u, 25.0) << GetParam();
+}
+
+// A velocity the DVL contradicts more than max_consecutive_dvl_rejections (5) times in a row
+// is the filter's error, not the DVL's: the sixth refusal in a row resets the fuser, five do
+// not (30-sigma DVL samples from t = 30 s).
+TEST_P(UnderwaterFuserTest, MoreThanFiveDvlRefusalsInARowResetTheFilter) {
+  for (const int refused : {5, 6}) {
+    auto data = testing::make_dataset(60.0, 26);
+    int corrupted = 0;
+    for (auto& m : data.measurements) {
+      if (m.kind != SensorKind::Velocity || m.utime < 30000000 || corrupted == refused) continue;
+      m.z[0] += 3.0;
+      ++corrupted;
+    }
+    const RunResult r = run(GetParam(), data);
+    EXPECT_EQ(r.resets, refused == 6 ? 1 : 0) << refused << " refusals, " << GetParam();
+    EXPECT_LT(r.rmse, 0.2) << refused << " refusals, " << GetParam();
+  }
 }
 
 TEST_P(UnderwaterFuserTest, GatingKeepsOutliersOut) {

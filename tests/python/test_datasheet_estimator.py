@@ -1,12 +1,14 @@
 """The datasheet preset's matched estimator, end to end on a seed that exposed a failure.
 
 Seed 114 of the datasheet preset (config/underwater.yaml, `--set sensors.preset=datasheet`)
-starts with an outlier as its first DVL sample (+0.47, +0.47 m/s, flagged in SIM_NOISE_DVL)
-right after the filter initialised from the ranges, with no DVL in its window: the 0.5 m/s
-velocity prior cannot reject it, the 0.01 m/s DVL then pins the wrong velocity, and the gate
-refuses every good sample after it. The estimator resets after five DVL refusals in a row
-(`max_consecutive_dvl_rejections`, docs/models.md) and is back on track at once; without the
-rule only the range refusals reset it, after 40 of them and 2.4 m of drift.
+has an outlier as its first DVL sample (+0.47, +0.47 m/s, flagged in SIM_NOISE_DVL). The
+filter once initialised from the ranges with no DVL in its window: the 0.5 m/s velocity prior
+could not reject that sample, the 0.01 m/s DVL then pinned the wrong velocity, and the gate
+refused every good sample after it (2.4 m of drift until 40 range refusals reset it). Two
+rules now stand against it (docs/models.md, "Initialisation"): the start waits for two
+agreeing DVL samples, which keeps the outlier out, and behind it the reset after five DVL
+refusals in a row (`max_consecutive_dvl_rejections`), which brought this seed back within a
+second before the start rule existed.
 """
 import pathlib
 import subprocess
@@ -34,16 +36,18 @@ def _run(root, build_dir, tmp: pathlib.Path, sets):
     return p.stderr, doc, t, err
 
 
-def test_the_preset_selects_its_estimator_and_an_initial_dvl_outlier_is_overcome(root, build_dir, tmp_path):
+def test_the_preset_selects_its_estimator_and_an_initial_dvl_outlier_is_kept_out(root, build_dir, tmp_path):
     log, doc, t, err = _run(root, build_dir, tmp_path / "rule", [])
     assert "tuned for sensor preset" not in log          # the matched section ran: no warning
     est = next(iter(doc["estimators"].values()))
     assert est["n_evaluated"] > 500       # every fused measurement of 12 s
-    assert err[t > 2.0].max() < 0.3, err[t > 2.0].max()  # the reset came within a second
+    assert err[t > 2.0].max() < 0.3, err[t > 2.0].max()
 
+    # The start's two agreeing samples alone keep the outlier out: no drift without the
+    # reset rule either.
     log, _, t, err = _run(root, build_dir, tmp_path / "no-rule",
                           ["estimator_datasheet.max_consecutive_dvl_rejections=1000000"])
-    assert err[(t > 2.0) & (t < 6.0)].max() > 1.0     # the drift the rule prevents
+    assert err[t > 2.0].max() < 0.3, err[t > 2.0].max()
 
 
 def test_a_section_tuned_for_another_preset_is_warned_about(root, build_dir, tmp_path):

@@ -7,6 +7,7 @@
 #include "kfloc/estimator/noise_config.hpp"
 #include "kfloc/estimator/sensor_kind_info.hpp"
 #include "kfloc/estimator/underwater_fuser.hpp"
+#include "kfloc/filter/gating.hpp"
 #include "kfloc/models/trilateration.hpp"
 #include "kfloc/range_t.hpp"
 
@@ -85,6 +86,16 @@ bool range_initial_position(const UnderwaterStart& start, Eigen::Vector3d& posit
       std::sqrt(start.settings.first_entry(SensorKind::Depth)->noise_of<1>().base()(0, 0));
   const auto fix = models::trilaterate(ranges, depth->z[DepthZ::depth], depth_sigma);
   if (!fix.ok()) return false;
+  // The fix must explain its samples: one outlier among them (a multipath range) would start
+  // the filter metres off with a covariance that believes it, and a filter that some beacons'
+  // ranges still pass refuses the others without ever reaching the run of refusals that
+  // resets it. Its residual's chi-square (dof: the ranges and the depth less 3) against the
+  // gate's probability; a fix that fails waits for the next ranges.
+  const int measured = static_cast<int>(ranges.size()) + 1;
+  const double chi2 = fix.rms_normalized_residual * fix.rms_normalized_residual * measured;
+  if (measured > 3 && !(chi2 <= filter::chi_square_quantile(measured - 3, start.gate3.probability()))) {
+    return false;
+  }
   position = fix.position;
   covariance = fix.covariance;
   return true;

@@ -224,7 +224,7 @@ class UnderwaterFuser {
     typename Filter::Saved filter;
     models::Attitude input;
     bool have_attitude = false, initialized = false;
-    Utime time = 0;
+    Utime time = 0, start_wait = 0;
     std::int64_t resets = 0;
     std::array<int, kSensorKindCount> rejection_runs{};
     // The initialisation's samples (2 KB, most of the snapshot) change only while the filter
@@ -239,6 +239,7 @@ class UnderwaterFuser {
     s.have_attitude = have_attitude_;
     s.initialized = initialized_;
     s.time = time_;
+    s.start_wait = start_wait_;
     s.resets = resets_;
     s.rejection_runs = rejection_runs_;
     if (s.samples_version != samples_version_) {
@@ -253,6 +254,7 @@ class UnderwaterFuser {
     have_attitude_ = s.have_attitude;
     initialized_ = s.initialized;
     time_ = s.time;
+    start_wait_ = s.start_wait;
     resets_ = s.resets;
     rejection_runs_ = s.rejection_runs;
     if (samples_version_ != s.samples_version) {
@@ -347,6 +349,7 @@ class UnderwaterFuser {
   void reset() {
     if (initialized_) ++resets_;
     initialized_ = false;
+    start_wait_ = kNotWaiting;
     filter_ = prototype_;
     rejection_runs_.fill(0);
   }
@@ -448,11 +451,19 @@ class UnderwaterFuser {
 
   void try_initialize(Utime now) {
     // The vehicle starts with its depth and attitude, a first position, and the DVL's
-    // velocity when there is a recent sample.
+    // velocity from its two latest samples when they are recent and agree: the start waits
+    // for them up to init_window after everything else was at hand (normally one or two DVL
+    // periods), then takes the velocity prior.
     if (!have_attitude_ || depth_sensor_ < 0 || !sample(depth_sensor_).valid) return;
     Eigen::Vector3d position;
     Eigen::Matrix3d position_covariance;
     if (!initial_position(now, position, position_covariance)) return;
+    Eigen::Vector3d velocity;
+    const bool measured = dvl_velocity(now, velocity);
+    if (!measured && dvl_sensor_ >= 0) {
+      if (start_wait_ == kNotWaiting) start_wait_ = now;
+      if (now - start_wait_ < params_.init_window) return;
+    }
     filter::State<N> x0 = filter::State<N>::Zero();
     filter::Covariance<N> P0 = filter::Covariance<N>::Zero();
     x0.template head<3>() = position;
@@ -465,10 +476,7 @@ class UnderwaterFuser {
     P0.template topLeftCorner<3, 3>() =
         position_covariance + Eigen::Matrix3d::Identity() * (params_.init_position_sigma_floor *
                                                         params_.init_position_sigma_floor);
-    const UnderwaterSample* dvl = dvl_sensor_ < 0 ? nullptr : &sample(dvl_sensor_);
-    if (dvl != nullptr && dvl->valid && now - dvl->utime <= params_.init_window) {
-      const Eigen::Vector3d velocity(dvl->z[VelocityZ::u], dvl->z[VelocityZ::v],
-                                     dvl->z[VelocityZ::w]);
+    if (measured) {
       x0.template segment<3>(models::uw::kU) = velocity;
       // At the measured speed: a speed-dependent DVL noise is larger than its base.
       P0.template block<3, 3>(models::uw::kU, models::uw::kU) =
@@ -480,7 +488,34 @@ class UnderwaterFuser {
     if (filter_.initialize(x0, P0)) {
       initialized_ = true;
       time_ = now;
+      start_wait_ = kNotWaiting;
     }
+  }
+
+  // The start's velocity: the DVL's latest sample when it and the one before are recent and
+  // agree (their difference inside the gate on the sum of their R). One sample cannot be
+  // told from an outlier: taken as the start's velocity with the DVL's small covariance, or
+  // fused first after a start with the broad prior, an outlier pins the velocity and the
+  // gate refuses the good samples after it until the run of refusals resets the filter (a
+  // data-sheet DVL: 0.5 % of its samples, +-0.5 m/s against sigma 0.0085).
+  bool dvl_velocity(Utime now, Eigen::Vector3d& velocity) const {
+    if (dvl_sensor_ < 0) return false;
+    const auto i = static_cast<std::size_t>(dvl_sensor_);
+    const UnderwaterSample& latest = latest_[i];
+    const UnderwaterSample& before = previous_[i];
+    const auto recent = [&](const UnderwaterSample& s) {
+      return s.valid && now - s.utime <= params_.init_window;
+    };
+    if (!recent(latest) || !recent(before)) return false;
+    const auto velocity_of = [](const UnderwaterSample& s) {
+      return Eigen::Vector3d(s.z[VelocityZ::u], s.z[VelocityZ::v], s.z[VelocityZ::w]);
+    };
+    velocity = velocity_of(latest);
+    const Eigen::Vector3d earlier = velocity_of(before);
+    const auto& noise = sensor(dvl_sensor_).template noise_of<3>();
+    const Eigen::Matrix3d S = noise.covariance(velocity.norm()) + noise.covariance(earlier.norm());
+    const Eigen::Vector3d d = velocity - earlier;
+    return gate<3>().accepts(d.dot(S.ldlt().solve(d)));
   }
 
   Filter prototype_;
@@ -499,6 +534,9 @@ class UnderwaterFuser {
   bool have_attitude_ = false;
   bool initialized_ = false;
   Utime time_ = 0;
+  // Since when the start has waited for two agreeing DVL samples (kNotWaiting: it has not).
+  static constexpr Utime kNotWaiting = std::numeric_limits<Utime>::min();
+  Utime start_wait_ = kNotWaiting;
   std::int64_t resets_ = 0;
   std::array<int, kSensorKindCount> rejection_runs_{};  // by kind: gate refusals in a row
   // By sensor: the latest sample and the one before, kept while the filter is not started.
