@@ -128,9 +128,9 @@ estimator_datasheet:
   gate_probability: 0.999
   max_consecutive_range_rejections: 40
   process:
-    # Tuned on seeds 1..8 (docs/results.md): heave 0.002, where 0.005 left w under-confident
-    # (per-axis NEES 0.66; the vehicle's vertical velocity barely changes).
-    acceleration_noise: [0.005, 0.005, 0.002]
+    # Tuned on seeds 1..20 (docs/results.md): heave 0.0015, where 0.005 left w under-confident
+    # (per-axis NEES 0.66 on seeds 1..8; the vehicle's vertical velocity barely changes).
+    acceleration_noise: [0.005, 0.005, 0.0015]
     max_step: 0.05
   ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
   ekf: {covariance_update: joseph}

@@ -40,9 +40,10 @@ const SensorKindInfo& velocity() {
   // u, v, w (m/s): DVLs track to about 9 m/s
   // A velocity that the DVL contradicts five times in a row is wrong, not the DVL (at 5 Hz
   // and 0.5 % outliers, five in a row by chance is a 3e-12 event): the filter is reset and
-  // re-initialises with the DVL's latest sample. The case it exists for: an outlier as the
-  // first DVL sample after initialisation, which the broad initial velocity prior cannot
-  // reject, pins the velocity, and every good sample after it is gated out.
+  // re-initialises with the DVL's latest sample. It was added for an outlier as the first
+  // DVL sample after a start with the broad velocity prior, which pinned the velocity and had
+  // every good sample after it gated out; the start's two agreeing DVL samples now keep that
+  // one out (underwater_fuser.hpp), and this stays for a velocity that goes wrong later.
   static constexpr SensorKindInfo row{SensorKind::Velocity, "velocity", "underwater", 3,
                                       {{-10.0, -10.0, -10.0}, {10.0, 10.0, 10.0}},
                                       decode_dvl, read_keys,
