@@ -114,9 +114,10 @@ TEST_P(UnderwaterFuserTest, TheStartTakesTheVelocityFromTwoAgreeingDvlSamples) {
   EXPECT_EQ(resets, 0);
   EXPECT_LT(clean.worst_u, 25.0) << GetParam();
 
+  const auto is_dvl = [](const Measurement& m) { return m.kind == SensorKind::Velocity; };
   auto outlier = data;
-  const auto first_dvl = std::find_if(outlier.measurements.begin(), outlier.measurements.end(),
-                                      [](const Measurement& m) { return m.kind == SensorKind::Velocity; });
+  const auto first_dvl =
+      std::find_if(outlier.measurements.begin(), outlier.measurements.end(), is_dvl);
   ASSERT_NE(first_dvl, outlier.measurements.end());
   ASSERT_EQ(first_dvl->utime, 0);
   first_dvl->z[0] += 3.0;
@@ -127,9 +128,9 @@ TEST_P(UnderwaterFuserTest, TheStartTakesTheVelocityFromTwoAgreeingDvlSamples) {
   EXPECT_LT(after_outlier.worst_u, 25.0) << GetParam();
 
   auto silent = data;
-  silent.measurements.erase(std::remove_if(silent.measurements.begin(), silent.measurements.end(),
-                                           [](const Measurement& m) { return m.kind == SensorKind::Velocity; }),
-                            silent.measurements.end());
+  silent.measurements.erase(
+      std::remove_if(silent.measurements.begin(), silent.measurements.end(), is_dvl),
+      silent.measurements.end());
   const FirstEstimates without_dvl = run_from_start(silent, resets);
   EXPECT_EQ(without_dvl.start, 1000000);
   EXPECT_EQ(resets, 0);

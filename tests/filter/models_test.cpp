@@ -423,7 +423,8 @@ TEST(UnderwaterProcess, StructuredCovariancePropagationEqualsDenseProduct) {
   expect_structured_propagation_equals_dense<14>(
       g, UnderwaterAttitudeErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_attitude_errors()));
   expect_structured_propagation_equals_dense<15>(
-      g, UnderwaterTwoDepthErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false, test_two_depth_errors()));
+      g, UnderwaterTwoDepthErrorProcess(Eigen::Matrix3d::Identity() * 0.01, false,
+                                        test_two_depth_errors()));
 }
 
 // A Gauss-Markov error started at its stationary variance keeps it over any sequence of

@@ -93,9 +93,9 @@ bool range_initial_position(const UnderwaterStart& start, Eigen::Vector3d& posit
   // gate's probability; a fix that fails waits for the next ranges.
   const int measured = static_cast<int>(ranges.size()) + 1;
   const double chi2 = fix.rms_normalized_residual * fix.rms_normalized_residual * measured;
-  if (measured > 3 && !(chi2 <= filter::chi_square_quantile(measured - 3, start.gate3.probability()))) {
-    return false;
-  }
+  const double limit =
+      measured > 3 ? filter::chi_square_quantile(measured - 3, start.gate3.probability()) : 0.0;
+  if (measured > 3 && !(chi2 <= limit)) return false;
   position = fix.position;
   covariance = fix.covariance;
   return true;
