@@ -64,11 +64,15 @@ estimator:
     # sqrt of the body-frame acceleration spectral density, m/s^(3/2) per axis
     # (or a full 3x3 spectral density matrix in m^2/s^3): a floor only. The simulated
     # vehicle's body velocity changes only while it turns (the current seen from a turning
-    # body, d(v_b)/dt = -w x R'c), which `turn_noise` k models: Sa + k^2 (|w|^2 I - w w'),
-    # w the AHRS's body rate (docs/models.md, "Process model"). Both from a sweep on seeds
-    # 1..8 (docs/results.md, Tuning); before: 0.008 white, no turn term.
-    acceleration_noise: [0.0002, 0.0002, 0.0002]
-    turn_noise: 0.105      # m/s^(1/2)
+    # body, d(v_b)/dt = -w x R'c), which `turn_noise` k (per body axis) models:
+    # Sa + K (|w|^2 I - w w') K, K = diag(k), w the AHRS's body rate low-passed with
+    # `turn_rate_smoothing` (s), so that the rate's noise does not count as turning
+    # (docs/models.md, "Process model"). All from a sweep on seeds 1..20 (docs/results.md,
+    # "The seed-table section retuned"); before: q 0.0002 and k 0.105 on the raw rate, and
+    # before that 0.008 white.
+    acceleration_noise: [0.0009, 0.0001, 0.00005]
+    turn_noise: [0.15, 0.175, 0.14]   # m/s^(1/2)
+    turn_rate_smoothing: 0.5          # s
     max_step: 0.05         # s: longer predictions are split
   ukf: {alpha: 0.5, beta: 2.0, kappa: 0.0}
   # EKF covariance correction: joseph (robust under rounding, the default) or standard
@@ -77,7 +81,8 @@ estimator:
   initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   # The drivers' correlated (t_gap) errors as Gauss-Markov states (docs/models.md): the
-  # 11-state model [n, e, d, u, v, w, dvl_error_u/v/w, depth_error, range_error]. sigma is
+  # 14-state model [n, e, d, u, v, w, dvl_error_u/v/w, depth_error, range_error,
+  # attitude_error_roll/pitch/yaw]. sigma is
   # the stationary standard deviation of each error (docs/sensors.md: the preset's
   # `correlated.sigma`); tau its correlation time. A term redrawn every t_gap seconds has
   # the triangular autocorrelation sigma^2 (1 - |s| / t_gap), whose integral a Gauss-Markov
@@ -88,6 +93,10 @@ estimator:
     dvl: {sigma: [0.02, 0.02, 0.02], tau: 0.5}   # m/s per body axis
     depth: {sigma: 0.05, tau: 0.5}               # m
     range: {sigma: 0.02, tau: 0.5}               # m, common to every beacon
+    # The AHRS's correlated 0.2 degrees (t_gap 2 s) on roll, pitch and yaw: the vehicle
+    # moves with its true attitude, so a yaw error is a cross-track drift (0.0035 rad at
+    # 1 m/s: 3.5 mm/s); without these states the position was over-confident (n, e, d).
+    ahrs: {sigma: [0.0035, 0.0035, 0.0035], tau: 1.0}   # rad
   # Measurement noise: the white part of Table 3.6 (the correlated part is a state above).
   # `period`: the sensor's nominal period; it is reported stale 3 periods + 50 ms after
   # its last message (docs/estimator-inputs.md).
@@ -136,8 +145,8 @@ estimator_datasheet:
   ekf: {covariance_update: joseph}
   initialisation: {window: 1.0, velocity_sigma: 0.5, position_sigma_floor: 0.2}
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
-  # The 15-state model: the 11 states of `estimator`, the AHRS's attitude error and the
-  # depth sensor's second error.
+  # The 15-state model: the 14 states of `estimator` (the attitude error with this preset's
+  # 1-degree sigma) and the depth sensor's second error.
   sensor_errors:
     # The DVL's constant bias and scale factor, a random constant to the filter (a
     # Gauss-Markov error with a correlation time longer than a run) whose prior is the

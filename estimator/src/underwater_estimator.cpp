@@ -55,9 +55,18 @@ std::unique_ptr<EstimatorCore> make_underwater(const Config& scenario, const Con
     errors = read_sensor_errors(section.child("sensor_errors"), Process::kHasAttitudeErrors,
                                 Process::kHasSecondDepthError);
   }
-  // The turn term of Q (docs/models.md, "Process model"): 0 (off) unless configured.
-  const double turn_noise = process.get_nonnegative("turn_noise", 0.0);
+  // The turn term of Q (docs/models.md, "Process model"): k, or k per body axis; 0 (off)
+  // unless configured.
+  Eigen::Vector3d turn_noise = Eigen::Vector3d::Zero();
+  if (process.has("turn_noise") && process.node()["turn_noise"].IsSequence()) {
+    turn_noise = process.get_vector("turn_noise", 3);
+    if ((turn_noise.array() < 0.0).any()) process.fail("turn_noise", "must be >= 0");
+  } else {
+    turn_noise.setConstant(process.get_nonnegative("turn_noise", 0.0));
+  }
   params.process = Process(accel, false, errors, turn_noise);
+  params.turn_rate_smoothing =
+      process.get_nonnegative("turn_rate_smoothing", params.turn_rate_smoothing);
   params.max_predict_step = process.get_positive("max_step", params.max_predict_step);
   params.max_predict_gap = process.get_positive("max_gap", params.max_predict_gap);
   if (params.max_predict_gap > 3600.0) process.fail("max_gap", "must be <= 3600 s");

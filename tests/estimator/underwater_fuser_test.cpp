@@ -156,6 +156,47 @@ TEST_P(UnderwaterFuserTest, MoreThanFiveDvlRefusalsInARowResetTheFilter) {
   }
 }
 
+// The turn term of Q, k^2 (|w|^2 I - w w'), reads the AHRS's body rate. The data set turns
+// at a constant yaw rate, w = (0, 0, 0.025) rad/s, so the truth puts nothing on the heave
+// axis. White noise of sd 0.05 rad/s on p and q would add k^2 2 sd^2 = 0.02 m^2/s^3 (k = 2) to
+// the heave's spectral density, 50 times its floor of 4e-4: the heave's posterior variance,
+// which the DVL's w holds near sqrt(Sa R dt) in steady state, grows about 7-fold. With
+// process.turn_rate_smoothing at 1 s the low-pass divides the noise's variance by about 200,
+// and the variance stays within 30 % of the run with noise-free rates.
+TEST_P(UnderwaterFuserTest, TheTurnTermReadsASmoothedRateNotTheRatesNoise) {
+  const auto heave_variance = [&](const std::string& process, double rate_sigma) {
+    std::string s = testing::kScenario;
+    const std::string before = "  process: {acceleration_noise: [0.05, 0.05, 0.02]}\n";
+    s.replace(s.find(before), before.size(), "  process: " + process + "\n");
+    auto data = testing::make_dataset(60.0, 28);
+    std::mt19937_64 rng(29);
+    std::normal_distribution<double> noise(0.0, rate_sigma);
+    for (auto& m : data.measurements) {
+      if (m.kind != SensorKind::Attitude) continue;
+      m.z[AttitudeZ::p] += noise(rng);
+      m.z[AttitudeZ::q] += noise(rng);
+    }
+    struct Last final : RecordSink {
+      void on_record(const UpdateRecord&, const Estimate* post) override {
+        if (post != nullptr) estimate = *post;
+      }
+      Estimate estimate;
+    } last;
+    auto core = make_estimator(Config::parse(s, "test-scenario"), GetParam());
+    for (const auto& m : data.measurements) core->push(m, last);
+    EXPECT_EQ(core->resets(), 0);
+    return last.estimate.P(models::uw::kW, models::uw::kW);
+  };
+  const std::string raw = "{acceleration_noise: [0.02, 0.02, 0.02], turn_noise: 2.0}";
+  const std::string smoothed =
+      "{acceleration_noise: [0.02, 0.02, 0.02], turn_noise: 2.0, turn_rate_smoothing: 1.0}";
+  const double clean = heave_variance(raw, 0.0);
+  EXPECT_GT(heave_variance(raw, 0.05), 3.0 * clean) << GetParam();
+  const double filtered = heave_variance(smoothed, 0.05);
+  EXPECT_LT(filtered, 1.3 * clean) << GetParam();
+  EXPECT_GT(filtered, 0.9 * clean) << GetParam();
+}
+
 TEST_P(UnderwaterFuserTest, GatingKeepsOutliersOut) {
   const auto clean = testing::make_dataset(120.0, 22, 0.0);
   const auto dirty = testing::make_dataset(120.0, 22, 0.05);

@@ -187,8 +187,8 @@ TEST(LinearExactness, UkfPredictionThroughFEqualsItsSigmaPoints) {
   SensorErrors errors;
   for (auto& t : errors.terms) t = {0.02, 0.5};
   const Eigen::Matrix3d Sa = Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal();
-  const UnderwaterSensorErrorProcess linear(Sa, false, errors, 0.1);
-  const UnderwaterThroughSigmaPoints sigma(Sa, false, errors, 0.1);
+  const UnderwaterSensorErrorProcess linear(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
+  const UnderwaterThroughSigmaPoints sigma(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
   const std::array<RangeToBeaconT<11>, 2> beacons = {RangeToBeaconT<11>({0, 0, 0}),
                                                      RangeToBeaconT<11>({100, 20, 5})};
   const DvlT<11> dvl;

@@ -2,6 +2,8 @@
 // numeric integration of the continuous model, measurement-noise policies, trilateration.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -143,7 +145,7 @@ TEST(UnderwaterProcess, TurnNoiseAddsAccelerationPerpendicularToTheRate) {
   const Eigen::Matrix3d Sa = Eigen::Matrix3d::Identity() * 1e-6;
   const double k = 0.1;
   const UnderwaterProcess plain(Sa);
-  const UnderwaterProcess turning(Sa, false, SensorErrors{}, k);
+  const UnderwaterProcess turning(Sa, false, SensorErrors{}, Eigen::Vector3d::Constant(k));
   Attitude a;
   a.yaw = 0.7;
   a.pitch = 0.1;
@@ -158,6 +160,30 @@ TEST(UnderwaterProcess, TurnNoiseAddsAccelerationPerpendicularToTheRate) {
   EXPECT_TRUE(turning.Q(x, a, dt).isApprox(UnderwaterProcess(expected).Q(x, a, dt), 1e-14));
   a.rate = Eigen::Vector3d(0.02, -0.03, 0.05);  // any rate: w is in the null space of the term
   EXPECT_NEAR(a.rate.dot((turning.accel_psd(a) - Sa) * a.rate), 0.0, 1e-18);
+}
+
+// With k per body axis the term is K (|w|^2 I - w w') K, K = diag(k): a pitch rate q puts
+// k_u^2 q^2 on surge, k_w^2 q^2 on heave and nothing on sway; the term stays positive
+// semi-definite (a congruence of a semi-definite matrix).
+TEST(UnderwaterProcess, TurnNoisePerAxisScalesTheTermOnBothSides) {
+  const Eigen::Matrix3d Sa = Eigen::Matrix3d::Identity() * 1e-6;
+  const Eigen::Vector3d k(0.2, 0.15, 0.05);
+  const UnderwaterProcess turning(Sa, false, SensorErrors{}, k);
+  Attitude a;
+  a.rate = Eigen::Vector3d(0.02, -0.03, 0.05);
+  const Eigen::Vector3d& w = a.rate;
+  const Eigen::Matrix3d K = k.asDiagonal();
+  const Eigen::Matrix3d expected =
+      Sa + K * (w.squaredNorm() * Eigen::Matrix3d::Identity() - w * w.transpose()) * K;
+  EXPECT_TRUE(turning.accel_psd(a).isApprox(expected, 1e-14));
+  a.rate = Eigen::Vector3d(0.0, 0.05, 0.0);  // pitching only
+  EXPECT_NEAR(turning.accel_psd(a)(0, 0) - Sa(0, 0), 0.04 * 0.0025, 1e-15);
+  EXPECT_NEAR(turning.accel_psd(a)(2, 2) - Sa(2, 2), 0.0025 * 0.0025, 1e-15);
+  EXPECT_NEAR(turning.accel_psd(a)(1, 1) - Sa(1, 1), 0.0, 1e-18);
+  EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(turning.accel_psd(a) - Sa)
+                .eigenvalues()
+                .minCoeff(),
+            -1e-18);
 }
 
 TEST(UnderwaterMeasurements, JacobiansMatchNumeric) {

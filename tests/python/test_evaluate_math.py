@@ -195,6 +195,17 @@ def test_crlb_depth_only_variance_and_process_noise_growth():
     assert P[1, 3, 3] == pytest.approx(q ** 2 * 10.0, rel=1e-9)
 
 
+def test_the_turn_noise_of_the_running_section_is_k_per_body_axis():
+    """process.turn_noise: a scalar is the same k on every axis, a list is k per axis, and a
+    section without it has none."""
+    from kfloc_py.sensors import design
+    assert np.array_equal(design.estimator_turn_noise({"estimator": {"process": {"turn_noise": 0.1}}}),
+                          [0.1, 0.1, 0.1])
+    per_axis = {"estimator": {"process": {"turn_noise": [0.2, 0.15, 0.05]}}}
+    assert np.array_equal(design.estimator_turn_noise(per_axis), [0.2, 0.15, 0.05])
+    assert np.array_equal(design.estimator_turn_noise({"estimator": {"process": {}}}), np.zeros(3))
+
+
 def test_crlb_turn_term_is_the_white_acceleration_of_sa_plus_k2_perpendicular_to_the_rate():
     """The estimator's turn term (process.turn_noise k): with a constant body rate w the
     bound equals the one with Sa + k^2 (|w|^2 I - w w') and no turn term; at w = 0 it adds
@@ -213,6 +224,15 @@ def test_crlb_turn_term_is_the_white_acceleration_of_sa_plus_k2_perpendicular_to
     want = crlb.bound(tr, [], np.array([10.0]), accel_psd=Sa, P0=P0, t0=0.0)
     assert np.allclose(got, want, rtol=1e-10, atol=1e-15)
     assert got[0, 3, 3] == pytest.approx(Sa[0, 0] * 10.0, rel=1e-9)
+    # k per body axis: turn_psd k k' scales the term to K (|w|^2 I - w w') K, K = diag(k)
+    kv = np.array([0.2, 0.15, 0.05])
+    got = crlb.bound(tr, [], np.array([10.0]), accel_psd=np.eye(3) * sa, P0=P0, t0=0.0,
+                     turn_psd=np.outer(kv, kv))
+    K = np.diag(kv)
+    Sa = np.eye(3) * sa + K @ (w @ w * np.eye(3) - np.outer(w, w)) @ K
+    want = crlb.bound(tr, [], np.array([10.0]), accel_psd=Sa, P0=P0, t0=0.0)
+    assert np.allclose(got, want, rtol=1e-10, atol=1e-15)
+    assert got[0, 5, 5] == pytest.approx(Sa[2, 2] * 10.0, rel=1e-9)
 
 
 def test_crlb_relative_sigma_adds_the_range_proportional_variance():

@@ -87,7 +87,7 @@ bool usbl_initial_position(const UnderwaterStart& start, Eigen::Vector3d& positi
   double velocity_sigma = start.velocity_sigma;
   const UnderwaterSample* dvl = start.latest_of(SensorKind::Velocity);
   if (dvl != nullptr && dvl->valid && latest.utime - dvl->utime <= start.window) {
-    const Eigen::Vector3d v(dvl->z[VelocityZ::u], dvl->z[VelocityZ::v], dvl->z[VelocityZ::w]);
+    const Eigen::Vector3d v = velocity_of(dvl->z);
     moved = start.rotation * v * dt;
     const auto& dvl_noise = start.settings.first_entry(SensorKind::Velocity)->noise_of<3>();
     velocity_sigma = std::sqrt(dvl_noise.covariance(v.norm()).diagonal().maxCoeff());

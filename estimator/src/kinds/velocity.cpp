@@ -29,7 +29,7 @@ template <class Filter>
 void velocity_update(UnderwaterFuser<Filter>& fuser, const UnderwaterSensor& sensor,
                      const Measurement& m, UpdateRecord& out) {
   const models::DvlT<Filter::ProcessModel::N> dvl;
-  const filter::Vector<3> z(m.z[VelocityZ::u], m.z[VelocityZ::v], m.z[VelocityZ::w]);
+  const filter::Vector<3> z = velocity_of(m.z);
   fuser.fuse(dvl, z, sensor.noise_of<3>().covariance_for(dvl, fuser.filter().state()), out);
   // Re-initialise with this (agreeing) sample, not the stale one.
   fuser.count_refusals(out, m, true);

@@ -196,13 +196,14 @@ def joseph_update(P, H, R, identity=None):
 
 def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
           P0: np.ndarray, t0: float | None = None, biases: list = (),
-          turn_psd: float = 0.0) -> np.ndarray:
+          turn_psd=0.0) -> np.ndarray:
     """Bound covariance of the vehicle state [p, v_b] (6 x 6) at every evaluation time.
     `measurements`: Measurement tuples (or their first four fields, t, kind, R, beacon);
     `accel_psd`: Sa as a 3x3 matrix or a scalar sigma_a (Sa = sigma_a^2 I); `biases`:
     BiasState list, appended to the state with their stationary variance (P0 is the 6 x 6
     prior of the vehicle); `turn_psd`: k^2 of the estimator's turn term, Sa + k^2 (|w|^2 I -
-    w w') with w the truth's body rate at the start of each step (0: none). Measurements at an evaluation time count before it (estimates at
+    w w') with w the truth's body rate at the start of each step (0: none), or with k per body
+    axis the 3 x 3 k k', which scales the term elementwise (K (|w|^2 I - w w') K, K = diag(k)). Measurements at an evaluation time count before it (estimates at
     a measurement's utime are published after its update).
 
     The recursion is sequential; what does not depend on P (the event order, truth at every
@@ -236,7 +237,8 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
     F[:, :3, 3:6] = R_step * d
     Q = np.zeros((len(d), n, n))
     prev = np.concatenate([[0], np.arange(len(times) - 1)])[step]   # the event before the step
-    if turn_psd > 0:
+    turn_psd = np.broadcast_to(np.asarray(turn_psd, dtype=float), (3, 3))
+    if np.any(turn_psd > 0):
         w = tr.angular_rate[prev]
         q = q + turn_psd * (np.einsum("si,si->s", w, w)[:, None, None] * np.eye(3)
                             - w[:, :, None] * w[:, None, :])

@@ -134,14 +134,15 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
     meas = crlb.measurement_list(meas_t, designs, opts.crlb_include_correlated)
     if not meas:
         return None
-    turn_psd = 0.0
+    turn_psd = np.zeros((3, 3))
     if opts.crlb_accel_sigma is not None:
         Sa, source = np.eye(3) * opts.crlb_accel_sigma ** 2, "command line"
     else:
         section = sensor_design.estimator_section(scenario)
         Sa, source = sensor_design.estimator_process_noise(scenario), f"{section}.process.acceleration_noise"
         if Sa is not None:
-            turn_psd = sensor_design.estimator_turn_noise(scenario) ** 2
+            k = sensor_design.estimator_turn_noise(scenario)
+            turn_psd = np.outer(k, k)
     if Sa is None:
         Sa, source = np.eye(3) * 0.05 ** 2, "default (0.05 m/s^2/sqrt(Hz))"
     all_t = np.unique(np.concatenate([s.est.t[s.idx] for s in series]))
@@ -164,8 +165,10 @@ def add_crlb(log, truth, scenario, series: list, results: dict, opts) -> dict | 
             "biases": [dataclasses.asdict(b) for b in biases],
             "sensors": sorted({n for n in meas_t if n in designs}),
             "rmse": float(np.sqrt(np.mean(pos_var)))}
-    if turn_psd > 0:
-        info["turn_psd"] = turn_psd   # (only then: the JSON of a model without it is unchanged)
+    if np.any(turn_psd > 0):   # only then: the JSON of a model without it is unchanged
+        # k^2 for the same k on every axis (as before per-axis k), else k k'
+        same = np.all(turn_psd == turn_psd[0, 0])
+        info["turn_psd"] = float(turn_psd[0, 0]) if same else turn_psd.tolist()
     for s in series:
         k = np.searchsorted(all_t, s.est.t[s.idx])
         ok = (k < len(all_t))

@@ -179,11 +179,12 @@ def estimator_process_noise(scenario: dict):
     return _matrix(proc["acceleration_noise"], 3)
 
 
-def estimator_turn_noise(scenario: dict) -> float:
-    """`process.turn_noise` k (m/s^(1/2)) of the estimator section that runs, 0 without
-    one: the turn term k^2 (|w|^2 I - w w') of its acceleration density (docs/models.md)."""
+def estimator_turn_noise(scenario: dict) -> np.ndarray:
+    """`process.turn_noise` k (m/s^(1/2)) per body axis of the estimator section that runs (a
+    scalar is the same k on every axis), zeros without one: the turn term
+    K (|w|^2 I - w w') K, K = diag(k), of its acceleration density (docs/models.md)."""
     est = scenario.get(estimator_section(scenario))
     proc = est.get("process") if isinstance(est, dict) else None
     if not isinstance(proc, dict) or proc.get("turn_noise") is None:
-        return 0.0
-    return float(proc["turn_noise"])
+        return np.zeros(3)
+    return np.broadcast_to(np.asarray(proc["turn_noise"], dtype=float), (3,)).copy()

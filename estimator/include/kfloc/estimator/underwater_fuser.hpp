@@ -89,6 +89,9 @@ struct UnderwaterParamsT : UnderwaterSensorSettings {
   Utime init_window = 1000000;      // us: ranges older than this are not used to initialise
   double init_velocity_sigma = 0.5; // m/s, when no DVL sample is at hand
   double init_position_sigma_floor = 0.2;  // m, added to the trilateration covariance
+  // s: the time constant of the low-pass on the AHRS's body rate that the turn term of Q reads
+  // (0: the raw rate). See take_rate().
+  double turn_rate_smoothing = 0.0;
   // Per kind: a filter that refuses this many of the kind's measurements in a row has lost
   // track and is reset (0: never). Each kind's row gives its default and its key
   // (SensorKindInfo::rejection_limit).
@@ -106,6 +109,12 @@ struct UnderwaterSample {
   bool valid = false;
   std::array<double, 6> z{};
 };
+
+// A DVL's body velocity (u, v, w), m/s, from the z of its Measurement or UnderwaterSample.
+template <std::size_t K>
+Eigen::Vector3d velocity_of(const std::array<double, K>& z) {
+  return Eigen::Vector3d(z[VelocityZ::u], z[VelocityZ::v], z[VelocityZ::w]);
+}
 
 // What the initialisation has at hand when a kind that can start the filter is asked for a
 // first position: every sensor's entry and its latest sample and the one before (by sensor
@@ -224,7 +233,7 @@ class UnderwaterFuser {
     typename Filter::Saved filter;
     models::Attitude input;
     bool have_attitude = false, initialized = false;
-    Utime time = 0, start_wait = 0;
+    Utime time = 0, start_wait = 0, rate_time = 0;
     std::int64_t resets = 0;
     std::array<int, kSensorKindCount> rejection_runs{};
     // The initialisation's samples (2 KB, most of the snapshot) change only while the filter
@@ -237,6 +246,7 @@ class UnderwaterFuser {
     filter_.save(s.filter);
     s.input = input_;
     s.have_attitude = have_attitude_;
+    s.rate_time = rate_time_;
     s.initialized = initialized_;
     s.time = time_;
     s.start_wait = start_wait_;
@@ -252,6 +262,7 @@ class UnderwaterFuser {
     filter_.restore(s.filter);
     input_ = s.input;
     have_attitude_ = s.have_attitude;
+    rate_time_ = s.rate_time;
     initialized_ = s.initialized;
     time_ = s.time;
     start_wait_ = s.start_wait;
@@ -274,7 +285,8 @@ class UnderwaterFuser {
       const double roll = m.z[AttitudeZ::roll], pitch = m.z[AttitudeZ::pitch],
                    yaw = m.z[AttitudeZ::yaw];
       input_.set(roll, pitch, yaw, rotations_.of(roll, pitch, yaw));
-      input_.rate = Eigen::Vector3d(m.z[AttitudeZ::p], m.z[AttitudeZ::q], m.z[AttitudeZ::r]);
+      take_rate(Eigen::Vector3d(m.z[AttitudeZ::p], m.z[AttitudeZ::q], m.z[AttitudeZ::r]),
+                m.utime);
       have_attitude_ = true;
       out.result = FuseResult::Input;
       return;
@@ -423,6 +435,23 @@ class UnderwaterFuser {
 
   bool predict_to(Utime t) { return predict(filter_, time_, t, input_); }
 
+  // The body rate the turn term of Q reads, k^2 (|w|^2 I - w w'). The raw rate's noise would
+  // count as turning: white noise of sd s on p and q adds 2 s^2 to E[|w|^2 - w_z^2], which
+  // at the seed-table AHRS's 0.005 rad/s puts 5.5e-7 m^2/s^3 (k = 0.105) on the heave axis, 14
+  // times its floor, while the vehicle does not pitch. A first-order low-pass of time constant
+  // tau divides that variance by about 2 tau / dt (100 at tau 0.5 s and 100 Hz) and lags the
+  // turns, which take seconds, by tau.
+  void take_rate(const Eigen::Vector3d& measured, Utime t) {
+    const double tau = params_.turn_rate_smoothing;
+    if (tau <= 0.0 || !have_attitude_) {
+      input_.rate = measured;
+    } else if (t > rate_time_) {
+      const double gain = -std::expm1(-to_seconds(t - rate_time_) / tau);
+      input_.rate += gain * (measured - input_.rate);
+    }
+    rate_time_ = std::max(rate_time_, t);
+  }
+
   void remember(const Measurement& m) {
     samples_version_ = ++samples_versions_;  // a new number: not restored by a rewind
     const auto i = static_cast<std::size_t>(m.sensor);
@@ -507,11 +536,8 @@ class UnderwaterFuser {
       return s.valid && now - s.utime <= params_.init_window;
     };
     if (!recent(latest) || !recent(before)) return false;
-    const auto velocity_of = [](const UnderwaterSample& s) {
-      return Eigen::Vector3d(s.z[VelocityZ::u], s.z[VelocityZ::v], s.z[VelocityZ::w]);
-    };
-    velocity = velocity_of(latest);
-    const Eigen::Vector3d earlier = velocity_of(before);
+    velocity = velocity_of(latest.z);
+    const Eigen::Vector3d earlier = velocity_of(before.z);
     const auto& noise = sensor(dvl_sensor_).template noise_of<3>();
     const Eigen::Matrix3d S = noise.covariance(velocity.norm()) + noise.covariance(earlier.norm());
     const Eigen::Vector3d d = velocity - earlier;
@@ -532,6 +558,7 @@ class UnderwaterFuser {
   models::Attitude input_;
   models::RotationCache rotations_;  // of the AHRS samples, for the rewinds' second pass
   bool have_attitude_ = false;
+  Utime rate_time_ = 0;  // the AHRS sample the smoothed rate last took
   bool initialized_ = false;
   Utime time_ = 0;
   // Since when the start has waited for two agreeing DVL samples (kNotWaiting: it has not).

@@ -11,7 +11,7 @@
 //   Q = [R Sa R' dt^3/3, R Sa dt^2/2; Sa R' dt^2/2, Sa dt]
 //       + (optional) [J Satt J' dt^2, 0; 0, 0],  J = d(R v)/d(roll,pitch,yaw)
 // With a turn noise k (m/s^(1/2)), Sa is Sa + k^2 [w]x [w]x' = Sa + k^2 (|w|^2 I - w w'), w the
-// AHRS's body rate: the body velocity of a vehicle that moves through the water along its
+// AHRS's body rate (with k per body axis, Sa + K (|w|^2 I - w w') K, K = diag(k)): the body velocity of a vehicle that moves through the water along its
 // own axes and is carried by a current c (constant in the world) changes as
 // d(v_b)/dt = -w x (R' c), an acceleration that exists only while the vehicle turns, is
 // perpendicular to w and scales with |w| (docs/models.md, "Process model").
@@ -162,20 +162,24 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   explicit UnderwaterProcessT(
       const Eigen::Matrix3d& accel_psd = Eigen::Matrix3d::Identity() * 0.01,
       bool use_attitude_covariance = false, const SensorErrors& errors = SensorErrors{},
-      double turn_noise = 0.0)
+      const Eigen::Vector3d& turn_noise = Eigen::Vector3d::Zero())
       : Sa_(accel_psd),
         use_attitude_covariance_(use_attitude_covariance),
         errors_(errors),
-        turn_psd_(turn_noise * turn_noise) {}
+        turn_psd_(turn_noise * turn_noise.transpose()),
+        turning_(!turn_noise.isZero()) {}
 
   const Eigen::Matrix3d& accel_psd() const { return Sa_; }
-  // k^2 of the turn term (m^2/s): Sa grows by k^2 (|w|^2 I - w w') while the vehicle turns.
-  double turn_psd() const { return turn_psd_; }
+  // k k' of the turn term (m^2/s): Sa grows by K (|w|^2 I - w w') K = k k' .* (|w|^2 I - w w')
+  // while the vehicle turns.
+  const Eigen::Matrix3d& turn_psd() const { return turn_psd_; }
   // The acceleration spectral density of a step with the input's body rate w.
   Eigen::Matrix3d accel_psd(const Input& u) const {
-    if (turn_psd_ == 0.0) return Sa_;
+    if (!turning_) return Sa_;
     const Eigen::Vector3d& w = u.rate;
-    return Sa_ + turn_psd_ * (w.squaredNorm() * Eigen::Matrix3d::Identity() - w * w.transpose());
+    const Eigen::Matrix3d perpendicular =
+        w.squaredNorm() * Eigen::Matrix3d::Identity() - w * w.transpose();
+    return Sa_ + turn_psd_.cwiseProduct(perpendicular);
   }
   bool uses_attitude_covariance() const { return use_attitude_covariance_; }
   const SensorErrors& sensor_errors() const { return errors_; }
@@ -328,7 +332,8 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   Eigen::Matrix3d Sa_;
   bool use_attitude_covariance_;
   SensorErrors errors_;
-  double turn_psd_ = 0.0;
+  Eigen::Matrix3d turn_psd_ = Eigen::Matrix3d::Zero();
+  bool turning_ = false;
   mutable std::array<DecaySlot, std::size_t{1} << kDecayBits> decay_{};
   mutable std::size_t decay_last_ = 0;
   mutable std::array<Eigen::Matrix3d, 3> derivatives_{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
