@@ -463,6 +463,28 @@ TEST_P(UnderwaterFuserTest, AMeasurementIsNotFusedWithAnotherKindsSensor) {
   EXPECT_EQ(sink.estimate.position, before.position);
 }
 
+// process.turn_noise is one k or three (per body axis), each >= 0; anything else is a
+// ConfigError that names the key.
+TEST(UnderwaterFuserConfig, TurnNoiseIsOneOrThreeNonNegativeNumbers) {
+  const std::string before = "  process: {acceleration_noise: [0.05, 0.05, 0.02]}\n";
+  const auto with_turn_noise = [&](const std::string& value) {
+    std::string s = testing::kScenario;
+    s.replace(s.find(before), before.size(),
+              "  process: {acceleration_noise: [0.05, 0.05, 0.02], turn_noise: " + value + "}\n");
+    return make_estimator(Config::parse(s, "test-scenario"), "ekf");
+  };
+  EXPECT_NO_THROW(with_turn_noise("0.1"));
+  EXPECT_NO_THROW(with_turn_noise("[0.15, 0.175, 0.14]"));
+  for (const char* bad : {"-0.1", "[0.1, -0.1, 0.1]", "[0.1, 0.1]"}) {
+    try {
+      with_turn_noise(bad);
+      ADD_FAILURE() << "turn_noise " << bad << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("turn_noise"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Each kind's limit on refusals in a row is a key of the section, at least 1.
 TEST(UnderwaterFuserConfig, RefusalLimitsAreSectionKeysOfAtLeastOne) {
   for (const char* key : {"max_consecutive_range_rejections", "max_consecutive_dvl_rejections",
