@@ -82,7 +82,7 @@ estimator:
   output: {publish_rate: 10.0, publish_after_update: true, status_rate: 2.0}
   # The drivers' correlated (t_gap) errors as Gauss-Markov states (docs/models.md): the
   # 14-state model [n, e, d, u, v, w, dvl_error_u/v/w, depth_error, range_error,
-  # attitude_error_roll/pitch/yaw]. sigma is
+  # roll_error, pitch_error, yaw_error]. sigma is
   # the stationary standard deviation of each error (docs/sensors.md: the preset's
   # `correlated.sigma`); tau its correlation time. A term redrawn every t_gap seconds has
   # the triangular autocorrelation sigma^2 (1 - |s| / t_gap), whose integral a Gauss-Markov
