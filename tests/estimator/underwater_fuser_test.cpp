@@ -63,6 +63,14 @@ RunResult run(const std::string& algorithm, const testing::Dataset& data,
   return scorer.finish(*core);
 }
 
+// kScenario with its `process` section replaced by `process` (a YAML flow mapping).
+std::string scenario_with_process(const std::string& process) {
+  std::string s = testing::kScenario;
+  const std::string before = "  process: {acceleration_noise: [0.05, 0.05, 0.02]}\n";
+  s.replace(s.find(before), before.size(), "  process: " + process + "\n");
+  return s;
+}
+
 class UnderwaterFuserTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(UnderwaterFuserTest, InitialisesAndTracksTheVehicle) {
@@ -165,9 +173,6 @@ TEST_P(UnderwaterFuserTest, MoreThanFiveDvlRefusalsInARowResetTheFilter) {
 // and the variance stays within 30 % of the run with noise-free rates.
 TEST_P(UnderwaterFuserTest, TheTurnTermReadsASmoothedRateNotTheRatesNoise) {
   const auto heave_variance = [&](const std::string& process, double rate_sigma) {
-    std::string s = testing::kScenario;
-    const std::string before = "  process: {acceleration_noise: [0.05, 0.05, 0.02]}\n";
-    s.replace(s.find(before), before.size(), "  process: " + process + "\n");
     auto data = testing::make_dataset(60.0, 28);
     std::mt19937_64 rng(29);
     std::normal_distribution<double> noise(0.0, rate_sigma);
@@ -182,7 +187,8 @@ TEST_P(UnderwaterFuserTest, TheTurnTermReadsASmoothedRateNotTheRatesNoise) {
       }
       Estimate estimate;
     } last;
-    auto core = make_estimator(Config::parse(s, "test-scenario"), GetParam());
+    auto core =
+        make_estimator(Config::parse(scenario_with_process(process), "test-scenario"), GetParam());
     for (const auto& m : data.measurements) core->push(m, last);
     EXPECT_EQ(core->resets(), 0);
     return last.estimate.P(models::uw::kW, models::uw::kW);
@@ -466,12 +472,10 @@ TEST_P(UnderwaterFuserTest, AMeasurementIsNotFusedWithAnotherKindsSensor) {
 // process.turn_noise is one k or three (per body axis), each >= 0; anything else is a
 // ConfigError that names the key.
 TEST(UnderwaterFuserConfig, TurnNoiseIsOneOrThreeNonNegativeNumbers) {
-  const std::string before = "  process: {acceleration_noise: [0.05, 0.05, 0.02]}\n";
-  const auto with_turn_noise = [&](const std::string& value) {
-    std::string s = testing::kScenario;
-    s.replace(s.find(before), before.size(),
-              "  process: {acceleration_noise: [0.05, 0.05, 0.02], turn_noise: " + value + "}\n");
-    return make_estimator(Config::parse(s, "test-scenario"), "ekf");
+  const auto with_turn_noise = [](const std::string& value) {
+    const std::string process =
+        "{acceleration_noise: [0.05, 0.05, 0.02], turn_noise: " + value + "}";
+    return make_estimator(Config::parse(scenario_with_process(process), "test-scenario"), "ekf");
   };
   EXPECT_NO_THROW(with_turn_noise("0.1"));
   EXPECT_NO_THROW(with_turn_noise("[0.15, 0.175, 0.14]"));
