@@ -203,8 +203,9 @@ def bound(truth: Truth, measurements: list, eval_t: np.ndarray, accel_psd,
     BiasState list, appended to the state with their stationary variance (P0 is the 6 x 6
     prior of the vehicle); `turn_psd`: k^2 of the estimator's turn term, Sa + k^2 (|w|^2 I -
     w w') with w the truth's body rate at the start of each step (0: none), or with k per body
-    axis the 3 x 3 k k', which scales the term elementwise (K (|w|^2 I - w w') K, K = diag(k)). Measurements at an evaluation time count before it (estimates at
-    a measurement's utime are published after its update).
+    axis the 3 x 3 k k', which scales the term elementwise (K (|w|^2 I - w w') K, K = diag(k)).
+    Measurements at an evaluation time count before it (estimates at a measurement's utime are
+    published after its update).
 
     The recursion is sequential; what does not depend on P (the event order, truth at every
     event, each step's F and Q, each measurement's H) is computed for all events at once
