@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "kfloc/filter/detail/quadratic_prediction.hpp"
 #include "kfloc/filter/traits.hpp"
 #include "kfloc/filter/types.hpp"
 #include "kfloc/filter/unscented.hpp"
@@ -63,7 +64,8 @@ struct BareEkf {
 };
 
 // Scaled unscented transform with the filters' weights; the augmented loop for models with
-// non-additive noise, and the prediction through F for models linear in the state, as Ukf does.
+// non-additive noise, the prediction through F for models linear in the state, and the closed
+// form for models quadratic in it, as Ukf does.
 template <class Process>
 struct BareUkf {
   static constexpr int N = Process::N;
@@ -89,6 +91,18 @@ struct BareUkf {
     if constexpr (filter::is_linear_in_state_v<Process> && W == 0) {
       // As Ukf: the transform of a linear f is exact, so both predict through F.
       bare_linearised_predict(process, u, dt, x, P);
+      return;
+    }
+    if constexpr (filter::is_quadratic_in_state_v<Process> && W == 0) {
+      // As Ukf: through F, and the second-order term's closed form from P's factor.
+      constexpr int R = filter::detail::second_order_rows_v<Process>;
+      const Covariance<N> L = P.llt().matrixL();
+      Vector<R> m;
+      Covariance<R> C;
+      filter::detail::second_order_moments(process, ut_predict, L, u, dt, m, C);
+      bare_linearised_predict(process, u, dt, x, P);
+      x.template head<R>() += m;
+      P.template topLeftCorner<R, R>() += C;
       return;
     }
     constexpr int K = 2 * NA + 1;

@@ -3,7 +3,10 @@
 // or its load. A step is one prediction and one update:
 //   indoor  3 states, odometry input (non-additive noise, W = 2), range-bearing update (M = 2)
 //   uw6     6 states, attitude input, range-to-beacon update (M = 1, distance-adaptive R)
-//   uw11    11 states (the deployed model with the sensor-error states), same measurements
+//   uw11    11 states (the sensor-error states), same measurements
+//   uw14    14 states (and the AHRS's attitude errors: the deployed model), same measurements
+//   uw14-sigma-points   the same model with the UKF's closed-form prediction hidden, so that
+//                       both UKFs take the 2N + 1 sigma points (what the closed form saves)
 // The models are configured as config/indoor.yaml and config/underwater.yaml deploy them (no
 // attitude-covariance term; UKF alpha 0.5). The measurement is the filter's own prediction
 // plus a small offset, so the belief stays in a steady state over millions of steps.
@@ -34,10 +37,16 @@ using filter::Vector;
 
 constexpr filter::UnscentedParams kUkfParams{0.5, 2.0, 0.0};
 
-template <int N_>
+// The 14-state model as the UKF saw it before the closed form: sigma points.
+struct AttitudeErrorThroughSigmaPoints : models::UnderwaterAttitudeErrorProcess {
+  using models::UnderwaterAttitudeErrorProcess::UnderwaterAttitudeErrorProcess;
+  static constexpr bool kQuadraticInState = false;  // hides the model's own declaration
+};
+
+template <int N_, class Process_ = models::UnderwaterProcessT<N_>>
 struct Underwater {
   static constexpr int N = N_;
-  using Process = models::UnderwaterProcessT<N>;
+  using Process = Process_;
   using Meas = models::RangeToBeaconT<N>;
   Process process{Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(), false,
                   bench::sensor_errors()};
@@ -174,10 +183,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  const std::array<std::string, 3> models{"indoor", "uw6", "uw11"};
+  const std::array<std::string, 5> models{"indoor", "uw6", "uw11", "uw14", "uw14-sigma-points"};
   register_model<Indoor>(models[0]);
   register_model<Underwater<6>>(models[1]);
   register_model<Underwater<11>>(models[2]);
+  register_model<Underwater<14>>(models[3]);
+  register_model<Underwater<14, AttitudeErrorThroughSigmaPoints>>(models[4]);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   std::printf("\n| model | filter | kfloc CPU (ns) | bare CPU (ns) | kfloc / bare |\n");

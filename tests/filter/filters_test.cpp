@@ -169,14 +169,85 @@ TEST(LinearExactness, AugmentedUkfAndEkfWithNonAdditiveNoiseEqualKalmanFilter) {
   EXPECT_LT(max_difference_to_kf(ekf, LinearCvNoiseInput{}, input_q), 1e-9);
 }
 
-// The UKF predicts a model that is linear in the state (the deployed 11-state underwater
-// model) through F, because the unscented transform of a linear map is exact. The same model
-// with that declaration hidden takes the sigma points: both must give the same belief to
-// rounding, step after step, for several scalings, with ranges, DVL and the turn term.
+// The UKF predicts a model that is linear in the state (the 11-state underwater model)
+// through F, because the unscented transform of a linear map is exact; and one that is
+// quadratic in the state (the 14-state model: R(y - e) v) through F and the closed form of its
+// second-order term. The same model with that declaration hidden takes the sigma points: both
+// must give the same belief to rounding, step after step, for several scalings, with ranges,
+// DVL and the turn term, from a start whose attitude errors correlate with the velocity (so
+// that the second-order term is not zero).
 struct UnderwaterThroughSigmaPoints : models::UnderwaterSensorErrorProcess {
   using models::UnderwaterSensorErrorProcess::UnderwaterSensorErrorProcess;
   static constexpr bool kLinearInState = false;  // hides the model's own declaration
 };
+struct UnderwaterAttitudeThroughSigmaPoints : models::UnderwaterAttitudeErrorProcess {
+  using models::UnderwaterAttitudeErrorProcess::UnderwaterAttitudeErrorProcess;
+  static constexpr bool kQuadraticInState = false;  // hides the model's own declaration
+};
+
+// A positive-definite start with every pair of states correlated.
+template <int N>
+Covariance<N> correlated_start(Gaussian& g) {
+  Jacobian<N, N> A;
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < N; ++j) A(i, j) = 0.3 * g.normal();
+  }
+  return A * A.transpose() + Covariance<N>::Identity() * 0.05;
+}
+
+struct PathDifference {
+  double state = 0.0;       // m (the largest absolute difference of any state)
+  double covariance = 0.0;  // relative to the largest covariance entry
+};
+
+// Runs Ukf<Closed> and Ukf<Sigma> (the same model, the sigma-point path) side by side.
+template <class Closed, class Sigma>
+PathDifference closed_form_against_sigma_points(const UnscentedParams& p) {
+  using namespace models;
+  constexpr int N = Closed::N;
+  SensorErrors errors;
+  for (auto& t : errors.terms) t = {0.02, 0.5};
+  const Eigen::Matrix3d Sa = Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal();
+  const Closed closed(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
+  const Sigma sigma(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
+  const std::array<RangeToBeaconT<N>, 2> beacons = {RangeToBeaconT<N>({0, 0, 0}),
+                                                    RangeToBeaconT<N>({100, 20, 5})};
+  const DvlT<N> dvl;
+  Ukf<Closed> a(p);
+  Ukf<Sigma> b(p);
+  Gaussian g(4);
+  State<N> x = State<N>::Zero();
+  x.template head<6>() << 30, 40, 10, 1.0, 0.1, 0.0;
+  const Covariance<N> P = correlated_start<N>(g);
+  EXPECT_TRUE(a.initialize(x, P));
+  EXPECT_TRUE(b.initialize(x, P));
+  Attitude att;
+  PathDifference worst;
+  for (int k = 0; k < 500; ++k) {
+    att.yaw = 0.3 * std::sin(k * 1e-2);
+    att.pitch = 0.1 * std::cos(k * 3e-2);
+    att.rate = Eigen::Vector3d(0.0, 0.0, 0.3e-2 * std::cos(k * 1e-2));
+    EXPECT_EQ(a.predict(closed, att, 0.01), PredictStatus::Ok);
+    EXPECT_EQ(b.predict(sigma, att, 0.01), PredictStatus::Ok);
+    worst.state = std::max(worst.state, (a.state() - b.state()).cwiseAbs().maxCoeff());
+    worst.covariance =
+        std::max(worst.covariance, ((a.covariance() - b.covariance()).cwiseAbs().maxCoeff()) /
+                                       b.covariance().cwiseAbs().maxCoeff());
+    const auto& beacon = beacons[static_cast<std::size_t>(k % 2)];
+    const Vector<1> z = beacon.h(a.state()) + Vector<1>(0.1 * g.normal());
+    EXPECT_EQ(a.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+    EXPECT_EQ(b.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+    if (k % 20 == 0) {
+      const Vector<3> v = dvl.h(a.state()) + Vector<3>(0.01, -0.01, 0.0);
+      EXPECT_EQ(a.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+      EXPECT_EQ(b.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+    }
+  }
+  return worst;
+}
+
+const std::array<UnscentedParams, 3> kScalings = {
+    UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 0.0}, UnscentedParams{0.1, 2.0, 1.0}};
 
 TEST(LinearExactness, UkfPredictionThroughFEqualsItsSigmaPoints) {
   using namespace models;
@@ -184,49 +255,60 @@ TEST(LinearExactness, UkfPredictionThroughFEqualsItsSigmaPoints) {
   static_assert(!is_linear_in_state_v<UnderwaterThroughSigmaPoints>);
   static_assert(!is_linear_in_state_v<UnderwaterProcessT<14>>, "R(y - e) v multiplies states");
   static_assert(!is_linear_in_state_v<LinearCv>, "undeclared: sigma points");
+  for (const UnscentedParams& p : kScalings) {
+    const auto worst =
+        closed_form_against_sigma_points<UnderwaterSensorErrorProcess,
+                                         UnderwaterThroughSigmaPoints>(p);
+    // Rounding, not a different estimate: the positions are tens of metres.
+    EXPECT_LT(worst.state, 1e-9) << "alpha " << p.alpha;
+    EXPECT_LT(worst.covariance, 1e-9) << "alpha " << p.alpha;
+    EXPECT_GT(worst.state, 0.0) << "the two paths are different arithmetic; identical bits "
+                                   "would mean the test compares a path with itself";
+  }
+}
+
+TEST(QuadraticExactness, UkfClosedFormPredictionEqualsItsSigmaPoints) {
+  using namespace models;
+  static_assert(is_quadratic_in_state_v<UnderwaterAttitudeErrorProcess>);
+  static_assert(is_quadratic_in_state_v<UnderwaterTwoDepthErrorProcess>);
+  static_assert(!is_quadratic_in_state_v<UnderwaterAttitudeThroughSigmaPoints>);
+  static_assert(!is_quadratic_in_state_v<UnderwaterSensorErrorProcess>, "linear: through F");
+  for (const UnscentedParams& p : kScalings) {
+    const auto worst =
+        closed_form_against_sigma_points<UnderwaterAttitudeErrorProcess,
+                                         UnderwaterAttitudeThroughSigmaPoints>(p);
+    EXPECT_LT(worst.state, 1e-9) << "alpha " << p.alpha;
+    EXPECT_LT(worst.covariance, 1e-9) << "alpha " << p.alpha;
+    EXPECT_GT(worst.state, 0.0) << "the two paths are different arithmetic";
+  }
+}
+
+// The closed form's second-order term is not negligible on that start: dropping it (F P F' + Q
+// alone, the EKF's prediction) moves the mean and the position covariance far beyond the
+// rounding the test above allows, so that test would see a missing or wrong term.
+TEST(QuadraticExactness, TheSecondOrderTermIsWhatSeparatesTheUkfFromTheLinearisation) {
+  using namespace models;
   SensorErrors errors;
   for (auto& t : errors.terms) t = {0.02, 0.5};
-  const Eigen::Matrix3d Sa = Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal();
-  const UnderwaterSensorErrorProcess linear(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
-  const UnderwaterThroughSigmaPoints sigma(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
-  const std::array<RangeToBeaconT<11>, 2> beacons = {RangeToBeaconT<11>({0, 0, 0}),
-                                                     RangeToBeaconT<11>({100, 20, 5})};
-  const DvlT<11> dvl;
-  for (const UnscentedParams p : {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 0.0},
-                                  UnscentedParams{0.1, 2.0, 1.0}}) {
-    Ukf<UnderwaterSensorErrorProcess> a(p);
-    Ukf<UnderwaterThroughSigmaPoints> b(p);
-    State<11> x = State<11>::Zero();
-    x.head<6>() << 30, 40, 10, 1.0, 0.1, 0.0;
-    ASSERT_TRUE(a.initialize(x, Covariance<11>::Identity()));
-    ASSERT_TRUE(b.initialize(x, Covariance<11>::Identity()));
-    Gaussian g(4);
-    Attitude att;
-    double worst_x = 0.0, worst_P = 0.0;
-    for (int k = 0; k < 500; ++k) {
-      att.yaw = 0.3 * std::sin(k * 1e-2);
-      att.rate = Eigen::Vector3d(0.0, 0.0, 0.3e-2 * std::cos(k * 1e-2));
-      ASSERT_EQ(a.predict(linear, att, 0.01), PredictStatus::Ok);
-      ASSERT_EQ(b.predict(sigma, att, 0.01), PredictStatus::Ok);
-      worst_x = std::max(worst_x, (a.state() - b.state()).cwiseAbs().maxCoeff());
-      worst_P = std::max(worst_P, ((a.covariance() - b.covariance()).cwiseAbs().maxCoeff()) /
-                                      b.covariance().cwiseAbs().maxCoeff());
-      const auto& beacon = beacons[static_cast<std::size_t>(k % 2)];
-      const Vector<1> z = beacon.h(a.state()) + Vector<1>(0.1 * g.normal());
-      ASSERT_EQ(a.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
-      ASSERT_EQ(b.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
-      if (k % 20 == 0) {
-        const Vector<3> v = dvl.h(a.state()) + Vector<3>(0.01, -0.01, 0.0);
-        ASSERT_EQ(a.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
-        ASSERT_EQ(b.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
-      }
-    }
-    // Rounding, not a different estimate: the positions are tens of metres.
-    EXPECT_LT(worst_x, 1e-9) << "alpha " << p.alpha;
-    EXPECT_LT(worst_P, 1e-9) << "alpha " << p.alpha;
-    EXPECT_GT(worst_x, 0.0) << "the two paths are different arithmetic; identical bits would "
-                               "mean the test compares a path with itself";
-  }
+  const UnderwaterAttitudeErrorProcess process(Eigen::Matrix3d::Identity() * 0.01, false, errors);
+  Gaussian g(4);
+  State<14> x = State<14>::Zero();
+  x.head<6>() << 30, 40, 10, 1.0, 0.1, 0.0;
+  const Covariance<14> P = correlated_start<14>(g);
+  Ukf<UnderwaterAttitudeErrorProcess> ukf(UnscentedParams{0.5, 2.0, 0.0});
+  Ekf<UnderwaterAttitudeErrorProcess> ekf;
+  ASSERT_TRUE(ukf.initialize(x, P));
+  ASSERT_TRUE(ekf.initialize(x, P));
+  Attitude att;
+  att.yaw = 0.3;
+  ASSERT_EQ(ukf.predict(process, att, 1.0), PredictStatus::Ok);
+  ASSERT_EQ(ekf.predict(process, att, 1.0), PredictStatus::Ok);
+  EXPECT_GT((ukf.state() - ekf.state()).head<3>().norm(), 1e-3);
+  EXPECT_EQ((ukf.state() - ekf.state()).tail<11>().cwiseAbs().maxCoeff(), 0.0)
+      << "the second-order term is in the position rows only";
+  const Covariance<14> dP = ukf.covariance() - ekf.covariance();
+  EXPECT_GT(dP.topLeftCorner(3, 3).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(dP.bottomRightCorner(11, 11).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 template <class F>

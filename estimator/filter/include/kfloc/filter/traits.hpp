@@ -8,6 +8,11 @@
 //   is_linear_in_state_v<P>   P declares static constexpr bool kLinearInState = true: f is
 //                             linear in x (F may depend on the input), so the UKF predicts
 //                             through F exactly (detail/linear_prediction.hpp)
+//   is_quadratic_in_state_v<P>  P declares static constexpr bool kQuadraticInState = true and
+//                             has second_order(d, u, dt): f(x + d) = f(x) + F(x) d + B(d, d)
+//                             with B(d, d) (the returned leading rows; 0 below) independent
+//                             of x, so the UKF predicts it in closed form
+//                             (detail/quadratic_prediction.hpp)
 #include <type_traits>
 #include <utility>
 
@@ -55,6 +60,24 @@ struct is_linear_in_state<P, std::void_t<decltype(P::kLinearInState)>>
     : std::bool_constant<P::kLinearInState> {};
 template <class P>
 inline constexpr bool is_linear_in_state_v = is_linear_in_state<P>::value;
+
+template <class P, class = void>
+struct is_quadratic_in_state : std::false_type {};
+template <class P>
+struct is_quadratic_in_state<P, std::void_t<decltype(P::kQuadraticInState)>>
+    : std::bool_constant<P::kQuadraticInState> {};
+template <class P>
+inline constexpr bool is_quadratic_in_state_v = is_quadratic_in_state<P>::value;
+
+// Whether any state component is an angle (a closed-form transform needs none: the circular
+// mean and the wrapped residual are not linear in the points).
+template <class P>
+constexpr bool has_angle_component() {
+  for (int i = 0; i < P::N; ++i) {
+    if (P::is_angle(i)) return true;
+  }
+  return false;
+}
 
 // The distance a distance-adaptive noise policy uses: the model's distance(x), or 0.
 template <class Meas>

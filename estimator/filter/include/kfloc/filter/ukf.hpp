@@ -11,6 +11,9 @@
 //     x <- mean_Wm(Y);  P <- sum_k Wc_k r_k r_k' + Q,  r_k = residual(Y_k, x)
 //   predict, f linear in the state (is_linear_in_state_v, e.g. the underwater model without
 //   attitude-error states): x <- f(x);  P <- F P F' + Q, what the transform gives exactly
+//   predict, f quadratic in the state (is_quadratic_in_state_v, e.g. the underwater model with
+//   attitude-error states): the same plus the second-order term's closed form, which is what
+//   the sigma points give (detail/quadratic_prediction.hpp)
 //   predict, non-additive noise (augmented, n = N + W; the thesis' UKF localisation loop):
 //     chi = sigma_points([x; 0], blkdiag(P, Qw));  Y_k = f(chi_k^x, u, chi_k^w, dt)
 //     x <- mean_Wm(Y);  P <- sum_k Wc_k r_k r_k'
@@ -30,6 +33,7 @@
 #include "kfloc/filter/detail/belief.hpp"
 #include "kfloc/filter/detail/checks.hpp"
 #include "kfloc/filter/detail/linear_prediction.hpp"
+#include "kfloc/filter/detail/quadratic_prediction.hpp"
 #include "kfloc/filter/gating.hpp"
 #include "kfloc/filter/innovation.hpp"
 #include "kfloc/filter/traits.hpp"
@@ -67,6 +71,12 @@ class Ukf : public detail::Belief<Process, true> {
       StateType x;
       CovarianceType P;
       detail::additive_prediction(process, x_, P_, u, dt, x, P);
+      return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+    }
+    if constexpr (is_quadratic_in_state_v<Process> && !has_noise_input_v<Process>) {
+      StateType x;
+      CovarianceType P;
+      detail::quadratic_prediction(process, ut_predict_, x_, P_, this->factor(), u, dt, x, P);
       return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
     }
     constexpr int K = 2 * NA + 1;

@@ -152,8 +152,10 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   static constexpr bool kHasSecondDepthError = N_ == uw::kTwoDepthErrorStateDim;
   // f is linear in x (the rotation comes from the input) except with the attitude errors,
   // whose first-order R(y - e) v multiplies states: the UKF predicts the others exactly
-  // through F (filter/detail/linear_prediction.hpp).
+  // through F (filter/detail/linear_prediction.hpp), and these in closed form through F and
+  // second_order() (filter/detail/quadratic_prediction.hpp).
   static constexpr bool kLinearInState = !kHasAttitudeErrors;
+  static constexpr bool kQuadraticInState = kHasAttitudeErrors;
   static constexpr int kErrorTerms = uw::error_terms(N_);
   using Input = Attitude;
   using StateT = filter::State<N>;
@@ -204,6 +206,16 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
       for (int i = 0; i < kErrorTerms; ++i) J(uw::kBu + i, uw::kBu + i) = decay(i, dt);
     }
     return J;
+  }
+
+  // The second-order part of f: f(x + d) = f(x) + F(x) d + B(d, d) with
+  // B(d, d) = [-dt sum_i d_ei D_i d_v; 0] (the position rows; the rest of f is linear), the
+  // same for every x. For the UKF's closed-form prediction (N >= 14).
+  Eigen::Vector3d second_order(const StateT& d, const Input& u, double dt) const {
+    static_assert(kHasAttitudeErrors, "f is linear in the state without the attitude errors");
+    const auto& D = rotation_derivatives(u);
+    const Eigen::Vector3d dv = d.template segment<3>(uw::kU);
+    return -dt * (d[uw::kEr] * (D[0] * dv) + d[uw::kEp] * (D[1] * dv) + d[uw::kEy] * (D[2] * dv));
   }
 
   // out = F P F' from the structure of F = [I, A, 0, G; 0, I, 0, 0; 0, 0, D, 0; 0, 0, 0, D'],
