@@ -377,10 +377,32 @@ TEST(NumericFailure, IndefiniteCovarianceIsReportedAndStateKept) {
   Ukf<BrokenQ> ukf;
   ASSERT_TRUE(ekf.initialize(x0(), P0()));
   ASSERT_TRUE(ukf.initialize(x0(), P0()));
+  const Covariance<4> L_before = ukf.factor();
   EXPECT_EQ(ekf.predict(BrokenQ{}, {}, 0.1), PredictStatus::NumericFailure);
   EXPECT_EQ(ukf.predict(BrokenQ{}, {}, 0.1), PredictStatus::NumericFailure);
   EXPECT_TRUE(ekf.state() == x0() && ekf.covariance() == P0());
   EXPECT_TRUE(ukf.state() == x0() && ukf.covariance() == P0());
+  EXPECT_TRUE(ukf.factor() == L_before);
+}
+
+// Indefinite in its last component only: the factorisation of the candidate fails at its last
+// pivot, after it has written the columns before it.
+struct BrokenLastQ : LinearCv {
+  Covariance<4> Q(const State<4>&, const Input&, double) const {
+    return Eigen::Vector4d(0.0, 0.0, 0.0, -100.0).asDiagonal();
+  }
+};
+
+TEST(NumericFailure, UkfKeepsTheFactorOfTheBeliefItKept) {
+  Ukf<BrokenLastQ> ukf;
+  ASSERT_TRUE(ukf.initialize(x0(), P0()));
+  const Covariance<4> L_before = ukf.factor();
+  EXPECT_EQ(ukf.predict(BrokenLastQ{}, {}, 0.1), PredictStatus::NumericFailure);
+  EXPECT_TRUE(ukf.state() == x0() && ukf.covariance() == P0());
+  // The failed factorisation wrote into the kept factor; it is the kept P's again, bit for
+  // bit, so the next sigma points are those of the belief the filter kept.
+  EXPECT_TRUE(ukf.factor() == L_before);
+  EXPECT_LT((ukf.factor() * ukf.factor().transpose() - P0()).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(NumericFailure, UkfAugmentedCholeskyFailureIsRecoverable) {

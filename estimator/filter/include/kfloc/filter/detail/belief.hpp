@@ -76,8 +76,9 @@ class Belief {
   std::uint64_t revision() const { return revision_; }
 
  protected:
-  // Accepts (x, P) when finite and P (symmetrised) is positive definite.
-  bool commit(const StateType& x, CovarianceType P) {
+  // Accepts (x, P) when finite and P (symmetrised) is positive definite. P is the caller's
+  // candidate, symmetrised in place (not copied: a step's candidate is a local it discards).
+  bool commit(const StateType& x, CovarianceType& P) {
     if (!all_finite(x) || !all_finite(P)) return false;
     return commit_finite(x, P);
   }
@@ -94,15 +95,25 @@ class Belief {
 
   // The factorisation is the positive-definiteness test of a candidate P (symmetric, finite);
   // the filter that keeps the factor takes it (the candidate is then committed), the other
-  // pays only for the pivots (the same test, without the square roots).
+  // pays only for the pivots (the same test, without the square roots). The factor is written
+  // in place; a candidate that fails leaves it partly written, so the kept P's factor is
+  // computed again (the same function of the same P: the same bits). Failures are rare, and
+  // the copy of a factor that passes would be paid on every step.
   bool positive_definite(const CovarianceType& P) {
     if constexpr (KeepFactor) {
-      CovarianceType L;
-      if (!cholesky_lower<N>(P, L)) return false;
-      L_ = L;
-      return true;
+      if (cholesky_lower<N>(P, L_)) return true;
+      restore_factor();
+      return false;
     } else {
       return positive_definite_finite<N>(P);
+    }
+  }
+
+  // L_ <- the factor of the kept P_ (which passed this factorisation when it was committed).
+  void restore_factor() {
+    if constexpr (KeepFactor) {
+      const bool kept_was_positive_definite = cholesky_lower<N>(P_, L_);
+      (void)kept_was_positive_definite;
     }
   }
 
