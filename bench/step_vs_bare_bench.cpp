@@ -7,6 +7,7 @@
 //   uw14    14 states (and the AHRS's attitude errors: the deployed model), same measurements
 //   uw14-sigma-points   the same model with the UKF's closed-form prediction hidden, so that
 //                       both UKFs take the 2N + 1 sigma points (what the closed form saves)
+//   uw15    15 states (and a second depth error: the datasheet section), same measurements
 // The models are configured as config/indoor.yaml and config/underwater.yaml deploy them (no
 // attitude-covariance term; UKF alpha 0.5). The measurement is the filter's own prediction
 // plus a small offset, so the belief stays in a steady state over millions of steps.
@@ -183,12 +184,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  const std::array<std::string, 5> models{"indoor", "uw6", "uw11", "uw14", "uw14-sigma-points"};
+  const std::array<std::string, 6> models{"indoor", "uw6",  "uw11",
+                                          "uw14",   "uw15", "uw14-sigma-points"};
   register_model<Indoor>(models[0]);
   register_model<Underwater<6>>(models[1]);
   register_model<Underwater<11>>(models[2]);
   register_model<Underwater<14>>(models[3]);
-  register_model<Underwater<14, AttitudeErrorThroughSigmaPoints>>(models[4]);
+  register_model<Underwater<15>>(models[4]);
+  register_model<Underwater<14, AttitudeErrorThroughSigmaPoints>>(models[5]);
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   std::printf("\n| model | filter | kfloc CPU (ns) | bare CPU (ns) | kfloc / bare |\n");

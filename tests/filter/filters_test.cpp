@@ -80,6 +80,36 @@ TEST(LinearExactness, EkfWithTheStandardCovarianceUpdateEqualsKalmanFilter) {
   EXPECT_LT(max_difference_to_kf(ekf, LinearCv{}, additive_q), 1e-9);
 }
 
+// Two filters of the underwater model driven through the same steps: a prediction over 0.01 s
+// with attitude_at(k), a range to one of two beacons every step and the DVL every 20th, each
+// measured from a's state with seeded noise; after_predict() looks at both after each
+// prediction.
+template <class FA, class PA, class FB, class PB, class AttitudeAt, class AfterPredict>
+void side_by_side(FA& a, const PA& pa, FB& b, const PB& pb, int steps, std::uint64_t seed,
+                  AttitudeAt attitude_at, AfterPredict after_predict) {
+  using namespace models;
+  constexpr int N = FA::N;
+  const std::array<RangeToBeaconT<N>, 2> beacons = {RangeToBeaconT<N>({0, 0, 0}),
+                                                    RangeToBeaconT<N>({100, 20, 5})};
+  const DvlT<N> dvl;
+  Gaussian g(seed);
+  for (int k = 0; k < steps; ++k) {
+    const Attitude att = attitude_at(k);
+    EXPECT_EQ(a.predict(pa, att, 0.01), PredictStatus::Ok);
+    EXPECT_EQ(b.predict(pb, att, 0.01), PredictStatus::Ok);
+    after_predict();
+    const auto& beacon = beacons[static_cast<std::size_t>(k % 2)];
+    const Vector<1> z = beacon.h(a.state()) + Vector<1>(0.1 * g.normal());
+    EXPECT_EQ(a.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+    EXPECT_EQ(b.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
+    if (k % 20 == 0) {
+      const Vector<3> v = dvl.h(a.state()) + Vector<3>(0.01, -0.01, 0.0);
+      EXPECT_EQ(a.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+      EXPECT_EQ(b.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
+    }
+  }
+}
+
 // On a well-conditioned nonlinear problem (the deployed 11-state underwater model, ranges and
 // DVL) the Joseph and the standard covariance update give the same filter to rounding.
 TEST(CovarianceUpdate, JosephAndStandardAgreeOnAWellConditionedProblem) {
@@ -88,31 +118,18 @@ TEST(CovarianceUpdate, JosephAndStandardAgreeOnAWellConditionedProblem) {
   for (auto& t : errors.terms) t = {0.02, 0.5};
   const UnderwaterSensorErrorProcess process(Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal(),
                                              false, errors);
-  const std::array<RangeToBeaconT<11>, 2> beacons = {RangeToBeaconT<11>({0, 0, 0}),
-                                                     RangeToBeaconT<11>({100, 20, 5})};
-  const DvlT<11> dvl;
   Ekf<UnderwaterSensorErrorProcess> joseph(CovarianceUpdate::Joseph);
   Ekf<UnderwaterSensorErrorProcess> standard(CovarianceUpdate::Standard);
   State<11> x = State<11>::Zero();
   x.head<6>() << 30, 40, 10, 1.0, 0.1, 0.0;
   ASSERT_TRUE(joseph.initialize(x, Covariance<11>::Identity()));
   ASSERT_TRUE(standard.initialize(x, Covariance<11>::Identity()));
-  Gaussian g(3);
-  Attitude att;
-  for (int k = 0; k < 2000; ++k) {
+  const auto attitude_at = [](int k) {
+    Attitude att;
     att.yaw = 0.3 * std::sin(k * 1e-3);
-    ASSERT_EQ(joseph.predict(process, att, 0.01), PredictStatus::Ok);
-    ASSERT_EQ(standard.predict(process, att, 0.01), PredictStatus::Ok);
-    const auto& b = beacons[static_cast<std::size_t>(k % 2)];
-    const Vector<1> z = b.h(joseph.state()) + Vector<1>(0.1 * g.normal());
-    ASSERT_EQ(joseph.update(b, z, Covariance<1>(0.01)), UpdateStatus::Fused);
-    ASSERT_EQ(standard.update(b, z, Covariance<1>(0.01)), UpdateStatus::Fused);
-    if (k % 20 == 0) {
-      const Vector<3> v = dvl.h(joseph.state()) + Vector<3>(0.01, -0.01, 0.0);
-      ASSERT_EQ(joseph.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
-      ASSERT_EQ(standard.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
-    }
-  }
+    return att;
+  };
+  side_by_side(joseph, process, standard, process, 2000, 3, attitude_at, [] {});
   EXPECT_LT((joseph.state() - standard.state()).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((joseph.covariance() - standard.covariance()).cwiseAbs().maxCoeff(),
             1e-9 * joseph.covariance().cwiseAbs().maxCoeff());
@@ -210,9 +227,6 @@ PathDifference closed_form_against_sigma_points(const UnscentedParams& p) {
   const Eigen::Matrix3d Sa = Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal();
   const Closed closed(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
   const Sigma sigma(Sa, false, errors, Eigen::Vector3d::Constant(0.1));
-  const std::array<RangeToBeaconT<N>, 2> beacons = {RangeToBeaconT<N>({0, 0, 0}),
-                                                    RangeToBeaconT<N>({100, 20, 5})};
-  const DvlT<N> dvl;
   Ukf<Closed> a(p);
   Ukf<Sigma> b(p);
   Gaussian g(4);
@@ -221,28 +235,20 @@ PathDifference closed_form_against_sigma_points(const UnscentedParams& p) {
   const Covariance<N> P = correlated_start<N>(g);
   EXPECT_TRUE(a.initialize(x, P));
   EXPECT_TRUE(b.initialize(x, P));
-  Attitude att;
-  PathDifference worst;
-  for (int k = 0; k < 500; ++k) {
+  const auto attitude_at = [](int k) {
+    Attitude att;
     att.yaw = 0.3 * std::sin(k * 1e-2);
     att.pitch = 0.1 * std::cos(k * 3e-2);
     att.rate = Eigen::Vector3d(0.0, 0.0, 0.3e-2 * std::cos(k * 1e-2));
-    EXPECT_EQ(a.predict(closed, att, 0.01), PredictStatus::Ok);
-    EXPECT_EQ(b.predict(sigma, att, 0.01), PredictStatus::Ok);
+    return att;
+  };
+  PathDifference worst;
+  side_by_side(a, closed, b, sigma, 500, 4, attitude_at, [&] {
     worst.state = std::max(worst.state, (a.state() - b.state()).cwiseAbs().maxCoeff());
     worst.covariance =
         std::max(worst.covariance, ((a.covariance() - b.covariance()).cwiseAbs().maxCoeff()) /
                                        b.covariance().cwiseAbs().maxCoeff());
-    const auto& beacon = beacons[static_cast<std::size_t>(k % 2)];
-    const Vector<1> z = beacon.h(a.state()) + Vector<1>(0.1 * g.normal());
-    EXPECT_EQ(a.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
-    EXPECT_EQ(b.update(beacon, z, Covariance<1>(0.01)), UpdateStatus::Fused);
-    if (k % 20 == 0) {
-      const Vector<3> v = dvl.h(a.state()) + Vector<3>(0.01, -0.01, 0.0);
-      EXPECT_EQ(a.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
-      EXPECT_EQ(b.update(dvl, v, Covariance<3>::Identity() * 0.01), UpdateStatus::Fused);
-    }
-  }
+  });
   return worst;
 }
 
