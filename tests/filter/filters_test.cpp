@@ -252,8 +252,19 @@ PathDifference closed_form_against_sigma_points(const UnscentedParams& p) {
   return worst;
 }
 
-const std::array<UnscentedParams, 3> kScalings = {
-    UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 0.0}, UnscentedParams{0.1, 2.0, 1.0}};
+// For three scalings: the two paths give the same belief to rounding (not a different
+// estimate: the positions are tens of metres), and not the same bits.
+template <class Closed, class Sigma>
+void expect_same_belief_as_sigma_points() {
+  for (const UnscentedParams& p : {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 0.0},
+                                   UnscentedParams{0.1, 2.0, 1.0}}) {
+    const auto worst = closed_form_against_sigma_points<Closed, Sigma>(p);
+    EXPECT_LT(worst.state, 1e-9) << "alpha " << p.alpha;
+    EXPECT_LT(worst.covariance, 1e-9) << "alpha " << p.alpha;
+    EXPECT_GT(worst.state, 0.0) << "the two paths are different arithmetic; identical bits "
+                                   "would mean the test compares a path with itself";
+  }
+}
 
 TEST(LinearExactness, UkfPredictionThroughFEqualsItsSigmaPoints) {
   using namespace models;
@@ -261,16 +272,7 @@ TEST(LinearExactness, UkfPredictionThroughFEqualsItsSigmaPoints) {
   static_assert(!is_linear_in_state_v<UnderwaterThroughSigmaPoints>);
   static_assert(!is_linear_in_state_v<UnderwaterProcessT<14>>, "R(y - e) v multiplies states");
   static_assert(!is_linear_in_state_v<LinearCv>, "undeclared: sigma points");
-  for (const UnscentedParams& p : kScalings) {
-    const auto worst =
-        closed_form_against_sigma_points<UnderwaterSensorErrorProcess,
-                                         UnderwaterThroughSigmaPoints>(p);
-    // Rounding, not a different estimate: the positions are tens of metres.
-    EXPECT_LT(worst.state, 1e-9) << "alpha " << p.alpha;
-    EXPECT_LT(worst.covariance, 1e-9) << "alpha " << p.alpha;
-    EXPECT_GT(worst.state, 0.0) << "the two paths are different arithmetic; identical bits "
-                                   "would mean the test compares a path with itself";
-  }
+  expect_same_belief_as_sigma_points<UnderwaterSensorErrorProcess, UnderwaterThroughSigmaPoints>();
 }
 
 TEST(QuadraticExactness, UkfClosedFormPredictionEqualsItsSigmaPoints) {
@@ -279,14 +281,8 @@ TEST(QuadraticExactness, UkfClosedFormPredictionEqualsItsSigmaPoints) {
   static_assert(is_quadratic_in_state_v<UnderwaterTwoDepthErrorProcess>);
   static_assert(!is_quadratic_in_state_v<UnderwaterAttitudeThroughSigmaPoints>);
   static_assert(!is_quadratic_in_state_v<UnderwaterSensorErrorProcess>, "linear: through F");
-  for (const UnscentedParams& p : kScalings) {
-    const auto worst =
-        closed_form_against_sigma_points<UnderwaterAttitudeErrorProcess,
-                                         UnderwaterAttitudeThroughSigmaPoints>(p);
-    EXPECT_LT(worst.state, 1e-9) << "alpha " << p.alpha;
-    EXPECT_LT(worst.covariance, 1e-9) << "alpha " << p.alpha;
-    EXPECT_GT(worst.state, 0.0) << "the two paths are different arithmetic";
-  }
+  expect_same_belief_as_sigma_points<UnderwaterAttitudeErrorProcess,
+                                     UnderwaterAttitudeThroughSigmaPoints>();
 }
 
 // The closed form's second-order term is not negligible on that start: dropping it (F P F' + Q
