@@ -12,10 +12,10 @@
 //       + (optional) [J Satt J' dt^2, 0; 0, 0],  J = d(R v)/d(roll,pitch,yaw)
 // With a turn noise k (m/s^(1/2)), Sa is Sa + k^2 [w]x [w]x' = Sa + k^2 (|w|^2 I - w w'), w the
 // AHRS's body rate (with k per body axis, Sa + K (|w|^2 I - w w') K, K = diag(k)): the body
-// velocity of a vehicle that moves through the water along its
-// own axes and is carried by a current c (constant in the world) changes as
-// d(v_b)/dt = -w x (R' c), an acceleration that exists only while the vehicle turns, is
-// perpendicular to w and scales with |w| (docs/models.md, "Process model").
+// velocity of a vehicle that moves through the water along its own axes and is carried by a
+// current c (constant in the world) changes as d(v_b)/dt = -w x (R' c), an acceleration that
+// exists only while the vehicle turns, is perpendicular to w and scales with |w|
+// (docs/models.md, "Process model").
 // The last term carries the AHRS error (covariance Satt) through p <- p + R(att + e) v dt
 // to first order; it grows with speed. It treats the attitude error as independent between
 // steps, which understates a slowly varying AHRS bias; the default is therefore off.
