@@ -252,13 +252,15 @@ class Launcher:
                  else f"{elapsed:.1f} s")
         rates = sorted(self.rates.rates().items(), key=lambda kv: (-kv[1], kv[0]))
         total = sum(r for _, r in rates)
-        lost = self.rates.gaps.lost
-        channels = " ".join(f"{ch} {_rate(r)}" + (f" (lost {lost[ch]})" if lost[ch] else "")
+        # "missed", not "lost": the count is of the launcher's own subscription, which falls
+        # behind on a loaded computer while the logger's (a process of its own) keeps up.
+        missed = self.rates.gaps.lost
+        channels = " ".join(f"{ch} {_rate(r)}" + (f" (missed {missed[ch]})" if missed[ch] else "")
                             for ch, r in rates if r > 0)
         state = "stopping  " if self.stop_reason else ""
         host = f"host {self.run.host}  " if self.run.host else ""
         return (f"{host}{state}{clock}  up {up}/{len(procs)}  restarts {restarts}  "
-                f"{_rate(total)} msg/s  lost {sum(lost.values())}  {channels}").rstrip()
+                f"{_rate(total)} msg/s  monitor missed {sum(missed.values())}  {channels}").rstrip()
 
     # --- the run ----------------------------------------------------------------------
 
