@@ -291,9 +291,15 @@ mutants:
   - id: stale-timeout-10x
     suite: estimator
     file: estimator/src/status_reporter.cpp
-    find: '         saturating_sub(now, s.last_heard) > to_utime(core_.sensors()[sensor].stale_timeout);'
-    replace: '         saturating_sub(now, s.last_heard) > to_utime(10 * core_.sensors()[sensor].stale_timeout);'
+    find: '  return saturating_sub(now, silent_since) > to_utime(core_.sensors()[sensor].stale_timeout);'
+    replace: '  return saturating_sub(now, silent_since) > to_utime(10 * core_.sensors()[sensor].stale_timeout);'
     bug: a dead sensor is reported stale ten times too late
+  - id: unheard-sensor-stale-at-start
+    suite: estimator
+    file: estimator/src/status_reporter.cpp
+    find: '  const Utime silent_since = s.seen ? s.last_heard : listening_since_;'
+    replace: '  const Utime silent_since = s.last_heard;'
+    bug: a slow sensor not heard yet is reported stale (DEGRADED) from the first input on
 
   - id: paced-clock-ignores-speed
     suite: common

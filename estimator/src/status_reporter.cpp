@@ -17,6 +17,7 @@ void StatusReporter::accepted(const Measurement& m) {
   Freshness& s = sensors_[static_cast<std::size_t>(m.sensor)];
   s.seen = true;
   s.last_heard = core_.newest();
+  if (listening_since_ < 0 && valid_utime(s.last_heard)) listening_since_ = s.last_heard;
 }
 
 void StatusReporter::processed(const UpdateRecord& record, const Estimate* after_update) {
@@ -36,6 +37,7 @@ void StatusReporter::new_time_base() {
     s.last_heard = 0;
   }
   next_status_ = -1;
+  listening_since_ = -1;
   position_sigma_ = 0.0;
 }
 
@@ -46,13 +48,16 @@ void StatusReporter::processing_latency(double seconds) {
 }
 
 // Judged by when the sensor was last heard from on the estimator's clock, not by its
-// measurement time, so that a sensor's latency does not count as silence. Both times come
-// from the DataClock; the difference saturates all the same, so that a caller that reports
-// a measurement before the engine took it (its clock still unset) cannot overflow it.
+// measurement time, so that a sensor's latency does not count as silence. A sensor not heard
+// yet is silent since the estimator began to listen: a 1 Hz USBL is not stale in the first
+// second of a run, only once its timeout has passed without it. Both times come from the
+// DataClock; the difference saturates all the same, so that a caller that reports a
+// measurement before the engine took it (its clock still unset) cannot overflow it.
 bool StatusReporter::is_stale(std::size_t sensor, Utime now) const {
   const Freshness& s = sensors_[sensor];
-  return !s.seen ||
-         saturating_sub(now, s.last_heard) > to_utime(core_.sensors()[sensor].stale_timeout);
+  if (!s.seen && listening_since_ < 0) return true;  // nothing accepted yet
+  const Utime silent_since = s.seen ? s.last_heard : listening_since_;
+  return saturating_sub(now, silent_since) > to_utime(core_.sensors()[sensor].stale_timeout);
 }
 
 // Initialised, and no fused estimate since (re)initialisation has left the position more

@@ -91,11 +91,16 @@ TEST(StatusReporter, HealthFollowsInitialisationConvergenceAndStaleness) {
   msg = f.status.status(0);
   EXPECT_EQ(+msg.health, +estimator_status_t::HEALTH_INITIALIZING);
   EXPECT_EQ(msg.message, "converging: position sigma 1.732 m");
-  f.fuse(0, 0.01);  // sigma 0.17 m: converged, but the depth sensor was never heard
+  f.fuse(0, 0.01);  // sigma 0.17 m: converged; the depth sensor not heard yet, but within
+                    // its 1 s timeout of the first accepted measurement
+  msg = f.status.status(0);
+  EXPECT_EQ(+msg.health, +estimator_status_t::HEALTH_OK);
+  EXPECT_EQ(msg.message, "ok");
+  f.accept(0, 1101 * kMs);  // the DVL heard again, the depth sensor still never: stale
   msg = f.status.status(0);
   EXPECT_EQ(+msg.health, +estimator_status_t::HEALTH_DEGRADED);
   EXPECT_EQ(msg.message, "stale: depth");
-  f.accept(1, 150 * kMs);
+  f.accept(1, 1150 * kMs);
   msg = f.status.status(4);
   EXPECT_EQ(+msg.health, +estimator_status_t::HEALTH_OK);
   EXPECT_EQ(msg.seq, 4);
@@ -116,6 +121,19 @@ TEST(StatusReporter, HealthFollowsInitialisationConvergenceAndStaleness) {
   EXPECT_EQ(+f.status.status(0).health, +estimator_status_t::HEALTH_INITIALIZING);
 }
 
+// A sensor not heard yet is silent since the first accepted measurement (of any sensor), so
+// a slow sensor is not reported stale at the start of a run, only after its timeout.
+TEST(StatusReporter, ASensorNotHeardYetTurnsStaleAtItsTimeoutAfterTheFirstInput) {
+  Fixture f;
+  f.accept(0, 5000 * kMs);  // the first input: the DVL
+  EXPECT_FALSE(f.status.status(0).sensors[1].stale);
+  f.accept(0, 6000 * kMs);  // 1 s of silence: the timeout, not past it
+  EXPECT_FALSE(f.status.status(0).sensors[1].stale);
+  f.accept(0, 6001 * kMs);
+  EXPECT_TRUE(f.status.status(0).sensors[1].stale);
+  EXPECT_FALSE(f.status.status(0).sensors[0].stale);
+}
+
 TEST(StatusReporter, ANewTimeBaseForgetsFreshnessAndConvergence) {
   Fixture f;
   f.core.initialized_ = true;
@@ -128,4 +146,9 @@ TEST(StatusReporter, ANewTimeBaseForgetsFreshnessAndConvergence) {
   EXPECT_EQ(+msg.health, +estimator_status_t::HEALTH_INITIALIZING);
   EXPECT_TRUE(msg.sensors[0].stale);
   EXPECT_TRUE(msg.sensors[1].stale);
+  // The new time base's first input starts the silence of the sensors not heard in it.
+  f.accept(0, 90000 * kMs);
+  EXPECT_FALSE(f.status.status(0).sensors[1].stale);
+  f.accept(0, 91001 * kMs);
+  EXPECT_TRUE(f.status.status(0).sensors[1].stale);
 }

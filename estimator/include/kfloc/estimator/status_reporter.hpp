@@ -66,6 +66,9 @@ class StatusReporter {
   StatusOptions options_;
   std::vector<Freshness> sensors_;
   Utime next_status_ = -1;
+  // The estimator's now at the first accepted measurement of the time base: a sensor not
+  // heard yet is silent since then (so not stale in its first timeout), -1 before it.
+  Utime listening_since_ = -1;
   double position_sigma_ = 0.0;  // of the last fused estimate, m (0: none since (re)init)
   bool reported_initialized_ = false, reported_converged_ = false;
   std::int64_t reported_resets_ = 0, reported_jumps_ = 0;
