@@ -4,6 +4,9 @@
 //   RangeUpdate  one range-to-beacon update (M = 1, distance-adaptive R, chi-square gate)
 //   DvlUpdate    one DVL update (M = 3, full R)
 //   Step         predict + range update: the step of the thesis' range-aided loop
+//   CovarianceAssign / CovarianceCopyFixed   one N x N covariance copied by Eigen's `dst = src`
+//                and by filter::copy_fixed, N = 6, 11 and 14: why the belief copies with
+//                the latter (fixed_copy.hpp), and from which size it takes memcpy
 // The measurements are the filter's own predictions plus a fixed small offset, so the belief
 // stays in a steady state over millions of iterations. Results: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
@@ -13,6 +16,7 @@
 #include "sensor_errors.hpp"
 
 #include "kfloc/filter/filter.hpp"
+#include "kfloc/filter/fixed_copy.hpp"
 #include "kfloc/models/underwater.hpp"
 
 namespace {
@@ -94,6 +98,36 @@ void Step(benchmark::State& st) {
     s.range_update(f, k++);
   }
 }
+
+// dst and src go through DoNotOptimize, as a belief and a snapshot are separate objects that
+// the compiler cannot see through.
+template <int N>
+void CovarianceAssign(benchmark::State& st) {
+  Covariance<N> src = Covariance<N>::Random(), dst;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(src.data());
+    dst = src;
+    benchmark::DoNotOptimize(dst.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+template <int N>
+void CovarianceCopyFixed(benchmark::State& st) {
+  Covariance<N> src = Covariance<N>::Random(), dst;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(src.data());
+    filter::copy_fixed(dst, src);
+    benchmark::DoNotOptimize(dst.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK_TEMPLATE(CovarianceAssign, 6);
+BENCHMARK_TEMPLATE(CovarianceCopyFixed, 6);
+BENCHMARK_TEMPLATE(CovarianceAssign, 11);
+BENCHMARK_TEMPLATE(CovarianceCopyFixed, 11);
+BENCHMARK_TEMPLATE(CovarianceAssign, 14);
+BENCHMARK_TEMPLATE(CovarianceCopyFixed, 14);
 
 using Ekf = filter::Ekf<models::UnderwaterProcess>;
 using Ukf = filter::Ukf<models::UnderwaterProcess>;

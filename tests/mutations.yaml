@@ -172,6 +172,12 @@ mutants:
     find: '  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dof), probability);'
     replace: '  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dof), 1.0 - probability);'
     bug: a 0.999 gate gets the 0.001 quantile and rejects nearly every measurement
+  - id: copy-fixed-half
+    suite: filter
+    file: estimator/filter/include/kfloc/filter/fixed_copy.hpp
+    find: '    std::memcpy(dst.data(), src.data(), bytes);'
+    replace: '    std::memcpy(dst.data(), src.data(), bytes / 2);'
+    bug: a 14-state snapshot restores only the first half of P (a rewind corrupts the belief)
   - id: ekf-heap-temporary
     suite: filter-allocation
     file: estimator/filter/include/kfloc/filter/ekf.hpp

@@ -24,7 +24,7 @@ bool same_bits(const A& a, const B& b) {
 
 models::SensorErrors errors() {
   models::SensorErrors e;
-  for (int i = 0; i < 5; ++i) e.terms[static_cast<std::size_t>(i)] = {0.02 + 0.01 * i, 0.5 + 0.1 * i};
+  for (std::size_t i = 0; i < e.terms.size(); ++i) e.terms[i] = {0.02 + 0.01 * i, 0.5 + 0.1 * i};
   return e;
 }
 
@@ -66,12 +66,15 @@ TEST(StepCaches, TheDecayTableGivesTheStepsOfAFreshModel) {
   }
 }
 
+// 11 states: the belief's copies are Eigen's assignments; 14 (the deployed model): memcpy
+// (filter/fixed_copy.hpp).
 template <class Filter>
 void saved_belief_round_trip(Filter f) {
-  const UnderwaterSensorErrorProcess process(Eigen::Matrix3d::Identity() * 1e-4, false,
-                                             errors());
-  filter::Covariance<11> P0 = filter::Covariance<11>::Identity() * 0.04;
-  ASSERT_TRUE(f.initialize(filter::State<11>::Constant(0.1), P0));
+  constexpr int N = Filter::N;
+  const typename Filter::ProcessModel process(Eigen::Matrix3d::Identity() * 1e-4, false,
+                                              errors());
+  filter::Covariance<N> P0 = filter::Covariance<N>::Identity() * 0.04;
+  ASSERT_TRUE(f.initialize(filter::State<N>::Constant(0.1), P0));
   models::Attitude u;
   u.yaw = 0.7;
   ASSERT_EQ(f.predict(process, u, 0.01), filter::PredictStatus::Ok);
@@ -94,6 +97,10 @@ void saved_belief_round_trip(Filter f) {
 TEST(StepCaches, ASavedBeliefRestoresTheFilterBitForBit) {
   saved_belief_round_trip(filter::Ekf<UnderwaterSensorErrorProcess>());
   saved_belief_round_trip(filter::Ukf<UnderwaterSensorErrorProcess>(filter::UnscentedParams{0.5, 2.0, 0.0}));
+  using models::UnderwaterAttitudeErrorProcess;
+  saved_belief_round_trip(filter::Ekf<UnderwaterAttitudeErrorProcess>());
+  saved_belief_round_trip(
+      filter::Ukf<UnderwaterAttitudeErrorProcess>(filter::UnscentedParams{0.5, 2.0, 0.0}));
 }
 
 }  // namespace

@@ -48,6 +48,7 @@
 
 #include <Eigen/Core>
 
+#include "kfloc/filter/fixed_copy.hpp"
 #include "kfloc/filter/model_base.hpp"
 #include "kfloc/models/rotation.hpp"
 
@@ -226,7 +227,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   void propagate_covariance(const StateT& x, const filter::Covariance<N>& P, const Input& u,
                             double dt, filter::Covariance<N>& out) const {
     const Eigen::Matrix3d A = true_rotation(x, u) * dt;
-    out = P;
+    filter::copy_fixed(out, P);
     if constexpr (kHasAttitudeErrors) {
       const Eigen::Matrix3d G = attitude_coupling(x, u) * dt;
       out.template topRows<3>().noalias() +=

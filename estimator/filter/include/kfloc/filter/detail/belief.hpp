@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "kfloc/filter/detail/checks.hpp"
+#include "kfloc/filter/fixed_copy.hpp"
 #include "kfloc/filter/types.hpp"
 
 namespace kfloc::filter::detail {
@@ -59,15 +60,15 @@ class Belief {
   };
   void save(Saved& s) const {
     s.x = x_;
-    s.P = P_;
+    copy_fixed(s.P, P_);
     s.revision = revision_;
-    s.L = L_;
+    if constexpr (KeepFactor) copy_fixed(s.L, L_);
   }
   void restore(const Saved& s) {
     x_ = s.x;
-    P_ = s.P;
+    copy_fixed(P_, s.P);
     revision_ = s.revision;
-    L_ = s.L;
+    if constexpr (KeepFactor) copy_fixed(L_, s.L);
   }
 
   // Incremented by every change of the belief. Innovations record it so that correct() refuses
@@ -88,7 +89,7 @@ class Belief {
     symmetrize<N>(P);
     if (!positive_definite(P)) return false;
     x_ = Process::normalize(x);
-    P_ = P;
+    copy_fixed(P_, P);
     ++revision_;
     return true;
   }
