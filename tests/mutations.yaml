@@ -20,6 +20,9 @@ suites:
   filter-indoor:
     build: [kfloc_filter_indoor_test]
     ctest: '^filter\.'
+  filter-caches:
+    build: [kfloc_filter_step_caches_test]
+    ctest: '^filter\.'
   common:
     build: [kfloc_common_test]
     ctest: '^common\.'
@@ -178,6 +181,24 @@ mutants:
     find: '    std::memcpy(dst.data(), src.data(), bytes);'
     replace: '    std::memcpy(dst.data(), src.data(), bytes / 2);'
     bug: a 14-state snapshot restores only the first half of P (a rewind corrupts the belief)
+  - id: wrap-shortcut-closed-at-minus-pi
+    suite: filter
+    file: estimator/filter/include/kfloc/filter/angles.hpp
+    find: '  if (a > -kPi && a <= kPi) return a;'
+    replace: '  if (a >= -kPi && a <= kPi) return a;'
+    bug: a residual of exactly half a turn keeps its sign, -pi and +pi both appear (two states for one heading)
+  - id: error-scaling-skips-the-diagonal
+    suite: filter
+    file: estimator/filter/include/kfloc/models/underwater_process.hpp
+    find: '      for (int r = c; r < N; ++r) a[c * N + r] = a[c * N + r] * pc * p[r];'
+    replace: '      for (int r = c + 1; r < N; ++r) a[c * N + r] = a[c * N + r] * pc * p[r];'
+    bug: the error states' variances are not decayed in the prediction (they grow without bound)
+  - id: attitude-table-fills-only-empty-slots
+    suite: filter-caches
+    file: estimator/filter/include/kfloc/models/rotation_cache.hpp
+    find: '    if (!s.holds(roll, pitch, yaw)) {'
+    replace: '    if (s.roll != s.roll) {'
+    bug: a slot taken by another attitude returns that attitude's rotation derivatives (a rewind predicts with the wrong attitude)
   - id: ekf-heap-temporary
     suite: filter-allocation
     file: estimator/filter/include/kfloc/filter/ekf.hpp

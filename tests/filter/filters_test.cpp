@@ -5,7 +5,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 #include "kfloc/models/underwater.hpp"
 #include "support.hpp"
@@ -539,6 +542,36 @@ TEST(Gate, QuantileComputedAtConfiguration) {
   EXPECT_THROW(ChiSquareGate<2>(0.0), std::invalid_argument);
   EXPECT_THROW(ChiSquareGate<2>(1.5), std::invalid_argument);
   EXPECT_THROW(ChiSquareGate<2>{kNaN}, std::invalid_argument);
+}
+
+// wrap_angle's shortcut for an angle already in (-pi, pi] gives the bits of the remainder it
+// skips, at the edges of the range (pi, -pi, their neighbours, -0), and everywhere else the
+// remainder path still runs (-pi goes to +pi, NaN stays NaN).
+TEST(Angles, WrapShortcutGivesTheBitsOfTheRemainder) {
+  const auto by_remainder = [](double a) {
+    const double r = std::remainder(a, 2.0 * kPi);
+    return r <= -kPi ? r + 2.0 * kPi : r;
+  };
+  const auto bits = [](double a) {
+    std::uint64_t b;
+    std::memcpy(&b, &a, sizeof b);
+    return b;
+  };
+  std::vector<double> angles{0.0, -0.0, kPi, -kPi, 2.0 * kPi, -2.0 * kPi, 3.0 * kPi, 1e300,
+                             -1e300, std::numeric_limits<double>::denorm_min()};
+  for (double edge : {kPi, -kPi}) {
+    double up = edge, down = edge;
+    for (int k = 0; k < 4; ++k) {
+      up = std::nextafter(up, kInf);
+      down = std::nextafter(down, -kInf);
+      angles.push_back(up);
+      angles.push_back(down);
+    }
+  }
+  for (int k = -4000; k <= 4000; ++k) angles.push_back(k * 1e-3 + 1e-7 * (k % 7));
+  for (double a : angles) EXPECT_EQ(bits(wrap_angle(a)), bits(by_remainder(a))) << a;
+  EXPECT_EQ(wrap_angle(-kPi), kPi);
+  EXPECT_TRUE(std::isnan(wrap_angle(kNaN)));
 }
 
 template <class F>

@@ -1,10 +1,11 @@
 // The caches that let a rewind's second pass skip work (RotationCache, the process model's
-// table of exp(-dt / tau), Belief::Saved) return exactly what a new computation would: the
+// tables of exp(-dt / tau) and of the rotation derivatives, Belief::Saved) return exactly what a new computation would: the
 // replay's output must not change by a bit because of them.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "kfloc/filter/ekf.hpp"
 #include "kfloc/filter/ukf.hpp"
@@ -62,6 +63,60 @@ TEST(StepCaches, TheDecayTableGivesTheStepsOfAFreshModel) {
       ASSERT_TRUE(same_bits(used.f(x, u, dt), fresh.f(x, u, dt)));
       ASSERT_TRUE(same_bits(used.F(x, u, dt), fresh.F(x, u, dt)));
       ASSERT_TRUE(same_bits(used.Q(x, u, dt), fresh.Q(x, u, dt)));
+    }
+  }
+}
+
+// 14 states: the rotation derivatives are kept per attitude (500 attitudes in 64 slots, three
+// passes: hits and evictions); f, F, Q and the covariance propagation of a used model are
+// those of a fresh one, bit for bit. The propagation is also checked against the operations
+// it replaces: Eigen's block products, then the error states' row and then column scaled by
+// phi, term by term (the order that fixes the bits).
+TEST(StepCaches, TheAttitudeTableGivesTheStepsOfAFreshModel) {
+  using Process = models::UnderwaterAttitudeErrorProcess;
+  constexpr int N = Process::N;
+  models::SensorErrors e = errors();
+  for (int i = 0; i < 3; ++i) e.attitude(i) = {0.003 + 0.001 * i, 1.0 + i};
+  const Process used(Eigen::Matrix3d::Identity() * 1e-4, false, e);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  std::normal_distribution<double> normal;
+  std::vector<models::Attitude> inputs(500);
+  for (auto& u : inputs) {
+    u.roll = angle(rng);
+    u.pitch = 0.5 * angle(rng);
+    u.yaw = angle(rng);
+  }
+  filter::State<N> x;
+  for (int i = 0; i < N; ++i) x[i] = 0.3 * normal(rng);
+  filter::Jacobian<N, N> B;
+  for (int i = 0; i < N * N; ++i) B.data()[i] = normal(rng);
+  const filter::Covariance<N> P = B * B.transpose() + filter::Covariance<N>::Identity();
+  const double dt = 0.01;
+  for (int pass = 0; pass < 3; ++pass) {
+    for (const auto& u : inputs) {
+      const Process fresh(Eigen::Matrix3d::Identity() * 1e-4, false, e);
+      ASSERT_TRUE(same_bits(used.f(x, u, dt), fresh.f(x, u, dt)));
+      const filter::Jacobian<N, N> F = used.F(x, u, dt);
+      ASSERT_TRUE(same_bits(F, fresh.F(x, u, dt)));
+      ASSERT_TRUE(same_bits(used.Q(x, u, dt), fresh.Q(x, u, dt)));
+      filter::Covariance<N> a, b;
+      used.propagate_covariance(x, P, u, dt, a);
+      fresh.propagate_covariance(x, P, u, dt, b);
+      ASSERT_TRUE(same_bits(a, b));
+      if (pass > 0) continue;
+      filter::Covariance<N> ref = P;
+      const Eigen::Matrix3d A = F.block<3, 3>(models::uw::kN, models::uw::kU);
+      const Eigen::Matrix3d G = F.block<3, 3>(models::uw::kN, models::uw::kEr);
+      ref.topRows<3>().noalias() +=
+          A * P.middleRows<3>(models::uw::kU) + G * P.middleRows<3>(models::uw::kEr);
+      ref.leftCols<3>().noalias() += ref.middleCols<3>(models::uw::kU) * A.transpose() +
+                                     ref.middleCols<3>(models::uw::kEr) * G.transpose();
+      for (int i = models::uw::kBu; i < N; ++i) {
+        ref.row(i) *= F(i, i);
+        ref.col(i) *= F(i, i);
+      }
+      ASSERT_TRUE(same_bits(a, ref));
     }
   }
 }

@@ -1,8 +1,10 @@
 #pragma once
-// R_nb(roll, pitch, yaw) of the last distinct attitudes: a direct-mapped table on the bits of
-// the angles. A fusion engine's rewind takes the same AHRS samples again, and each would
-// otherwise pay six sin/cos and the products of body_to_world() again. A slot holds
-// body_to_world() of its own angles, so a hit returns exactly what a new computation would.
+// Values computed from an attitude's three angles, kept for the last distinct attitudes: a
+// direct-mapped table on the bits of the angles. A fusion engine's rewind takes the same AHRS
+// samples again, and each would otherwise pay the sin/cos and the 3 x 3 products again. A slot
+// holds the value of its own angles, so a hit returns exactly what a new computation would.
+//   AttitudeTable<Value>   any value, computed by the caller's function on a miss
+//   RotationCache          R_nb = body_to_world(roll, pitch, yaw)
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -14,17 +16,23 @@
 
 namespace kfloc::models {
 
-class RotationCache {
+template <class Value>
+class AttitudeTable {
  public:
-  const Eigen::Matrix3d& of(double roll, double pitch, double yaw) {
-    Slot& s = slots_[index(roll, pitch, yaw)];
-    if (!(s.roll == roll && s.pitch == pitch && s.yaw == yaw)) {
-      s.R = body_to_world(roll, pitch, yaw);
+  // The value of (roll, pitch, yaw): compute(roll, pitch, yaw) unless a slot holds it. The slot
+  // returned last is looked at first (the same attitude is asked for several times a step).
+  template <class Compute>
+  const Value& of(double roll, double pitch, double yaw, Compute compute) {
+    if (slots_[last_].holds(roll, pitch, yaw)) return slots_[last_].value;
+    last_ = index(roll, pitch, yaw);
+    Slot& s = slots_[last_];
+    if (!s.holds(roll, pitch, yaw)) {
+      s.value = compute(roll, pitch, yaw);
       s.roll = roll;
       s.pitch = pitch;
       s.yaw = yaw;
     }
-    return s.R;
+    return s.value;
   }
 
  private:
@@ -43,9 +51,21 @@ class RotationCache {
   struct Slot {
     double roll = std::numeric_limits<double>::quiet_NaN();  // NaN equals no angle: empty
     double pitch = 0.0, yaw = 0.0;
-    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Value value{};
+    bool holds(double r, double p, double y) const { return roll == r && pitch == p && yaw == y; }
   };
   std::array<Slot, std::size_t{1} << kBits> slots_{};
+  std::size_t last_ = 0;
+};
+
+class RotationCache {
+ public:
+  const Eigen::Matrix3d& of(double roll, double pitch, double yaw) {
+    return table_.of(roll, pitch, yaw, body_to_world);
+  }
+
+ private:
+  AttitudeTable<Eigen::Matrix3d> table_;
 };
 
 }  // namespace kfloc::models

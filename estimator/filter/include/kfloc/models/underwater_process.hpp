@@ -51,6 +51,7 @@
 #include "kfloc/filter/fixed_copy.hpp"
 #include "kfloc/filter/model_base.hpp"
 #include "kfloc/models/rotation.hpp"
+#include "kfloc/models/rotation_cache.hpp"
 
 namespace kfloc::models {
 
@@ -238,13 +239,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
       out.template topRows<3>().noalias() += A * P.template middleRows<3>(uw::kU);
       out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose();
     }
-    if constexpr (kHasSensorErrors) {
-      for (int i = 0; i < kErrorTerms; ++i) {
-        const double phi = decay(i, dt);
-        out.row(uw::kBu + i) *= phi;
-        out.col(uw::kBu + i) *= phi;
-      }
-    }
+    if constexpr (kHasSensorErrors) scale_error_rows_and_columns(dt, out);
   }
 
   filter::Covariance<N> Q(const StateT& x, const Input& u, double dt) const {
@@ -272,6 +267,30 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   }
 
  private:
+  // out <- D out D for D = diag(1, ..., 1, phi_0, ..., phi_T-1) (the error states, the last T
+  // of the state). It gives the bits of scaling, for i = 0, 1, ...: row kBu + i by phi_i, then
+  // column kBu + i by phi_i. That order multiplies an element by the phi of its lower index
+  // first, (x * p_min(r, c)) * p_max(r, c), which is what the loops below do, column by
+  // column through the raw array: no row is read with a stride, and no store makes the
+  // compiler reload what it has read (Eigen's row and column blocks did: 1.9x slower at 14
+  // states at -O2). A factor of 1 is exact, so the vehicle's rows and columns take one phi.
+  void scale_error_rows_and_columns(double dt, filter::Covariance<N>& out) const {
+    static_assert(uw::kBu + kErrorTerms == N, "the error states are the last of the state");
+    double p[N];
+    for (int k = 0; k < uw::kBu; ++k) p[k] = 1.0;
+    for (int i = 0; i < kErrorTerms; ++i) p[uw::kBu + i] = decay(i, dt);
+    double* a = out.data();  // column-major: a[c * N + r] = out(r, c)
+    for (int c = 0; c < uw::kBu; ++c) {
+      for (int r = uw::kBu; r < N; ++r) a[c * N + r] *= p[r];
+    }
+    for (int c = uw::kBu; c < N; ++c) {
+      const double pc = p[c];
+      for (int r = 0; r < uw::kBu; ++r) a[c * N + r] *= pc;
+      for (int r = uw::kBu; r < c; ++r) a[c * N + r] = a[c * N + r] * p[r] * pc;
+      for (int r = c; r < N; ++r) a[c * N + r] = a[c * N + r] * pc * p[r];
+    }
+  }
+
   // The rotation the vehicle moved with: R_nb(y) at N < 14; R_nb(y) - sum_i e_i D_i, its
   // first-order expansion at the AHRS reading y, when the attitude errors e are states.
   Eigen::Matrix3d true_rotation(const StateT& x, const Input& u) const {
@@ -293,21 +312,15 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     return G;
   }
 
-  // dR_nb / d(roll), d(pitch), d(yaw) at the input's angles, recomputed only when they changed
-  // (N >= 14: every step and every sigma point needs them). Kept here, not in Attitude, so that
-  // the engine's snapshots of the input stay small for every model.
+  // dR_nb / d(roll), d(pitch), d(yaw) at the input's angles (N >= 14: every step and every
+  // sigma point needs them), kept per attitude: a rewind takes the same AHRS samples again.
+  // Kept here, not in Attitude, so that the engine's snapshots of the input stay small for
+  // every model.
   const std::array<Eigen::Matrix3d, 3>& rotation_derivatives(const Input& u) const {
-    if (u.roll != derivative_angles_[0] || u.pitch != derivative_angles_[1] ||
-        u.yaw != derivative_angles_[2]) {
-      const RotationFactors r = rotation_factors(u.roll, u.pitch, u.yaw);
-      derivatives_[0] = r.z * r.y * r.dx;
-      derivatives_[1] = r.z * r.dy * r.x;
-      derivatives_[2] = r.dz * r.y * r.x;
-      derivative_angles_[0] = u.roll;
-      derivative_angles_[1] = u.pitch;
-      derivative_angles_[2] = u.yaw;
-    }
-    return derivatives_;
+    return derivatives_.of(u.roll, u.pitch, u.yaw, [](double roll, double pitch, double yaw) {
+      const RotationFactors r = rotation_factors(roll, pitch, yaw);
+      return std::array<Eigen::Matrix3d, 3>{r.z * r.y * r.dx, r.z * r.dy * r.x, r.dz * r.y * r.x};
+    });
   }
 
   // phi = exp(-dt / tau) per term, kept for the last distinct values of dt (a direct-mapped
@@ -350,10 +363,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   bool turning_ = false;
   mutable std::array<DecaySlot, std::size_t{1} << kDecayBits> decay_{};
   mutable std::size_t decay_last_ = 0;
-  mutable std::array<Eigen::Matrix3d, 3> derivatives_{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero(),
-                                                      Eigen::Matrix3d::Zero()};
-  mutable std::array<double, 3> derivative_angles_{std::numeric_limits<double>::quiet_NaN(), 0.0,
-                                                   0.0};  // NaN: none computed yet
+  mutable AttitudeTable<std::array<Eigen::Matrix3d, 3>> derivatives_;
 };
 
 // The vehicle alone; with its sensors' correlated errors; with the AHRS's attitude error; and
