@@ -45,6 +45,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -363,7 +364,11 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   bool turning_ = false;
   mutable std::array<DecaySlot, std::size_t{1} << kDecayBits> decay_{};
   mutable std::size_t decay_last_ = 0;
-  mutable AttitudeTable<std::array<Eigen::Matrix3d, 3>> derivatives_;
+  // The derivatives' table (15 KB) only where they are used.
+  struct NoDerivatives {};
+  mutable std::conditional_t<kHasAttitudeErrors, AttitudeTable<std::array<Eigen::Matrix3d, 3>>,
+                             NoDerivatives>
+      derivatives_;
 };
 
 // The vehicle alone; with its sensors' correlated errors; with the AHRS's attitude error; and
