@@ -1,6 +1,6 @@
 // The caches that let a rewind's second pass skip work (RotationCache, the process model's
-// tables of exp(-dt / tau) and of the rotation derivatives, Belief::Saved) return exactly what a new computation would: the
-// replay's output must not change by a bit because of them.
+// tables of exp(-dt / tau) and of the rotation derivatives, Belief::Saved) return exactly what
+// a new computation would: the replay's output must not change by a bit because of them.
 #include <gtest/gtest.h>
 
 #include <cstring>

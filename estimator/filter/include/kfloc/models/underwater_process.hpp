@@ -273,7 +273,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   // column kBu + i by phi_i. That order multiplies an element by the phi of its lower index
   // first, (x * p_min(r, c)) * p_max(r, c), which is what the loops below do, column by
   // column through the raw array: no row is read with a stride, and no store makes the
-  // compiler reload what it has read (Eigen's row and column blocks did: 1.9x slower at 14
+  // compiler reload what it has read (Eigen's row and column blocks did: 1.8x slower at 14
   // states at -O2). A factor of 1 is exact, so the vehicle's rows and columns take one phi.
   void scale_error_rows_and_columns(double dt, filter::Covariance<N>& out) const {
     static_assert(uw::kBu + kErrorTerms == N, "the error states are the last of the state");
