@@ -199,6 +199,18 @@ mutants:
     find: '    if (!s.holds(roll, pitch, yaw)) {'
     replace: '    if (s.roll != s.roll) {'
     bug: a slot taken by another attitude returns that attitude's rotation derivatives (a rewind predicts with the wrong attitude)
+  - id: ldl-pivot-admits-infinity
+    suite: filter
+    file: estimator/filter/include/kfloc/filter/detail/checks.hpp
+    find: '    if (!(dj > 0.0 && dj < std::numeric_limits<double>::infinity())) return false;'
+    replace: '    if (!(dj > 0.0)) return false;'
+    bug: a prediction whose covariance has +Inf on its diagonal is committed (the filters no longer check P's finiteness before the factorisation)
+  - id: position-rows-reassociated
+    suite: filter-caches
+    file: estimator/filter/include/kfloc/models/underwater_process.hpp
+    find: '      r[2] = M(2, 0) * v[0] + (M(2, 1) * v[1] + M(2, 2) * v[2]);'
+    replace: '      r[2] = (M(2, 0) * v[0] + M(2, 1) * v[1]) + M(2, 2) * v[2];'
+    bug: the depth row of the propagated covariance differs from the block products in its last bits (replays of the deployed scenario no longer byte-identical across the change)
   - id: ekf-heap-temporary
     suite: filter-allocation
     file: estimator/filter/include/kfloc/filter/ekf.hpp

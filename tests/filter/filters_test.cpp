@@ -172,6 +172,39 @@ TEST(PositiveDefiniteness, CholeskyMatchesEigenAndRefusesIndefinite) {
   expect_cholesky_like_eigen<11>(g);
 }
 
+// The filters' commits leave P's finiteness to the factorisation: every NaN or +-Inf of the
+// lower triangle must fail it, on the diagonal too (a +Inf pivot is > 0), and in the last
+// row and column, which enter only the last pivot.
+template <int N>
+void expect_non_finite_refused(Gaussian& g) {
+  Jacobian<N, N> A;
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < N; ++j) A(i, j) = g.normal();
+  }
+  const Covariance<N> P = A * A.transpose() + 1e-3 * Covariance<N>::Identity();
+  Covariance<N> L;
+  ASSERT_TRUE(detail::cholesky_lower<N>(P, L));
+  ASSERT_TRUE(detail::positive_definite_lower<N>(P));
+  for (int j = 0; j < N; ++j) {
+    for (int i = j; i < N; ++i) {
+      for (const double bad : {kNaN, kInf, -kInf}) {
+        Covariance<N> B = P;
+        B(i, j) = bad;
+        EXPECT_FALSE(detail::cholesky_lower<N>(B, L)) << N << " (" << i << ", " << j << ") " << bad;
+        EXPECT_FALSE(detail::positive_definite_lower<N>(B)) << N << " (" << i << ", " << j << ")";
+      }
+    }
+  }
+}
+
+TEST(PositiveDefiniteness, TheFactorisationRefusesEveryNonFiniteElement) {
+  Gaussian g(9);
+  expect_non_finite_refused<1>(g);
+  expect_non_finite_refused<3>(g);
+  expect_non_finite_refused<6>(g);
+  expect_non_finite_refused<14>(g);
+}
+
 TEST(LinearExactness, UkfEqualsKalmanFilterForSeveralScalings) {
   for (const UnscentedParams p : {UnscentedParams{1.0, 2.0, 0.0}, UnscentedParams{0.5, 2.0, 1.0},
                                   UnscentedParams{0.1, 2.0, 0.0}}) {
@@ -368,6 +401,43 @@ TYPED_TEST(BothFilters, NonFiniteInputsAreRejectedAndNeverReachTheState) {
   EXPECT_TRUE(f.state() == x_before);
   EXPECT_TRUE(f.covariance() == P_before);
   EXPECT_EQ(f.revision(), rev);
+}
+
+// A model whose Q has one non-finite element: the predicted P has it too.
+struct OneBadElementOfQ : LinearCv {
+  int row = 0;
+  int col = 0;
+  double bad = 0.0;
+  Covariance<4> Q(const State<4>& x, const Input& u, double dt) const {
+    Covariance<4> q = LinearCv::Q(x, u, dt);
+    q(row, col) = bad;
+    return q;
+  }
+};
+
+template <class Filter>
+void expect_non_finite_prediction_rejected() {
+  Filter f;
+  ASSERT_TRUE(f.initialize(x0(), P0()));
+  const auto before = f;
+  OneBadElementOfQ process;
+  for (process.row = 0; process.row < 4; ++process.row) {
+    for (process.col = 0; process.col < 4; ++process.col) {
+      for (const double bad : {kNaN, kInf, -kInf}) {
+        process.bad = bad;
+        EXPECT_EQ(f.predict(process, {}, 0.1), PredictStatus::RejectedInvalid)
+            << "(" << process.row << ", " << process.col << ") " << bad;
+      }
+    }
+  }
+  EXPECT_TRUE(f.state() == before.state());
+  EXPECT_TRUE(f.covariance() == before.covariance());
+  EXPECT_EQ(f.revision(), before.revision());
+}
+
+TEST(NonFiniteInputs, APredictionWithANonFiniteCovarianceIsRejectedInvalid) {
+  expect_non_finite_prediction_rejected<Ekf<OneBadElementOfQ>>();
+  expect_non_finite_prediction_rejected<Ukf<OneBadElementOfQ>>();
 }
 
 // A model whose Q is so negative that the predicted covariance is indefinite.

@@ -121,6 +121,48 @@ TEST(StepCaches, TheAttitudeTableGivesTheStepsOfAFreshModel) {
   }
 }
 
+// Without the attitude errors (6 and 11 states) the propagation's row pass is A (P's velocity
+// rows) alone; it must give the bits of Eigen's block products too, for many attitudes, dt
+// and covariances (the association of its sums is Eigen's, see add_position_rows).
+template <class Process>
+void expect_propagation_of_block_products(std::uint32_t seed) {
+  constexpr int N = Process::N;
+  const Process process(Eigen::Matrix3d::Identity() * 1e-4, false, errors());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0);
+  std::uniform_real_distribution<double> interval(1e-4, 0.1);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < 200; ++k) {
+    models::Attitude u;
+    u.roll = angle(rng);
+    u.pitch = 0.5 * angle(rng);
+    u.yaw = angle(rng);
+    const double dt = interval(rng);
+    filter::State<N> x;
+    for (int i = 0; i < N; ++i) x[i] = normal(rng);
+    filter::Jacobian<N, N> B;
+    for (int i = 0; i < N * N; ++i) B.data()[i] = normal(rng);
+    const filter::Covariance<N> P = B * B.transpose() + filter::Covariance<N>::Identity();
+    filter::Covariance<N> out;
+    process.propagate_covariance(x, P, u, dt, out);
+    const filter::Jacobian<N, N> F = process.F(x, u, dt);
+    const Eigen::Matrix3d A = F.template block<3, 3>(models::uw::kN, models::uw::kU);
+    filter::Covariance<N> ref = P;
+    ref.template topRows<3>().noalias() += A * P.template middleRows<3>(models::uw::kU);
+    ref.template leftCols<3>().noalias() += ref.template middleCols<3>(models::uw::kU) * A.transpose();
+    for (int i = models::uw::kBu; i < N; ++i) {
+      ref.row(i) *= F(i, i);
+      ref.col(i) *= F(i, i);
+    }
+    ASSERT_TRUE(same_bits(out, ref)) << N << " states, case " << k;
+  }
+}
+
+TEST(StepCaches, ThePropagationGivesTheBitsOfTheBlockProductsAt6And11States) {
+  expect_propagation_of_block_products<models::UnderwaterProcess>(11);
+  expect_propagation_of_block_products<UnderwaterSensorErrorProcess>(12);
+}
+
 // 11 states: the belief's copies are Eigen's assignments; 14 (the deployed model): memcpy
 // (filter/fixed_copy.hpp).
 template <class Filter>

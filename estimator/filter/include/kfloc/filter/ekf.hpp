@@ -71,8 +71,12 @@ class Ekf : public detail::Belief<Process, false> {
     } else {
       detail::additive_prediction(process, x_, P_, u, dt, x, P);
     }
-    if (!detail::all_finite(x) || !detail::all_finite(P)) return PredictStatus::RejectedInvalid;
-    return this->commit_finite(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+    if (this->commit(x, P)) return PredictStatus::Ok;
+    // A refused prediction: invalid when it is not finite (or P's symmetrisation overflows),
+    // else P was not positive definite. The commit's test covers finiteness; this check, to
+    // tell the two apart, is paid only on a refusal, which is rare.
+    return detail::all_finite(x) && detail::all_finite(P) ? PredictStatus::NumericFailure
+                                                         : PredictStatus::RejectedInvalid;
   }
 
   template <class Meas>

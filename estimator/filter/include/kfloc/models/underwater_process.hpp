@@ -229,15 +229,13 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   void propagate_covariance(const StateT& x, const filter::Covariance<N>& P, const Input& u,
                             double dt, filter::Covariance<N>& out) const {
     const Eigen::Matrix3d A = true_rotation(x, u) * dt;
-    filter::copy_fixed(out, P);
     if constexpr (kHasAttitudeErrors) {
       const Eigen::Matrix3d G = attitude_coupling(x, u) * dt;
-      out.template topRows<3>().noalias() +=
-          A * P.template middleRows<3>(uw::kU) + G * P.template middleRows<3>(uw::kEr);
+      add_position_rows<true>(A, G, P, out);
       out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose() +
                                               out.template middleCols<3>(uw::kEr) * G.transpose();
     } else {
-      out.template topRows<3>().noalias() += A * P.template middleRows<3>(uw::kU);
+      add_position_rows<false>(A, A, P, out);
       out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose();
     }
     if constexpr (kHasSensorErrors) scale_error_rows_and_columns(dt, out);
@@ -268,6 +266,41 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   }
 
  private:
+  // out = P, then its position rows += A (P's velocity rows) [+ G (P's attitude-error rows)]:
+  // the rows pass of propagate_covariance. Eigen's lazy products over the 3 x N row blocks
+  // reload their pointers after every store, column after column (7.5 % of a log-order EKF
+  // replay at 14 states in perf); here each column is two loads of three, three sums, three
+  // stores. The sums are associated as Eigen's are (its rows 0 and 1 are one packet,
+  // (a0 b0 + a1 b1) + a2 b2; row 2 is a reduction, a0 b0 + (a1 b1 + a2 b2); then the A term is
+  // added to P before the G term), so that the -O2 build gives the bits of the block
+  // products it replaces (StepCaches tests them at 6, 11 and 14 states).
+  template <bool kWithG>
+  static void add_position_rows(const Eigen::Matrix3d& A, const Eigen::Matrix3d& G,
+                                const filter::Covariance<N>& P, filter::Covariance<N>& out) {
+    filter::copy_fixed(out, P);
+    const auto rows = [](const Eigen::Matrix3d& M, const double* v, double (&r)[3]) {
+      r[0] = (M(0, 0) * v[0] + M(0, 1) * v[1]) + M(0, 2) * v[2];
+      r[1] = (M(1, 0) * v[0] + M(1, 1) * v[1]) + M(1, 2) * v[2];
+      r[2] = M(2, 0) * v[0] + (M(2, 1) * v[1] + M(2, 2) * v[2]);
+    };
+    const double* p = P.data();  // column-major: p[c * N + r] = P(r, c)
+    double* o = out.data();
+    for (int c = 0; c < N; ++c) {
+      double a[3];
+      rows(A, p + c * N + uw::kU, a);
+      double* oc = o + c * N;
+      double r[3] = {oc[0] + a[0], oc[1] + a[1], oc[2] + a[2]};
+      if constexpr (kWithG) {
+        double g[3];
+        rows(G, p + c * N + uw::kEr, g);
+        for (int i = 0; i < 3; ++i) r[i] += g[i];
+      } else {
+        (void)G;
+      }
+      for (int i = 0; i < 3; ++i) oc[i] = r[i];
+    }
+  }
+
   // out <- D out D for D = diag(1, ..., 1, phi_0, ..., phi_T-1) (the error states, the last T
   // of the state). It gives the bits of scaling, for i = 0, 1, ...: row kBu + i by phi_i, then
   // column kBu + i by phi_i. That order multiplies an element by the phi of its lower index

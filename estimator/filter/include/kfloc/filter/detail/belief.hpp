@@ -36,7 +36,7 @@ class Belief {
   bool initialize(const StateType& x0, const CovarianceType& P0) {
     if (!all_finite(x0) || !all_finite(P0) || !P0.isApprox(P0.transpose(), 1e-9)) return false;
     CovarianceType P = P0;
-    return commit_finite(x0, P);
+    return commit(x0, P);
   }
 
   const StateType& state() const { return x_; }
@@ -79,13 +79,10 @@ class Belief {
  protected:
   // Accepts (x, P) when finite and P (symmetrised) is positive definite. P is the caller's
   // candidate, symmetrised in place (not copied: a step's candidate is a local it discards).
+  // P's finiteness is part of the positive-definiteness test (ldl_lower): symmetrising puts a
+  // NaN or Inf of either triangle into the lower one, which the test reads.
   bool commit(const StateType& x, CovarianceType& P) {
-    if (!all_finite(x) || !all_finite(P)) return false;
-    return commit_finite(x, P);
-  }
-
-  // commit() for a candidate the caller has already found finite: the check is paid once.
-  bool commit_finite(const StateType& x, CovarianceType& P) {
+    if (!all_finite(x)) return false;
     symmetrize<N>(P);
     if (!positive_definite(P)) return false;
     x_ = Process::normalize(x);
@@ -94,7 +91,7 @@ class Belief {
     return true;
   }
 
-  // The factorisation is the positive-definiteness test of a candidate P (symmetric, finite);
+  // The factorisation is the positive-definiteness (and finiteness) test of a symmetric P;
   // the filter that keeps the factor takes it (the candidate is then committed), the other
   // pays only for the pivots (the same test, without the square roots). The factor is written
   // in place; a candidate that fails leaves it partly written, so the kept P's factor is
@@ -106,7 +103,7 @@ class Belief {
       restore_factor();
       return false;
     } else {
-      return positive_definite_finite<N>(P);
+      return positive_definite_lower<N>(P);
     }
   }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Numerical guards shared by the filters: finiteness, symmetry, positive definiteness.
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -29,9 +30,15 @@ void symmetrize(Eigen::Matrix<double, N, N>& P) {
   }
 }
 
-// The pivots of P = L1 D L1' (L1 unit lower, D = diag(d)) of a symmetric FINITE P (its lower
-// triangle is read), L1 written below the diagonal of `L1`; false, leaving the rest unspecified,
-// at the first pivot that is not > 0, i.e. when P is not positive definite. This is the
+// The pivots of P = L1 D L1' (L1 unit lower, D = diag(d)) of a symmetric P (its lower triangle
+// is read), L1 written below the diagonal of `L1`; false, leaving the rest unspecified, at the
+// first pivot that is not finite and > 0: when P is not positive definite, and when an element
+// of its lower triangle is NaN or +-Inf. (Every element (i, j) of it enters pivot i: a
+// non-finite P(j, j) makes pivot j so; a non-finite P(i, j), i > j, makes L1(i, j) so, and pivot
+// i = P(i, i) - sum_k L1(i, k)^2 d_k then NaN or -Inf. The bound on the pivot is what closes
+// the only gap, a +Inf on the diagonal; on a finite P no pivot is +Inf, as the pivot is P(j, j)
+// less a sum of non-negative terms, so the verdict there is that of the test `> 0` alone.) The
+// filters' commits therefore do not check P's finiteness before it. This is the
 // positive-definiteness test of every filter step, so it is written for speed: the loops run
 // over a compile-time N, unrolled by the pragmas (GCC does not unroll nested loops at -O2 on
 // its own; unrolled, the independent sums of a column overlap instead of waiting for each
@@ -48,7 +55,7 @@ bool ldl_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>
       w[k] = L1(j, k) * d[k];
       dj -= L1(j, k) * w[k];
     }
-    if (!(dj > 0.0)) return false;
+    if (!(dj > 0.0 && dj < std::numeric_limits<double>::infinity())) return false;
     d[j] = dj;
     const double inv = 1.0 / dj;
 #pragma GCC unroll 16
@@ -62,8 +69,9 @@ bool ldl_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>
   return true;
 }
 
-// Lower Cholesky factor L of a symmetric FINITE P = L L' (its lower triangle is read); false,
-// leaving L unspecified, when P is not positive definite (ldl_lower's test). The N square
+// Lower Cholesky factor L of a symmetric P = L L' (its lower triangle is read); false, leaving L
+// unspecified, when P is not positive definite or its lower triangle not finite (ldl_lower's
+// test). The N square
 // roots of L = L1 sqrt(D) are independent of each other and come after the pivot chain.
 template <int N>
 bool cholesky_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& L) {
@@ -80,10 +88,10 @@ bool cholesky_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, 
   return true;
 }
 
-// Whether a symmetric FINITE P is positive definite: the test of cholesky_lower (the same
+// Whether a symmetric P is finite and positive definite: the test of cholesky_lower (the same
 // pivots, so the same verdict) without forming L, for a filter that does not keep the factor.
 template <int N>
-bool positive_definite_finite(const Eigen::Matrix<double, N, N>& P) {
+bool positive_definite_lower(const Eigen::Matrix<double, N, N>& P) {
   Eigen::Matrix<double, N, N> L1;
   double d[N];
   return ldl_lower<N>(P, L1, d);
