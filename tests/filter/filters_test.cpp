@@ -138,16 +138,22 @@ TEST(CovarianceUpdate, JosephAndStandardAgreeOnAWellConditionedProblem) {
             1e-9 * joseph.covariance().cwiseAbs().maxCoeff());
 }
 
+// A A' + 1e-3 I for a standard normal A: symmetric positive definite.
+template <int N>
+Covariance<N> random_positive_definite(Gaussian& g) {
+  Jacobian<N, N> A;
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < N; ++j) A(i, j) = g.normal();
+  }
+  return A * A.transpose() + 1e-3 * Covariance<N>::Identity();
+}
+
 // The positive-definiteness test of every step is a hand-written Cholesky factorisation:
 // it must give Eigen's factor and refuse what Eigen refuses.
 template <int N>
 void expect_cholesky_like_eigen(Gaussian& g) {
   for (int k = 0; k < 50; ++k) {
-    Jacobian<N, N> A;
-    for (int i = 0; i < N; ++i) {
-      for (int j = 0; j < N; ++j) A(i, j) = g.normal();
-    }
-    Covariance<N> P = A * A.transpose() + 1e-3 * Covariance<N>::Identity();
+    Covariance<N> P = random_positive_definite<N>(g);
     Covariance<N> L;
     ASSERT_TRUE(detail::cholesky_lower<N>(P, L));
     const Covariance<N> Le = Eigen::LLT<Covariance<N>>(P).matrixL();
@@ -177,11 +183,7 @@ TEST(PositiveDefiniteness, CholeskyMatchesEigenAndRefusesIndefinite) {
 // row and column, which enter only the last pivot.
 template <int N>
 void expect_non_finite_refused(Gaussian& g) {
-  Jacobian<N, N> A;
-  for (int i = 0; i < N; ++i) {
-    for (int j = 0; j < N; ++j) A(i, j) = g.normal();
-  }
-  const Covariance<N> P = A * A.transpose() + 1e-3 * Covariance<N>::Identity();
+  const Covariance<N> P = random_positive_definite<N>(g);
   Covariance<N> L;
   ASSERT_TRUE(detail::cholesky_lower<N>(P, L));
   ASSERT_TRUE(detail::positive_definite_lower<N>(P));

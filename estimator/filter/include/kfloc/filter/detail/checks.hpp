@@ -71,8 +71,8 @@ bool ldl_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>
 
 // Lower Cholesky factor L of a symmetric P = L L' (its lower triangle is read); false, leaving L
 // unspecified, when P is not positive definite or its lower triangle not finite (ldl_lower's
-// test). The N square
-// roots of L = L1 sqrt(D) are independent of each other and come after the pivot chain.
+// test). The N square roots of L = L1 sqrt(D) are independent of each other and come after
+// the pivot chain.
 template <int N>
 bool cholesky_lower(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& L) {
   double d[N];
