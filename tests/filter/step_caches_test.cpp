@@ -67,6 +67,33 @@ TEST(StepCaches, TheDecayTableGivesTheStepsOfAFreshModel) {
   }
 }
 
+// F P F' by the operations the model's propagation replaces, in the order that fixes the bits:
+// Eigen's block products of the position rows with A = F's (p, v) block (and G = its (p, e)
+// block at 14 states and more), then of the columns, then the error states' row and then
+// column scaled by phi = F(i, i).
+template <int N>
+filter::Covariance<N> block_product_propagation(const filter::Covariance<N>& P,
+                                                const filter::Jacobian<N, N>& F) {
+  using models::uw::kBu, models::uw::kEr, models::uw::kN, models::uw::kU;
+  const Eigen::Matrix3d A = F.template block<3, 3>(kN, kU);
+  filter::Covariance<N> ref = P;
+  if constexpr (N >= models::uw::kAttitudeErrorStateDim) {
+    const Eigen::Matrix3d G = F.template block<3, 3>(kN, kEr);
+    ref.template topRows<3>().noalias() +=
+        A * P.template middleRows<3>(kU) + G * P.template middleRows<3>(kEr);
+    ref.template leftCols<3>().noalias() += ref.template middleCols<3>(kU) * A.transpose() +
+                                            ref.template middleCols<3>(kEr) * G.transpose();
+  } else {
+    ref.template topRows<3>().noalias() += A * P.template middleRows<3>(kU);
+    ref.template leftCols<3>().noalias() += ref.template middleCols<3>(kU) * A.transpose();
+  }
+  for (int i = kBu; i < N; ++i) {
+    ref.row(i) *= F(i, i);
+    ref.col(i) *= F(i, i);
+  }
+  return ref;
+}
+
 // 14 states: the rotation derivatives are kept per attitude (500 attitudes in 64 slots, three
 // passes: hits and evictions); f, F, Q and the covariance propagation of a used model are
 // those of a fresh one, bit for bit. The propagation is also checked against the operations
@@ -105,18 +132,7 @@ TEST(StepCaches, TheAttitudeTableGivesTheStepsOfAFreshModel) {
       fresh.propagate_covariance(x, P, u, dt, b);
       ASSERT_TRUE(same_bits(a, b));
       if (pass > 0) continue;
-      filter::Covariance<N> ref = P;
-      const Eigen::Matrix3d A = F.block<3, 3>(models::uw::kN, models::uw::kU);
-      const Eigen::Matrix3d G = F.block<3, 3>(models::uw::kN, models::uw::kEr);
-      ref.topRows<3>().noalias() +=
-          A * P.middleRows<3>(models::uw::kU) + G * P.middleRows<3>(models::uw::kEr);
-      ref.leftCols<3>().noalias() += ref.middleCols<3>(models::uw::kU) * A.transpose() +
-                                     ref.middleCols<3>(models::uw::kEr) * G.transpose();
-      for (int i = models::uw::kBu; i < N; ++i) {
-        ref.row(i) *= F(i, i);
-        ref.col(i) *= F(i, i);
-      }
-      ASSERT_TRUE(same_bits(a, ref));
+      ASSERT_TRUE(same_bits(a, block_product_propagation(P, F)));
     }
   }
 }
@@ -145,16 +161,8 @@ void expect_propagation_of_block_products(std::uint32_t seed) {
     const filter::Covariance<N> P = B * B.transpose() + filter::Covariance<N>::Identity();
     filter::Covariance<N> out;
     process.propagate_covariance(x, P, u, dt, out);
-    const filter::Jacobian<N, N> F = process.F(x, u, dt);
-    const Eigen::Matrix3d A = F.template block<3, 3>(models::uw::kN, models::uw::kU);
-    filter::Covariance<N> ref = P;
-    ref.template topRows<3>().noalias() += A * P.template middleRows<3>(models::uw::kU);
-    ref.template leftCols<3>().noalias() += ref.template middleCols<3>(models::uw::kU) * A.transpose();
-    for (int i = models::uw::kBu; i < N; ++i) {
-      ref.row(i) *= F(i, i);
-      ref.col(i) *= F(i, i);
-    }
-    ASSERT_TRUE(same_bits(out, ref)) << N << " states, case " << k;
+    ASSERT_TRUE(same_bits(out, block_product_propagation(P, process.F(x, u, dt))))
+        << N << " states, case " << k;
   }
 }
 
