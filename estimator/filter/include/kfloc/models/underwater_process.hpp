@@ -228,9 +228,9 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   // commutes with the row and column sums). O(N) 3 x 3 products instead of two dense N x N.
   void propagate_covariance(const StateT& x, const filter::Covariance<N>& P, const Input& u,
                             double dt, filter::Covariance<N>& out) const {
-    const Eigen::Matrix3d A = true_rotation(x, u) * dt;
+    const Eigen::Matrix3d A = scaled(true_rotation(x, u), dt);
     if constexpr (kHasAttitudeErrors) {
-      const Eigen::Matrix3d G = attitude_coupling(x, u) * dt;
+      const Eigen::Matrix3d G = scaled(attitude_coupling(x, u), dt);
       add_position_rows<true>(A, G, P, out);
       out.template leftCols<3>().noalias() += out.template middleCols<3>(uw::kU) * A.transpose() +
                                               out.template middleCols<3>(uw::kEr) * G.transpose();
@@ -266,6 +266,18 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
   }
 
  private:
+  // M s, element by element. Eigen's assignment loop for `Matrix3d = M * s` was not inlined
+  // at -O3 -march=native and reloaded its pointers after every store: 15 % of the 6-state EKF
+  // step there in perf, more than the products that use it. The same products, so the same
+  // bits.
+  static Eigen::Matrix3d scaled(const Eigen::Matrix3d& M, double s) {
+    Eigen::Matrix3d out;
+    const double* m = M.data();
+    double* o = out.data();
+    for (int i = 0; i < 9; ++i) o[i] = m[i] * s;
+    return out;
+  }
+
   // out = P, then its position rows += A (P's velocity rows) [+ G (P's attitude-error rows)]:
   // the rows pass of propagate_covariance. Eigen's lazy products over the 3 x N row blocks
   // reload their pointers after every store, column after column (7.5 % of a log-order EKF
