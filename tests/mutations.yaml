@@ -211,16 +211,28 @@ mutants:
     find: '      r[2] = M(2, 0) * v[0] + (M(2, 1) * v[1] + M(2, 2) * v[2]);'
     replace: '      r[2] = (M(2, 0) * v[0] + M(2, 1) * v[1]) + M(2, 2) * v[2];'
     bug: the depth row of the propagated covariance differs from the block products in its last bits (replays of the deployed scenario no longer byte-identical across the change)
+  - id: row-pass-skips-the-attitude-error-columns
+    suite: filter-caches
+    file: estimator/filter/include/kfloc/models/underwater_process.hpp
+    find: '      for (int c = uw::kEr; c < uw::kEr + 3; ++c) column(c);'
+    replace: '      // (the attitude-error columns skipped too)'
+    bug: the position block of the 14- and 15-state prediction misses the attitude errors' coupling (G P_ee G' and its cross terms), so the position variance is too small
+  - id: prediction-not-mirrored
+    suite: filter
+    file: estimator/filter/include/kfloc/filter/detail/belief.hpp
+    find: '    mirror_lower<N>(P);'
+    replace: '    // (not mirrored)'
+    bug: a prediction keeps its candidate's upper triangle, which the underwater model does not compute, so P is asymmetric, its upper cross-covariances are stale, and the updates (P H') use them
   - id: ekf-heap-temporary
     suite: filter-allocation
     file: estimator/filter/include/kfloc/filter/ekf.hpp
-    find: '    return this->commit(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;'
-    replace: "    P = Eigen::MatrixXd(P);\n    return this->commit(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;"
+    find: '    return this->commit_lower(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;'
+    replace: "    P = Eigen::MatrixXd(P);\n    return this->commit_lower(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;"
     bug: a heap allocation in every EKF update (real-time jitter, malloc under a lock)
   - id: joseph-term-dropped
     suite: filter
     file: estimator/filter/include/kfloc/filter/ekf.hpp
-    find: '      P.noalias() += K * inn.R * K.transpose();'
+    find: '      detail::add_lower_product(P, 1.0, KR, K);'
     replace: '      // (K R K'' dropped)'
     bug: the Joseph form without its K R K' term shrinks P too fast (overconfident)
   - id: ekf-stale-innovation-accepted

@@ -410,24 +410,40 @@ struct OneBadElementOfQ : LinearCv {
   int row = 0;
   int col = 0;
   double bad = 0.0;
+  bool spoiled = true;  // false: LinearCv's Q
   Covariance<4> Q(const State<4>& x, const Input& u, double dt) const {
     Covariance<4> q = LinearCv::Q(x, u, dt);
-    q(row, col) = bad;
+    if (spoiled) q(row, col) = bad;
     return q;
   }
 };
 
+// A prediction's covariance is its candidate's lower triangle (detail/belief.hpp,
+// commit_lower): a non-finite element there is refused as invalid, one above the diagonal is
+// not read, and the prediction is that of the model's Q as it is below the diagonal.
 template <class Filter>
 void expect_non_finite_prediction_rejected() {
   Filter f;
   ASSERT_TRUE(f.initialize(x0(), P0()));
   const auto before = f;
+  Filter clean = f;
+  OneBadElementOfQ unspoiled;
+  unspoiled.spoiled = false;
+  ASSERT_EQ(clean.predict(unspoiled, {}, 0.1), PredictStatus::Ok);
   OneBadElementOfQ process;
   for (process.row = 0; process.row < 4; ++process.row) {
     for (process.col = 0; process.col < 4; ++process.col) {
       for (const double bad : {kNaN, kInf, -kInf}) {
         process.bad = bad;
-        EXPECT_EQ(f.predict(process, {}, 0.1), PredictStatus::RejectedInvalid)
+        if (process.row >= process.col) {
+          EXPECT_EQ(f.predict(process, {}, 0.1), PredictStatus::RejectedInvalid)
+              << "(" << process.row << ", " << process.col << ") " << bad;
+          continue;
+        }
+        Filter g = before;
+        EXPECT_EQ(g.predict(process, {}, 0.1), PredictStatus::Ok)
+            << "(" << process.row << ", " << process.col << ") " << bad;
+        EXPECT_TRUE(g.state() == clean.state() && g.covariance() == clean.covariance())
             << "(" << process.row << ", " << process.col << ") " << bad;
       }
     }
@@ -440,6 +456,45 @@ void expect_non_finite_prediction_rejected() {
 TEST(NonFiniteInputs, APredictionWithANonFiniteCovarianceIsRejectedInvalid) {
   expect_non_finite_prediction_rejected<Ekf<OneBadElementOfQ>>();
   expect_non_finite_prediction_rejected<Ukf<OneBadElementOfQ>>();
+}
+
+// A Q whose upper triangle differs from its lower one: the predicted P is the lower
+// triangle's, mirrored, so it is exactly symmetric and the same, bit for bit, as the
+// prediction with the Q that has the lower triangle on both sides.
+struct LopsidedQ : LinearCv {
+  bool mirrored = false;
+  Covariance<4> Q(const State<4>& x, const Input& u, double dt) const {
+    Covariance<4> q = LinearCv::Q(x, u, dt);
+    for (int j = 0; j < 4; ++j) {
+      for (int i = j + 1; i < 4; ++i) {
+        q(i, j) += 1e-3 * (1 + i + j);
+        q(j, i) = mirrored ? q(i, j) : q(j, i) - 2e-3;
+      }
+    }
+    return q;
+  }
+};
+
+template <class Filter>
+void expect_prediction_from_the_lower_triangle() {
+  Filter f;
+  ASSERT_TRUE(f.initialize(x0(), P0()));
+  Filter g = f;
+  LopsidedQ lopsided;
+  LopsidedQ mirrored;
+  mirrored.mirrored = true;
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(f.predict(lopsided, {}, 0.1), PredictStatus::Ok);
+    ASSERT_EQ(g.predict(mirrored, {}, 0.1), PredictStatus::Ok);
+    EXPECT_TRUE(f.covariance() == f.covariance().transpose()) << k;
+    EXPECT_TRUE(f.covariance() == g.covariance()) << k;
+    EXPECT_TRUE(f.state() == g.state()) << k;
+  }
+}
+
+TEST(PredictionCommit, ThePredictedCovarianceIsTheLowerTriangleMirrored) {
+  expect_prediction_from_the_lower_triangle<Ekf<LopsidedQ>>();
+  expect_prediction_from_the_lower_triangle<Ukf<LopsidedQ>>();
 }
 
 // A model whose Q is so negative that the predicted covariance is indefinite.

@@ -283,7 +283,10 @@ void expect_structured_propagation_equals_dense(Gaussian& g, const UnderwaterPro
     Covariance<N> structured;
     process.propagate_covariance(x, P, a, dt, structured);
     const Covariance<N> dense = F * P * F.transpose();
-    EXPECT_LT((structured - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << k;
+    // The lower triangle: the propagation leaves the upper one unspecified (the filters'
+    // prediction reads the lower one).
+    const Covariance<N> difference = (structured - dense).template triangularView<Eigen::Lower>();
+    EXPECT_LT(difference.cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff()) << k;
     if constexpr (N >= uw::kSensorErrorStateDim) {
       for (int i = 0; i < uw::error_terms(N); ++i) {
         EXPECT_DOUBLE_EQ(F(uw::kBu + i, uw::kBu + i),

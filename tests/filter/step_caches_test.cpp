@@ -23,6 +23,18 @@ bool same_bits(const A& a, const B& b) {
   return std::memcmp(&a, &b, sizeof(a)) == 0;
 }
 
+// The lower triangles, bit for bit: the model's propagation forms that one only (the upper
+// is left unspecified; the prediction reads the lower).
+template <int N>
+bool same_lower_bits(const filter::Covariance<N>& a, const filter::Covariance<N>& b) {
+  for (int j = 0; j < N; ++j) {
+    for (int i = j; i < N; ++i) {
+      if (std::memcmp(&a(i, j), &b(i, j), sizeof(double)) != 0) return false;
+    }
+  }
+  return true;
+}
+
 models::SensorErrors errors() {
   models::SensorErrors e;
   for (std::size_t i = 0; i < e.terms.size(); ++i) e.terms[i] = {0.02 + 0.01 * i, 0.5 + 0.1 * i};
@@ -96,9 +108,9 @@ filter::Covariance<N> block_product_propagation(const filter::Covariance<N>& P,
 
 // 14 states: the rotation derivatives are kept per attitude (500 attitudes in 64 slots, three
 // passes: hits and evictions); f, F, Q and the covariance propagation of a used model are
-// those of a fresh one, bit for bit. The propagation is also checked against the operations
-// it replaces: Eigen's block products, then the error states' row and then column scaled by
-// phi, term by term (the order that fixes the bits).
+// those of a fresh one, bit for bit. The propagation's lower triangle is also checked against
+// the operations it replaces: Eigen's block products, then the error states' row and then
+// column scaled by phi, term by term (the order that fixes the bits).
 TEST(StepCaches, TheAttitudeTableGivesTheStepsOfAFreshModel) {
   using Process = models::UnderwaterAttitudeErrorProcess;
   constexpr int N = Process::N;
@@ -132,7 +144,7 @@ TEST(StepCaches, TheAttitudeTableGivesTheStepsOfAFreshModel) {
       fresh.propagate_covariance(x, P, u, dt, b);
       ASSERT_TRUE(same_bits(a, b));
       if (pass > 0) continue;
-      ASSERT_TRUE(same_bits(a, block_product_propagation(P, F)));
+      ASSERT_TRUE(same_lower_bits(a, block_product_propagation(P, F)));
     }
   }
 }
@@ -161,7 +173,7 @@ void expect_propagation_of_block_products(std::uint32_t seed) {
     const filter::Covariance<N> P = B * B.transpose() + filter::Covariance<N>::Identity();
     filter::Covariance<N> out;
     process.propagate_covariance(x, P, u, dt, out);
-    ASSERT_TRUE(same_bits(out, block_product_propagation(P, process.F(x, u, dt))))
+    ASSERT_TRUE(same_lower_bits(out, block_product_propagation(P, process.F(x, u, dt))))
         << N << " states, case " << k;
   }
 }

@@ -71,10 +71,11 @@ class Ekf : public detail::Belief<Process, false> {
     } else {
       detail::additive_prediction(process, x_, P_, u, dt, x, P);
     }
-    if (this->commit(x, P)) return PredictStatus::Ok;
-    // A refused prediction: invalid when it is not finite (or P's symmetrisation overflows),
-    // else P was not positive definite. The commit's test covers finiteness; this check, to
-    // tell the two apart, is paid only on a refusal, which is rare.
+    if (this->commit_lower(x, P)) return PredictStatus::Ok;
+    // A refused prediction: invalid when it is not finite, else P was not positive definite.
+    // The commit's test covers finiteness (of P's lower triangle, which the commit has
+    // mirrored into the upper one); this check, to tell the two apart, is paid only on a
+    // refusal, which is rare.
     return detail::all_finite(x) && detail::all_finite(P) ? PredictStatus::NumericFailure
                                                          : PredictStatus::RejectedInvalid;
   }
@@ -112,16 +113,22 @@ class Ekf : public detail::Belief<Process, false> {
     const Jacobian<N, M> K = inn.cross_covariance * inn.S_inverse;  // K = P H' S^-1
     const StateType x = x_ + K * inn.nu;
     // C = P H'. (I - K H) P = P - K C'; every product below is N x M or M x M, so the update
-    // costs O(N^2 M) instead of the O(N^3) of forming I - K H.
+    // costs O(N^2 M) instead of the O(N^3) of forming I - K H. The new P is formed in its lower
+    // triangle, which the commit reads and mirrors (as a prediction's), except where a later
+    // product needs all of it.
     CovarianceType P = P_;
-    P.noalias() -= K * inn.cross_covariance.transpose();
     if (update_ == CovarianceUpdate::Joseph) {
-      // ((I - K H) P)(I - K H)' + K R K' = B - (B H') K' + K R K',  B = (I - K H) P.
+      // ((I - K H) P)(I - K H)' + K R K' = B - (B H') K' + K R K',  B = (I - K H) P: B H'
+      // needs all of B.
+      P.noalias() -= K * inn.cross_covariance.transpose();
       const Jacobian<N, M> BHt = P * inn.H.transpose();
-      P.noalias() -= BHt * K.transpose();
-      P.noalias() += K * inn.R * K.transpose();
+      const Jacobian<N, M> KR = K * inn.R;
+      detail::add_lower_product(P, -1.0, BHt, K);
+      detail::add_lower_product(P, 1.0, KR, K);
+    } else {
+      detail::add_lower_product(P, -1.0, K, inn.cross_covariance);
     }
-    return this->commit(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;
+    return this->commit_lower(x, P) ? UpdateStatus::Fused : UpdateStatus::NumericFailure;
   }
 
   template <class Meas>

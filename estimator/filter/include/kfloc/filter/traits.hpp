@@ -4,7 +4,8 @@
 //   noise_dim_v<P>         W, or 0 for additive models
 //   has_distance_v<Meas>   Meas has double distance(const State&) const (adaptive noise)
 //   has_covariance_propagation_v<P>   P has propagate_covariance(x, P, u, dt, out),
-//                                     out = F P F' from the structure of F (the EKF uses it)
+//                                     out = F P F' from the structure of F (at least its
+//                                     lower triangle: the prediction reads that one)
 //   is_linear_in_state_v<P>   P declares static constexpr bool kLinearInState = true: f is
 //                             linear in x (F may depend on the input), so the UKF predicts
 //                             through F exactly (detail/linear_prediction.hpp)

@@ -71,13 +71,13 @@ class Ukf : public detail::Belief<Process, true> {
       StateType x;
       CovarianceType P;
       detail::additive_prediction(process, x_, P_, u, dt, x, P);
-      return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+      return this->commit_lower(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
     }
     if constexpr (is_quadratic_in_state_v<Process> && !has_noise_input_v<Process>) {
       StateType x;
       CovarianceType P;
       detail::quadratic_prediction(process, ut_predict_, x_, P_, this->factor(), u, dt, x, P);
-      return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+      return this->commit_lower(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
     }
     constexpr int K = 2 * NA + 1;
     SigmaPoints<NA> chi;
@@ -106,6 +106,7 @@ class Ukf : public detail::Belief<Process, true> {
       ut_predict_.from_factor(x_, this->factor(), &Process::normalize, chi);
       for (int k = 0; k < K; ++k) Y.col(k) = process.f(StateType(chi.col(k)), u, dt);
       P = process.Q(x_, u, dt);
+      detail::mirror_lower<N>(P);  // Q is read in its lower triangle, as in every prediction
     }
     if (!detail::all_finite(Y) || !detail::all_finite(P)) return PredictStatus::RejectedInvalid;
     const auto& wm = ut_predict_.mean_weights();
@@ -116,7 +117,7 @@ class Ukf : public detail::Belief<Process, true> {
       P.noalias() += wc[k] * r * r.transpose();
     }
     // Finite points give a finite mean and covariance unless the sums overflow: commit checks.
-    return this->commit(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
+    return this->commit_lower(x, P) ? PredictStatus::Ok : PredictStatus::NumericFailure;
   }
 
   template <class Meas>

@@ -221,11 +221,17 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     return -dt * (d[uw::kEr] * (D[0] * dv) + d[uw::kEp] * (D[1] * dv) + d[uw::kEy] * (D[2] * dv));
   }
 
-  // out = F P F' from the structure of F = [I, A, 0, G; 0, I, 0, 0; 0, 0, D, 0; 0, 0, 0, D'],
-  // A = R dt (with the attitude errors: (R - sum e_i D_i) dt), G = the attitude coupling dt
-  // (N >= 14 only), D = diag(phi): rows p += A rows v (+ G rows e), then columns p += columns
-  // v A' (+ columns e G'), then rows and columns of the error states scaled by phi (scaling
-  // commutes with the row and column sums). O(N) 3 x 3 products instead of two dense N x N.
+  // The lower triangle of out = F P F' (the filters' propagate_covariance contract; the upper
+  // triangle is left unspecified), from the structure of
+  // F = [I, A, 0, G; 0, I, 0, 0; 0, 0, D, 0; 0, 0, 0, D'], A = R dt (with the attitude errors:
+  // (R - sum e_i D_i) dt), G = the attitude coupling dt (N >= 14 only), D = diag(phi): rows
+  // p += A rows v (+ G rows e), then columns p += columns v A' (+ columns e G'), then rows and
+  // columns of the error states scaled by phi (scaling commutes with the row and column
+  // sums). O(N) 3 x 3 products instead of two dense N x N. The row pass's results in the
+  // columns of the sensor errors are upper-triangle elements that the column pass does not
+  // read, and the scaling of the upper triangle is not needed: both are skipped. Every
+  // element of the lower triangle is computed as the full propagation computes it, so it has
+  // the bits of the block products (StepCaches).
   void propagate_covariance(const StateT& x, const filter::Covariance<N>& P, const Input& u,
                             double dt, filter::Covariance<N>& out) const {
     const Eigen::Matrix3d A = scaled(true_rotation(x, u), dt);
@@ -278,8 +284,10 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     return out;
   }
 
-  // out = P, then its position rows += A (P's velocity rows) [+ G (P's attitude-error rows)]:
-  // the rows pass of propagate_covariance. Eigen's lazy products over the 3 x N row blocks
+  // out = P, then its position rows += A (P's velocity rows) [+ G (P's attitude-error rows)]
+  // in the columns that the column pass reads (the vehicle's and the attitude errors'; not
+  // the sensor errors', whose position rows are in the upper triangle): the rows pass of
+  // propagate_covariance. Eigen's lazy products over the 3 x N row blocks
   // reload their pointers after every store, column after column (7.5 % of a log-order EKF
   // replay at 14 states in perf); here each column is two loads of three, three sums, three
   // stores. The sums are associated as Eigen's are (its rows 0 and 1 are one packet,
@@ -297,7 +305,7 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     };
     const double* p = P.data();  // column-major: p[c * N + r] = P(r, c)
     double* o = out.data();
-    for (int c = 0; c < N; ++c) {
+    const auto column = [&](int c) {
       double a[3];
       rows(A, p + c * N + uw::kU, a);
       double* oc = o + c * N;
@@ -310,16 +318,21 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
         (void)G;
       }
       for (int i = 0; i < 3; ++i) oc[i] = r[i];
+    };
+    for (int c = 0; c < uw::kStateDim; ++c) column(c);
+    if constexpr (kWithG) {
+      for (int c = uw::kEr; c < uw::kEr + 3; ++c) column(c);
     }
   }
 
-  // out <- D out D for D = diag(1, ..., 1, phi_0, ..., phi_T-1) (the error states, the last T
-  // of the state). It gives the bits of scaling, for i = 0, 1, ...: row kBu + i by phi_i, then
-  // column kBu + i by phi_i. That order multiplies an element by the phi of its lower index
-  // first, (x * p_min(r, c)) * p_max(r, c), which is what the loops below do, column by
-  // column through the raw array: no row is read with a stride, and no store makes the
-  // compiler reload what it has read (Eigen's row and column blocks did: 1.8x slower at 14
-  // states at -O2). A factor of 1 is exact, so the vehicle's rows and columns take one phi.
+  // The lower triangle of out <- D out D for D = diag(1, ..., 1, phi_0, ..., phi_T-1) (the
+  // error states, the last T of the state). It gives the bits of scaling, for i = 0, 1, ...:
+  // row kBu + i by phi_i, then column kBu + i by phi_i. That order multiplies an element by
+  // the phi of its lower index first, (x * p_min(r, c)) * p_max(r, c) = (x * p_c) * p_r below
+  // the diagonal, which is what the loops below do, column by column through the raw array:
+  // no row is read with a stride, and no store makes the compiler reload what it has read
+  // (Eigen's row and column blocks did: 1.8x slower at 14 states at -O2). A factor of 1 is
+  // exact, so the vehicle's rows take one phi.
   void scale_error_rows_and_columns(double dt, filter::Covariance<N>& out) const {
     static_assert(uw::kBu + kErrorTerms == N, "the error states are the last of the state");
     double p[N];
@@ -329,10 +342,12 @@ class UnderwaterProcessT : public filter::ProcessModelBase<N_> {
     for (int c = 0; c < uw::kBu; ++c) {
       for (int r = uw::kBu; r < N; ++r) a[c * N + r] *= p[r];
     }
+    // Unrolled (as ldl_lower): the triangle's rows shorten column by column, and the loop's
+    // index arithmetic was half of its instructions at 14 states.
+#pragma GCC unroll 16
     for (int c = uw::kBu; c < N; ++c) {
       const double pc = p[c];
-      for (int r = 0; r < uw::kBu; ++r) a[c * N + r] *= pc;
-      for (int r = uw::kBu; r < c; ++r) a[c * N + r] = a[c * N + r] * p[r] * pc;
+#pragma GCC unroll 16
       for (int r = c; r < N; ++r) a[c * N + r] = a[c * N + r] * pc * p[r];
     }
   }

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "kfloc/filter/detail/checks.hpp"
+#include "kfloc/filter/detail/lower_triangle.hpp"
 #include "kfloc/filter/fixed_copy.hpp"
 #include "kfloc/filter/types.hpp"
 
@@ -82,8 +83,25 @@ class Belief {
   // P's finiteness is part of the positive-definiteness test (ldl_lower): symmetrising puts a
   // NaN or Inf of either triangle into the lower one, which the test reads.
   bool commit(const StateType& x, CovarianceType& P) {
-    if (!all_finite(x)) return false;
     symmetrize<N>(P);
+    return accept(x, P);
+  }
+
+  // As commit, for a candidate formed in its lower triangle (every prediction, and the EKF's
+  // update): that triangle is the covariance, the upper one is not read (and is set from the
+  // lower), as LAPACK's uplo = 'L' routines read one triangle of a symmetric matrix. The step
+  // may then skip the upper triangle's work (UnderwaterProcessT::propagate_covariance, the
+  // EKF's outer products), and the symmetrisation's arithmetic is not paid. A NaN or Inf of
+  // the lower triangle is found by the factorisation, as in commit.
+  bool commit_lower(const StateType& x, CovarianceType& P) {
+    mirror_lower<N>(P);
+    return accept(x, P);
+  }
+
+ private:
+  // Keeps (x, P) when x is finite and the symmetric P passes the factorisation's test.
+  bool accept(const StateType& x, const CovarianceType& P) {
+    if (!all_finite(x)) return false;
     if (!positive_definite(P)) return false;
     x_ = Process::normalize(x);
     copy_fixed(P_, P);
@@ -91,6 +109,7 @@ class Belief {
     return true;
   }
 
+ protected:
   // The factorisation is the positive-definiteness (and finiteness) test of a symmetric P;
   // the filter that keeps the factor takes it (the candidate is then committed), the other
   // pays only for the pivots (the same test, without the square roots). The factor is written

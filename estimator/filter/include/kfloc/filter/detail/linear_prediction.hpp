@@ -10,10 +10,12 @@
 
 namespace kfloc::filter::detail {
 
-// out = F P F': the model's own propagation when it has one (it knows the structure of F,
-// e.g. the identity blocks of a constant-velocity model), else the dense product, as
-// coefficient-wise loops (lazyProduct) so that Eigen does not take its large-matrix path
-// (packing, blocking) for N x N products above its size threshold.
+// The lower triangle of out = F P F' (the prediction's commit reads only that one: its upper
+// triangle is left unspecified): the model's own propagation when it has one (it knows the
+// structure of F, e.g. the identity blocks of a constant-velocity model, and may skip work
+// that only the upper triangle needs), else the dense product, as coefficient-wise loops
+// (lazyProduct) so that Eigen does not take its large-matrix path (packing, blocking) for
+// N x N products above its size threshold.
 template <class Process>
 void propagate_covariance(const Process& process, const State<Process::N>& x,
                           const Covariance<Process::N>& P, const typename Process::Input& u,
@@ -28,7 +30,8 @@ void propagate_covariance(const Process& process, const State<Process::N>& x,
   }
 }
 
-// (x, P) -> (x_out, P_out) for an additive-noise model (no non-finite check: the caller's).
+// (x, P) -> (x_out, P_out) for an additive-noise model (no non-finite check: the caller's);
+// P_out's lower triangle is the prediction (see propagate_covariance).
 template <class Process>
 void additive_prediction(const Process& process, const State<Process::N>& x,
                          const Covariance<Process::N>& P, const typename Process::Input& u,
